@@ -1,0 +1,82 @@
+"""Conversions between plain ``(V, F)`` arrays and library objects.
+
+This is the only module that builds pymeshlab, open3d or manifold3d objects
+from arrays or back.  Library objects never leave the stage that created
+them (they do not pickle, and pymeshlab is not thread-safe); stages exchange
+arrays.  ``open3d.visualization`` is never imported (no display).
+"""
+import numpy as np
+
+from . import mesh as _mesh
+from .errors import MeshError
+
+
+def to_manifold(V, F, source="<array>"):
+    """A ``manifold3d.Manifold`` from a closed, 2-manifold, outward-wound mesh.
+
+    Vertices are welded first (manifold3d needs shared vertices); the
+    manifold's status is checked.
+
+    Raises
+    ------
+    MeshError
+        When manifold3d rejects the mesh; the message names the status
+        (e.g. ``NotManifold``).
+    """
+    import manifold3d
+
+    V, F = _mesh.clean(V, F, source)
+    mesh = manifold3d.Mesh64(vert_properties=np.ascontiguousarray(V, np.float64), tri_verts=np.ascontiguousarray(F, np.uint64))
+    result = manifold3d.Manifold(mesh)
+    status = result.status()
+    if status != manifold3d.Error.NoError:
+        raise MeshError(source, f"manifold3d rejected the mesh: {status.name} (it must be closed, 2-manifold and consistently wound)")
+    return result
+
+
+def from_manifold(manifold):
+    """``(V, F)`` arrays of a ``manifold3d.Manifold`` (float64, int64)."""
+    mesh = manifold.to_mesh64()
+    V = np.asarray(mesh.vert_properties, np.float64)[:, :3]
+    F = np.asarray(mesh.tri_verts, np.int64)
+    return np.ascontiguousarray(V), np.ascontiguousarray(F)
+
+
+def to_open3d_mesh(V, F, normals=True):
+    """An ``open3d.geometry.TriangleMesh`` (with vertex normals computed)."""
+    import open3d as o3d
+
+    m = o3d.geometry.TriangleMesh(o3d.utility.Vector3dVector(np.asarray(V, float)), o3d.utility.Vector3iVector(np.asarray(F, np.int32)))
+    if normals:
+        m.compute_vertex_normals()
+    return m
+
+
+def to_open3d_points(P, N=None):
+    """An ``open3d.geometry.PointCloud`` from ``(k, 3)`` points and optional normals."""
+    import open3d as o3d
+
+    pc = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(np.asarray(P, float)))
+    if N is not None:
+        pc.normals = o3d.utility.Vector3dVector(np.asarray(N, float))
+    return pc
+
+
+def to_pymeshlab(V, F=None, normals=None):
+    """A ``pymeshlab.MeshSet`` holding one mesh (or point cloud when ``F`` is None)."""
+    import pymeshlab
+
+    kwargs = {"vertex_matrix": np.asarray(V, np.float64)}
+    if F is not None:
+        kwargs["face_matrix"] = np.asarray(F, np.int32)
+    if normals is not None:
+        kwargs["v_normals_matrix"] = np.asarray(normals, np.float64)
+    ms = pymeshlab.MeshSet()
+    ms.add_mesh(pymeshlab.Mesh(**kwargs))
+    return ms
+
+
+def from_pymeshlab(ms):
+    """``(V, F)`` arrays of the current mesh of a ``pymeshlab.MeshSet``."""
+    m = ms.current_mesh()
+    return np.asarray(m.vertex_matrix(), np.float64), np.asarray(m.face_matrix(), np.int64)

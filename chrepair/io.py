@@ -1,0 +1,175 @@
+"""Reading meshes from files and writing outputs atomically.
+
+One loader, :func:`load_mesh`, reads PLY (ASCII and binary, with ``face`` or
+``tristrips`` elements), OBJ, STL, OFF and GLB/glTF and returns plain
+``(V, F)`` arrays.  Every failure raises :class:`chrepair.errors.MeshError`
+whose message names the file and the problem.
+"""
+import contextlib
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from . import mesh as _mesh
+from .errors import MeshError
+
+MESH_FORMATS = {".ply": "ply", ".obj": "obj", ".stl": "stl", ".off": "off", ".glb": "glb", ".gltf": "gltf"}
+
+
+def _check_file(path):
+    path = Path(path)
+    if not path.exists():
+        raise MeshError(path, "file does not exist")
+    if not path.is_file():
+        raise MeshError(path, "not a regular file")
+    if not os.access(path, os.R_OK):
+        raise MeshError(path, "file is not readable (permission denied)")
+    if path.stat().st_size == 0:
+        raise MeshError(path, "file is empty")
+    fmt = MESH_FORMATS.get(path.suffix.lower())
+    if fmt is None:
+        raise MeshError(path, f"unknown mesh format {path.suffix!r} (known: {', '.join(sorted(MESH_FORMATS))})")
+    return path, fmt
+
+
+def ply_header(path):
+    """The PLY header as a list of lines (up to ``end_header``).
+
+    Raises
+    ------
+    MeshError
+        When the file does not start with a PLY header.
+    """
+    lines = []
+    with open(path, "rb") as fh:
+        if fh.read(3) != b"ply":
+            raise MeshError(path, "not a PLY file (missing 'ply' magic)")
+        fh.seek(0)
+        for raw in fh:
+            line = raw.decode("ascii", errors="replace").strip()
+            lines.append(line)
+            if line == "end_header":
+                return lines
+            if len(lines) > 10000:
+                break
+    raise MeshError(path, "PLY header has no end_header line")
+
+
+def _ply_elements(header):
+    return {parts[1]: int(parts[2]) for parts in (l.split() for l in header) if len(parts) == 3 and parts[0] == "element"}
+
+
+def _load_with_pymeshlab(path):
+    # trimesh's PLY reader ignores 'tristrips' elements; MeshLab's (vcglib)
+    # reader decodes them, including the -1 strip restarts.
+    import pymeshlab
+
+    ms = pymeshlab.MeshSet()
+    try:
+        ms.load_new_mesh(str(path))
+    except pymeshlab.PyMeshLabException as exc:
+        raise MeshError(path, f"cannot parse PLY: {exc}") from None
+    m = ms.current_mesh()
+    return m.vertex_matrix(), m.face_matrix()
+
+
+def _load_with_trimesh(path, fmt):
+    import trimesh
+
+    try:
+        loaded = trimesh.load(str(path), file_type=fmt, process=False, force=None)
+    except Exception as exc:  # the parsers raise many unrelated types
+        raise MeshError(path, f"cannot parse as {fmt.upper()}: {type(exc).__name__}: {exc}") from None
+    if isinstance(loaded, trimesh.Scene):
+        meshes = [g for g in loaded.dump() if isinstance(g, trimesh.Trimesh)] if loaded.geometry else []
+        if not meshes:
+            raise MeshError(path, "mesh has no faces (the scene holds no triangle geometry)")
+        loaded = trimesh.util.concatenate(meshes)
+    if not isinstance(loaded, trimesh.Trimesh):
+        raise MeshError(path, f"mesh has no faces (read a {type(loaded).__name__})")
+    return np.asarray(loaded.vertices), np.asarray(loaded.faces)
+
+
+def load_mesh(path, clean=True):
+    """Load a triangle mesh from a file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``.ply``, ``.obj``, ``.stl``, ``.off``, ``.glb`` or ``.gltf`` file.
+    clean : bool
+        Weld coincident vertices and drop degenerate/duplicate faces
+        (:func:`chrepair.mesh.clean`).  Formats split vertices along seams,
+        which would disconnect the surface for the spectral step.
+
+    Returns
+    -------
+    V : (n, 3) float64
+    F : (m, 3) int64
+
+    Raises
+    ------
+    MeshError
+        Missing, unreadable or empty file, unknown format, a file that does not
+        parse, no faces, or non-finite coordinates.
+
+    Example
+    -------
+    >>> V, F = load_mesh("../shared/data/meshes/spot.obj")  # doctest: +SKIP
+    >>> V.shape, F.shape                                      # doctest: +SKIP
+    ((2930, 3), (5856, 3))
+    """
+    path, fmt = _check_file(path)
+    if fmt == "ply":
+        header = ply_header(path)
+        elements = _ply_elements(header)
+        if elements.get("vertex", 0) == 0:
+            raise MeshError(path, "PLY has no vertices")
+        if elements.get("tristrips", 0) > 0:
+            V, F = _load_with_pymeshlab(path)
+        elif elements.get("face", 0) == 0:
+            raise MeshError(path, "mesh has no faces (a point cloud?)")
+        else:
+            V, F = _load_with_trimesh(path, fmt)
+    else:
+        V, F = _load_with_trimesh(path, fmt)
+    if clean:
+        return _mesh.clean(V, F, source=str(path))
+    return _mesh.validate(V, F, source=str(path))
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Yield a temporary path next to ``path``; rename it over ``path`` on success.
+
+    An interrupted or failed write leaves no file that looks finished: the
+    temporary file is removed and ``path`` is untouched.
+
+    Example
+    -------
+    >>> import os, tempfile
+    >>> d = tempfile.mkdtemp()
+    >>> with atomic_path(os.path.join(d, "a.txt")) as tmp:
+    ...     _ = open(tmp, "w").write("done")
+    >>> open(os.path.join(d, "a.txt")).read()
+    'done'
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=path.parent)
+    os.close(fd)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def write_text_atomic(path, text):
+    """Write ``text`` to ``path`` atomically (temporary file, then rename)."""
+    with atomic_path(path) as tmp:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)

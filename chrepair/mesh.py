@@ -1,0 +1,230 @@
+"""Plain ``(V, F)`` triangle meshes: validation, cleaning and basic geometry.
+
+Every stage of chrepair passes meshes as two numpy arrays, ``V : (n, 3) float``
+and ``F : (m, 3) int``.  This module is the ground floor: it depends on numpy
+and scipy only and is used by every other module.
+"""
+import numpy as np
+import scipy.sparse as sp
+
+from .errors import MeshError
+
+
+def validate(V, F, source="<array>"):
+    """Coerce and check a triangle mesh.
+
+    Parameters
+    ----------
+    V : (n, 3) array_like of float
+        Vertex positions.
+    F : (m, 3) array_like of int
+        Triangles as indices into ``V``.
+    source : str
+        Name used in error messages (a file path or ``"<array>"``).
+
+    Returns
+    -------
+    V : (n, 3) float64
+    F : (m, 3) int64
+
+    Raises
+    ------
+    MeshError
+        Wrong shapes, no vertices or faces, non-finite coordinates, or face
+        indices out of range.
+
+    Example
+    -------
+    >>> V, F = validate([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    >>> V.dtype, F.dtype, F.shape
+    (dtype('float64'), dtype('int64'), (1, 3))
+    """
+    V = np.asarray(V, dtype=np.float64)
+    if V.ndim != 2 or V.shape[1] != 3:
+        raise MeshError(source, f"vertices must be (n, 3) floats, got shape {V.shape}")
+    if len(V) == 0:
+        raise MeshError(source, "mesh has no vertices")
+    if not np.all(np.isfinite(V)):
+        raise MeshError(source, f"{int((~np.isfinite(V)).any(axis=1).sum())} vertices have non-finite coordinates")
+    F = np.asarray(F)
+    if F.size == 0:
+        raise MeshError(source, "mesh has no faces")
+    if F.ndim != 2 or F.shape[1] != 3:
+        raise MeshError(source, f"faces must be (m, 3) ints, got shape {F.shape}")
+    if not np.issubdtype(F.dtype, np.integer):
+        if not np.all(np.isfinite(F)) or not np.all(F == np.round(F)):
+            raise MeshError(source, "faces must be (m, 3) ints")
+    F = F.astype(np.int64)
+    if F.min() < 0 or F.max() >= len(V):
+        raise MeshError(source, f"face indices out of range [0, {len(V)})")
+    return V, F
+
+
+def clean(V, F, source="<array>"):
+    """Weld coincident vertices, drop degenerate and duplicate faces and unused vertices.
+
+    File formats split vertices along texture seams and normals creases; the
+    spectral and curvature computations need one vertex per position.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    source : str
+        Name used in error messages.
+
+    Returns
+    -------
+    V : (k, 3) float64
+        Unique, referenced vertices.
+    F : (l, 3) int64
+        Non-degenerate faces, each triangle once.
+
+    Raises
+    ------
+    MeshError
+        When no non-degenerate face is left.
+
+    Example
+    -------
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 0, 0]]
+    >>> clean(V, [[0, 1, 2], [0, 3, 2]])[1].shape
+    (1, 3)
+    """
+    V, F = validate(V, F, source)
+    V_unique, inverse = np.unique(V, axis=0, return_inverse=True)
+    F = inverse.reshape(-1)[F]
+    keep = (F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 0] != F[:, 2])
+    F = F[keep]
+    if len(F):
+        # Same triangle with the same orientation listed twice; opposite
+        # orientations are kept (they are a real, if odd, double-sided sheet).
+        rolled = _canonical_rotation(F)
+        _, first = np.unique(rolled, axis=0, return_index=True)
+        F = F[np.sort(first)]
+    if len(F) == 0:
+        raise MeshError(source, "mesh has no non-degenerate faces")
+    used = np.zeros(len(V_unique), bool)
+    used[F.reshape(-1)] = True
+    remap = np.cumsum(used) - 1
+    return V_unique[used], remap[F]
+
+
+def _canonical_rotation(F):
+    shift = np.argmin(F, axis=1)
+    idx = (shift[:, None] + np.arange(3)[None, :]) % 3
+    return np.take_along_axis(F, idx, axis=1)
+
+
+def face_normals_and_areas(V, F):
+    """Unit face normals and face areas.
+
+    Returns
+    -------
+    N : (m, 3) float
+        Unit normals (zero for zero-area faces).
+    A : (m,) float
+        Face areas.
+    """
+    cross = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    double_area = np.linalg.norm(cross, axis=1)
+    N = np.divide(cross, double_area[:, None], out=np.zeros_like(cross), where=double_area[:, None] > 0)
+    return N, 0.5 * double_area
+
+
+def vertex_normals(V, F):
+    """Area-weighted unit vertex normals, ``(n, 3) float``."""
+    N, A = face_normals_and_areas(V, F)
+    acc = np.zeros_like(V)
+    for k in range(3):
+        np.add.at(acc, F[:, k], N * A[:, None])
+    length = np.linalg.norm(acc, axis=1, keepdims=True)
+    return np.divide(acc, length, out=np.zeros_like(acc), where=length > 0)
+
+
+def vertex_areas(V, F):
+    """Barycentric vertex areas (a third of the adjacent faces' area), ``(n,) float``."""
+    _, A = face_normals_and_areas(V, F)
+    out = np.zeros(len(V))
+    for k in range(3):
+        np.add.at(out, F[:, k], A / 3.0)
+    return out
+
+
+def surface_area(V, F):
+    """Total surface area."""
+    return float(face_normals_and_areas(V, F)[1].sum())
+
+
+def signed_volume(V, F):
+    """Signed enclosed volume (positive for outward-wound closed meshes)."""
+    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def bbox_diagonal(V):
+    """Length of the axis-aligned bounding-box diagonal."""
+    return float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
+
+
+def edges_unique(F):
+    """Unique undirected edges, ``(e, 2) int`` with ``e[:, 0] < e[:, 1]``."""
+    E = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    return np.unique(E, axis=0)
+
+
+def adjacency(F, n):
+    """Vertex adjacency as a symmetric boolean ``(n, n)`` sparse matrix (no diagonal)."""
+    E = edges_unique(F)
+    data = np.ones(2 * len(E), bool)
+    A = sp.coo_matrix((data, (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])), shape=(n, n))
+    return A.tocsr()
+
+
+def ring_adjacency(F, n, rings):
+    """Vertices within ``rings`` edges of each vertex (no diagonal), sparse ``(n, n)``."""
+    A = adjacency(F, n).astype(np.int32)
+    reach = A.copy()
+    for _ in range(rings - 1):
+        reach = reach + reach @ A
+    reach = (reach > 0).astype(np.int8).tolil()
+    reach.setdiag(0)
+    reach = reach.tocsr()
+    reach.eliminate_zeros()
+    return reach
+
+
+def sample_surface(V, F, count, seed=0):
+    """Area-weighted random points on the surface, with their face normals.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    count : int
+        Number of points.
+    seed : int
+        Seed of the random generator (results are reproducible).
+
+    Returns
+    -------
+    P : (count, 3) float
+    N : (count, 3) float
+        Unit normals of the faces the points lie on.
+    face : (count,) int
+        Face index of each point.
+    """
+    Nf, A = face_normals_and_areas(V, F)
+    rng = np.random.default_rng(seed)
+    face = rng.choice(len(F), size=count, p=A / A.sum())
+    u, v = rng.random(count), rng.random(count)
+    flip = u + v > 1
+    u[flip], v[flip] = 1 - u[flip], 1 - v[flip]
+    a, b, c = V[F[face, 0]], V[F[face, 1]], V[F[face, 2]]
+    P = a + u[:, None] * (b - a) + v[:, None] * (c - a)
+    return P, Nf[face], face
+
+
+def flip_winding(F):
+    """Reverse the orientation of every face, ``(m, 3) int``."""
+    return np.ascontiguousarray(F[:, ::-1])

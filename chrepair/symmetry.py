@@ -1,0 +1,866 @@
+"""Approximate reflective symmetry planes of partial meshes (Sipiran et al. 2014).
+
+The detector follows Sections 4 and 5 of the paper:
+
+1. heat accumulation ``H_t(x)`` on the Laplace-Beltrami spectrum
+   (:mod:`chrepair.spectral`), with ``t = 0.01 x surface area``;
+2. keypoints: the local maxima of ``H`` in the 2-ring neighbourhood;
+3. candidate planes: the bisector of each keypoint pair ``i < j`` with
+   ``|H_i - H_j| <= beta``;
+4. partiality-aware voting: samples of positive mean curvature inside the
+   plane support (Eq. 8), five rejection tests and the weight
+   ``w_d w_n w_s`` of Eq. 9, summed over all pairs of samples;
+5. selection by the paper's ``best`` or ``all`` (``>= 0.8 x max``) rule, with
+   near-duplicate planes merged;
+6. refinement of each selected plane by robust mirror registration.
+
+All work happens in a normalised frame (bounding-box centre at the origin,
+bounding-box diagonal 1), so results do not depend on scale or placement; the
+planes are returned in the input's own coordinates.  Every choice made where
+the paper is ambiguous is written down in ``docs/algorithm.md``.
+"""
+import dataclasses
+import math
+import time
+
+import numpy as np
+from scipy.spatial import ConvexHull, cKDTree
+
+from . import curvature as _curvature
+from . import mesh as _mesh
+from . import spectral as _spectral
+from .errors import MeshError
+
+
+@dataclasses.dataclass
+class DetectorParams:
+    """Parameters of the detector (defaults: the paper's Section 6 values).
+
+    Lengths are in units of the bounding-box diagonal; ``H`` is divided by its
+    maximum so that ``beta`` and ``rho`` are fractions of the feature's range.
+
+    Attributes
+    ----------
+    n_eigen : int
+        Eigenpairs of the Laplace-Beltrami operator (paper: 300).
+    t_factor : float
+        Diffusion time as a fraction of the surface area (paper: 0.01).
+    keypoint_rings : int
+        Neighbourhood of the local-maximum test (paper: 2-ring).
+    beta : float
+        Maximum ``|H_i - H_j|`` of a generating pair (the paper names beta but
+        gives no value).
+    theta : float
+        Coherence on plane distance (paper: 0.1 x diagonal).
+    alpha : float
+        Orientation to plane, radians (paper: pi/18).
+    orientation_test : {"angle", "paper"}
+        ``"angle"`` rejects a pair whose segment makes an angle larger than
+        ``alpha`` with the plane normal; ``"paper"`` applies the printed test
+        ``1 - |cos| > alpha`` literally.  See ``docs/algorithm.md``.
+    weights : {"mirror", "paper"}
+        ``"paper"``: Eq. 9 as printed, ``w_d = exp(-dd^2)``,
+        ``w_n = exp(-(|cos| - 1)^2)`` (sign of the exponent fixed),
+        ``w_s = exp(-dH^2)``.  ``"mirror"`` (default): ``w_d`` and ``w_n``
+        measure the offset of ``r`` from the reflection of ``q`` along and
+        across the plane normal in units of the sample spacing, and pairs
+        farther apart than ``mirror_radius`` spacings are rejected.  The
+        benchmark shows the paper's weights, which are nearly 1 for every
+        pair that passes the tests, favour planes that merely split the
+        object into two large halves; see ``docs/algorithm.md``.
+    mirror_radius : float
+        Rejection radius of the ``"mirror"`` weights, in sample spacings.
+    rho : float
+        Geometric similarity threshold on ``H`` (paper: 0.4).
+    delta : float
+        Mean-curvature threshold of voting samples (paper: 0.01).
+    proxy_vertices : int
+        Meshes with more vertices run the spectral step and the voting on a
+        quadric-decimated proxy of about this many vertices.
+    screen_stride : int
+        Screening: every vote is first estimated on samples thinned to one
+        per grid cell ``screen_stride`` spacings wide (with the spacing scaled
+        to match); 1 votes every candidate exactly.
+    screen_keep : int
+        The ``screen_keep`` best estimates ...
+    screen_ratio : float
+        ... and all within ``screen_ratio`` of the best are then voted exactly.
+    curvature_rings : int
+        Rings of the normal-cycle averaging region.
+    all_ratio : float
+        The ``all`` rule keeps planes with weight ``>= all_ratio x max``.
+    merge_angle : float
+        Planes closer than this angle (degrees) ...
+    merge_offset : float
+        ... and this offset (diagonals) are one plane.
+    refine : bool
+        Refine selected planes by robust mirror registration.
+    refine_samples : int
+        Surface samples used by the refinement.
+    refine_iterations : int
+        Gauss-Newton iterations of the refinement.
+    max_refine_angle : float
+        A refinement that turns the plane by more than this (degrees) or
+        moves it by more than ``max_refine_offset`` diagonals is rejected
+        and the voted plane is kept.
+    max_refine_offset : float
+    """
+
+    n_eigen: int = 300
+    t_factor: float = 0.01
+    keypoint_rings: int = 2
+    beta: float = 0.05
+    theta: float = 0.1
+    alpha: float = math.pi / 18
+    orientation_test: str = "angle"
+    weights: str = "mirror"
+    mirror_radius: float = 3.0
+    rho: float = 0.4
+    delta: float = 0.01
+    proxy_vertices: int = 4000
+    screen_stride: int = 2
+    screen_keep: int = 64
+    screen_ratio: float = 0.5
+    curvature_rings: int = 1
+    all_ratio: float = 0.8
+    merge_angle: float = 5.0
+    merge_offset: float = 0.02
+    refine: bool = True
+    refine_samples: int = 8000
+    refine_iterations: int = 30
+    max_refine_angle: float = 15.0
+    max_refine_offset: float = 0.05
+
+    def __post_init__(self):
+        if self.weights not in ("mirror", "paper"):
+            raise ValueError("weights must be 'mirror' or 'paper'")
+        if self.orientation_test not in ("angle", "paper"):
+            raise ValueError("orientation_test must be 'angle' or 'paper'")
+        for name in ("n_eigen", "proxy_vertices", "refine_samples"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be positive")
+
+
+@dataclasses.dataclass
+class SymmetryPlane:
+    """A reflective symmetry plane ``n . x + d = 0`` in the input's coordinates.
+
+    Attributes
+    ----------
+    normal : (3,) list of float
+        Unit normal of the refined plane (the voted one when not refined).
+    offset : float
+        ``d`` of the refined plane.
+    weight : float
+        Accumulated vote of the candidate (Eq. 9).
+    support : float
+        Plane support (Eq. 8), in the input's units.
+    keypoints : (2, 3) list of float
+        The generating keypoints ``s_i, s_j`` (full-mesh vertices).
+    voted_normal : (3,) list of float
+        The candidate plane as voted, before refinement.
+    voted_offset : float
+    refined : bool
+        Whether the refinement was accepted.
+    mirror_error : float
+        Mean distance from reflected surface samples to the surface, over the
+        bounding-box diagonal (about 0.003 is the sampling floor).
+    inlier_fraction : float
+        Share of reflected samples within 1 % of the diagonal of the surface:
+        on partial meshes, the overlap of the object with its mirror image.
+    merged : int
+        Number of voted candidates merged into this plane.
+    """
+
+    normal: list
+    offset: float
+    weight: float
+    support: float
+    keypoints: list
+    voted_normal: list
+    voted_offset: float
+    refined: bool = False
+    mirror_error: float = float("nan")
+    inlier_fraction: float = float("nan")
+    merged: int = 1
+
+    def to_dict(self):
+        """JSON-ready dictionary."""
+        return {k: _jsonable(v) for k, v in dataclasses.asdict(self).items()}
+
+    @property
+    def n(self):
+        return np.asarray(self.normal, float)
+
+    @property
+    def d(self):
+        return float(self.offset)
+
+
+@dataclasses.dataclass
+class SymmetryResult:
+    """What the detector found.
+
+    Attributes
+    ----------
+    planes : list of SymmetryPlane
+        Sorted by weight, heaviest first; empty when none was found.
+    reason : str or None
+        Why no plane was found (``None`` when planes were found).
+    timings : dict
+        Seconds per stage (``spectrum``, ``keypoints``, ``voting``,
+        ``refinement``, ``total``).
+    stats : dict
+        Counts (vertices, proxy vertices, keypoints, candidates, samples).
+    params : dict
+        The parameters used.
+    """
+
+    planes: list
+    reason: object = None
+    timings: dict = dataclasses.field(default_factory=dict)
+    stats: dict = dataclasses.field(default_factory=dict)
+    params: dict = dataclasses.field(default_factory=dict)
+
+    def to_dict(self):
+        out = {"planes": [p.to_dict() for p in self.planes]}
+        if self.reason is not None:
+            out["reason"] = self.reason
+        out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
+        out["stats"] = _jsonable(self.stats)
+        out["params"] = _jsonable(self.params)
+        return out
+
+
+def _jsonable(value):
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (np.floating, float)):
+        return None if not np.isfinite(value) else float(value)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+# --------------------------------------------------------------------------
+# plane geometry
+
+
+def reflect_points(P, n, d):
+    """Reflect points across the plane ``n . x + d = 0``.
+
+    Parameters
+    ----------
+    P : (k, 3) float
+    n : (3,) float
+        Unit normal.
+    d : float
+
+    Returns
+    -------
+    (k, 3) float
+
+    Example
+    -------
+    >>> reflect_points(np.array([[1.0, 2.0, 3.0]]), np.array([1.0, 0, 0]), -0.5)
+    array([[0., 2., 3.]])
+    """
+    P = np.asarray(P, float)
+    return P - 2.0 * (P @ n + d)[:, None] * n[None, :]
+
+
+def reflection_matrix(n, d):
+    """The 4x4 homogeneous reflection across ``n . x + d = 0`` (det of the 3x3 part = -1)."""
+    n = np.asarray(n, float)
+    T = np.eye(4)
+    T[:3, :3] -= 2.0 * np.outer(n, n)
+    T[:3, 3] = -2.0 * d * n
+    return T
+
+
+def plane_angle_deg(n1, n2):
+    """Angle between two planes' normals in degrees, ignoring orientation."""
+    c = abs(float(np.dot(n1, n2)) / (np.linalg.norm(n1) * np.linalg.norm(n2)))
+    return math.degrees(math.acos(min(1.0, c)))
+
+
+def plane_offset_error(n_est, d_est, n_ref, d_ref, center):
+    """Distance from the reference plane's point nearest ``center`` to the estimated plane.
+
+    With ``center`` the bounding-box centre, this measures how far apart the
+    two planes are where the object is, whatever the sign conventions.
+    """
+    n_ref = np.asarray(n_ref, float)
+    p = np.asarray(center, float) - (np.dot(n_ref, center) + d_ref) * n_ref
+    return abs(float(np.dot(n_est, p) + d_est))
+
+
+def _to_input_frame(n, d, center, scale):
+    # n . (x - c)/s + d = 0  <=>  n . x + (s d - n . c) = 0
+    return n, float(scale * d - np.dot(n, center))
+
+
+def _to_normalized_frame(n, d, center, scale):
+    return n, float((d + np.dot(n, center)) / scale)
+
+
+# --------------------------------------------------------------------------
+# stages
+
+
+def keypoints(H, F, rings=2):
+    """Indices of strict local maxima of ``H`` over the ``rings``-ring neighbourhood.
+
+    Parameters
+    ----------
+    H : (n,) float
+        Non-negative feature.
+    F : (m, 3) int
+    rings : int
+
+    Returns
+    -------
+    (k,) int
+        Vertex indices, by decreasing ``H``.
+    """
+    R = _mesh.ring_adjacency(F, len(H), rings)
+    neighbour_max = R.multiply(H[None, :]).max(axis=1).toarray().ravel()
+    has_neighbour = np.diff(R.indptr) > 0
+    idx = np.flatnonzero((H > neighbour_max) & has_neighbour)
+    return idx[np.argsort(-H[idx])]
+
+
+def candidate_planes(S, H_s, beta):
+    """Bisector planes of keypoint pairs ``i < j`` with ``|H_i - H_j| <= beta``.
+
+    Parameters
+    ----------
+    S : (k, 3) float
+        Keypoint positions.
+    H_s : (k,) float
+        Their feature values.
+    beta : float
+
+    Returns
+    -------
+    normals : (c, 3) float
+        ``(s_i - s_j) / ||s_i - s_j||``.
+    offsets : (c,) float
+        ``-n . (s_i + s_j) / 2``.
+    pairs : (c, 2) int
+        ``(i, j)`` with ``i < j``.
+    """
+    i, j = np.triu_indices(len(S), k=1)
+    keep = np.abs(H_s[i] - H_s[j]) <= beta
+    i, j = i[keep], j[keep]
+    diff = S[i] - S[j]
+    length = np.linalg.norm(diff, axis=1)
+    ok = length > 1e-12
+    i, j, diff, length = i[ok], j[ok], diff[ok], length[ok]
+    normals = diff / length[:, None]
+    offsets = -np.einsum("ij,ij->i", normals, 0.5 * (S[i] + S[j]))
+    return normals, offsets, np.stack([i, j], axis=1)
+
+
+def plane_support(extreme_points, n, d):
+    """Plane support of Eq. 8: ``min(|max dist|, |min dist|)`` over the mesh.
+
+    ``extreme_points`` may be the convex-hull vertices of the mesh: a linear
+    function reaches its extremes there.
+    """
+    dist = extreme_points @ n + d
+    return float(min(abs(dist.max()), abs(dist.min())))
+
+
+@dataclasses.dataclass
+class VotingSamples:
+    """Voting samples: positions, unit normals and feature values (normalised frame)."""
+
+    X: np.ndarray
+    N: np.ndarray
+    H: np.ndarray
+    spacing: float = 1.0
+
+    def __post_init__(self):
+        self.tree = cKDTree(self.X)
+
+    def thinned(self, factor):
+        """One sample per cell of a grid ``factor`` spacings wide (spacing scaled to match)."""
+        cell = np.floor(self.X / (factor * self.spacing)).astype(np.int64)
+        _, first = np.unique(cell, axis=0, return_index=True)
+        first = np.sort(first)
+        return VotingSamples(self.X[first], self.N[first], self.H[first], self.spacing * factor)
+
+
+def _orientation_cos_min(params):
+    if params.orientation_test == "angle":
+        return math.cos(params.alpha)
+    return 1.0 - params.alpha
+
+
+def _pair_weights(samples, n, q, r, dist, lateral_sq, params, cos_min):
+    """Apply the rejection tests to pairs (q, r) and return their weights (0 if rejected).
+
+    ``lateral_sq`` is the squared offset of ``r`` from ``q`` across the plane
+    normal (equal to that of ``r`` from the reflection of ``q``).
+    """
+    a = dist[q]
+    b = dist[r]
+    # 1. both sides of the plane
+    ok = np.sign(a) != np.sign(b)
+    # 2. coherence on plane distance
+    dd = np.abs(a) - np.abs(b)
+    ok &= np.abs(dd) <= params.theta
+    # 3. orientation to plane: |<n, (q - r)/|q - r|>| from the components
+    along = a - b
+    c = np.abs(along) / np.maximum(np.sqrt(along**2 + lateral_sq), 1e-300)
+    ok &= c >= cos_min
+    # 4. consistency of normals: reject if both normals point the same way along n
+    ok &= np.sign(samples.N[q] @ n) != np.sign(samples.N[r] @ n)
+    # 5. geometric similarity
+    dH = samples.H[q] - samples.H[r]
+    ok &= np.abs(dH) <= params.rho
+    w_s = np.exp(-(dH**2))
+    if params.weights == "paper":
+        w_d = np.exp(-(dd**2))
+        w_n = np.exp(-((c - 1.0) ** 2))
+    else:
+        # "mirror": the Gaussians measure how far r is from the reflection of
+        # q, in units of the sample spacing, along and across the normal.
+        sigma = samples.spacing
+        ok &= dd**2 + lateral_sq <= (params.mirror_radius * sigma) ** 2
+        w_d = np.exp(-((dd / sigma) ** 2))
+        w_n = np.exp(-lateral_sq / sigma**2)
+    return np.where(ok, w_d * w_n * w_s, 0.0)
+
+
+def _lateral_sq(samples, n, q, r, dist):
+    seg = samples.X[q] - samples.X[r]
+    along = dist[q] - dist[r]
+    return np.maximum(np.einsum("ij,ij->i", seg, seg) - along**2, 0.0)
+
+
+def _query_radius(a, params, samples, cos_min, support):
+    """Radius around the reflection of q that contains every r passing the tests."""
+    if params.weights == "mirror":
+        return np.full(len(a), params.mirror_radius * samples.spacing)
+    if cos_min <= 0:
+        return np.full(len(a), 2.0 * support + params.theta)
+    tan_max = math.sqrt(max(0.0, 1.0 - cos_min**2)) / cos_min
+    return np.sqrt(params.theta**2 + ((2 * a + params.theta) * tan_max) ** 2)
+
+
+def vote(samples, extreme_points, n, d, params, stride=1):
+    """Accumulated weight of one candidate plane (Eq. 9), without enumerating all pairs.
+
+    A pair can pass the tests only if ``r`` lies near the reflection ``q'`` of
+    ``q``: its distance to the plane differs by at most ``theta`` and its
+    lateral offset is at most ``(2|a| + theta) tan(phi_max)`` where ``a`` is
+    ``q``'s distance to the plane and ``phi_max`` the largest angle the
+    orientation test allows.  A ball query around ``q'`` with that radius on
+    a k-d tree of the samples therefore finds every pair that passes, and the
+    tests are then applied exactly: the sum equals :func:`vote_brute_force`.
+
+    Parameters
+    ----------
+    samples : VotingSamples
+    extreme_points : (h, 3) float
+        Points whose extremes along ``n`` equal the mesh's (hull vertices).
+    n : (3,) float
+        Unit plane normal.
+    d : float
+    params : DetectorParams
+    stride : int
+        Use every ``stride``-th positive-side sample only (a cheap estimate,
+        about ``1/stride`` of the vote, for screening).
+
+    Returns
+    -------
+    weight : float
+    support : float
+    """
+    support = plane_support(extreme_points, n, d)
+    return _vote_core(samples, n, samples.X @ n + d, support, params, stride), support
+
+
+def _vote_core(samples, n, dist, support, params, stride=1):
+    inside = np.abs(dist) < support
+    pos = np.flatnonzero(inside & (dist > 0))[::stride]
+    if len(pos) == 0:
+        return 0.0
+    cos_min = _orientation_cos_min(params)
+    a = dist[pos]
+    radius = _query_radius(a, params, samples, cos_min, support) * (1 + 1e-9) + 1e-12
+    reflected = samples.X[pos] - 2.0 * a[:, None] * n[None, :]
+    if params.weights == "mirror":
+        # one radius for all: a tree-to-tree query runs entirely in C
+        # one radius for all: a tree-to-tree query runs entirely in C
+        found = cKDTree(reflected).sparse_distance_matrix(samples.tree, radius[0], output_type="ndarray")
+        q, r, gap = pos[found["i"]], found["j"].astype(np.int64), found["v"]
+    else:
+        hits = samples.tree.query_ball_point(reflected, radius, return_sorted=False)
+        counts = np.fromiter((len(h) for h in hits), dtype=np.int64, count=len(hits))
+        if counts.sum() == 0:
+            return 0.0
+        r = np.concatenate([np.asarray(h, dtype=np.int64) for h in hits if len(h)])
+        q = np.repeat(pos, counts)
+        gap = None
+    keep = inside[r] & (dist[r] < 0)
+    q, r = q[keep], r[keep]
+    if len(q) == 0:
+        return 0.0
+    if gap is None:
+        lateral_sq = _lateral_sq(samples, n, q, r, dist)
+    else:
+        # |r - q'|^2 = dd^2 + lateral^2, and dd = (r - q') . n
+        dd = dist[q] + dist[r]
+        lateral_sq = np.maximum(gap[keep] ** 2 - dd**2, 0.0)
+    return float(_pair_weights(samples, n, q, r, dist, lateral_sq, params, cos_min).sum())
+
+
+def vote_brute_force(samples, extreme_points, n, d, params):
+    """The paper's vote: every unordered pair of samples inside the support is tested.
+
+    Quadratic in the number of samples; kept as the reference that
+    :func:`vote` is tested against.
+    """
+    support = plane_support(extreme_points, n, d)
+    dist = samples.X @ n + d
+    idx = np.flatnonzero(np.abs(dist) < support)
+    q, r = np.triu_indices(len(idx), k=1)
+    q, r = idx[q], idx[r]
+    if len(q) == 0:
+        return 0.0, support
+    cos_min = _orientation_cos_min(params)
+    lateral_sq = _lateral_sq(samples, n, q, r, dist)
+    return float(_pair_weights(samples, n, q, r, dist, lateral_sq, params, cos_min).sum()), support
+
+
+def merge_planes(normals, offsets, weights, angle_deg, offset_tol):
+    """Greedy merge of near-duplicate planes, heaviest first.
+
+    Returns
+    -------
+    keep : list of int
+        Index of the representative of each group (by decreasing weight).
+    group_size : list of int
+    """
+    order = np.argsort(-np.asarray(weights))
+    cos_tol = math.cos(math.radians(angle_deg))
+    keep, sizes = [], []
+    assigned = np.zeros(len(order), bool)
+    for i in order:
+        if assigned[i]:
+            continue
+        c = normals @ normals[i]
+        sign = np.where(c < 0, -1.0, 1.0)
+        same = (np.abs(c) >= cos_tol) & (np.abs(sign * offsets - offsets[i]) <= offset_tol) & ~assigned
+        assigned |= same
+        assigned[i] = True
+        keep.append(int(i))
+        sizes.append(int(same.sum()) or 1)
+    return keep, sizes
+
+
+class MirrorRegistration:
+    """Robust mirror registration: refine a plane so the surface maps onto itself.
+
+    Minimises the Tukey-weighted point-to-plane distance between reflected
+    surface samples and their nearest samples on the surface over the plane's
+    three degrees of freedom (Gauss-Newton, coarse to fine).  Reflected
+    samples that land where the surface is missing get zero weight, so partial
+    meshes are handled.
+
+    Parameters
+    ----------
+    P : (k, 3) float
+        Surface samples.
+    N : (k, 3) float
+        Their unit outward normals.
+    """
+
+    def __init__(self, P, N):
+        self.P = np.asarray(P, float)
+        self.N = np.asarray(N, float)
+        self.tree = cKDTree(self.P)
+
+    def residuals(self, n, d):
+        """Nearest-sample distances and normal agreement of the reflected samples."""
+        Pr = reflect_points(self.P, n, d)
+        Nr = self.N - 2.0 * (self.N @ n)[:, None] * n[None, :]
+        dist, idx = self.tree.query(Pr, workers=1)
+        return Pr, Nr, dist, idx
+
+    def mirror_error(self, n, d, inlier_distance=0.01):
+        """Mean distance of reflected samples to the samples, and the inlier share."""
+        _, _, dist, _ = self.residuals(n, d)
+        return float(dist.mean()), float((dist < inlier_distance).mean())
+
+    def refine(self, n, d, iterations=30, scale_start=0.05, scale_end=0.004):
+        """Refined ``(n, d)``; lengths are in the samples' units."""
+        n = np.asarray(n, float) / np.linalg.norm(n)
+        d = float(d)
+        for k in range(iterations):
+            c = scale_start * (scale_end / scale_start) ** (k / max(iterations - 1, 1))
+            Pr, Nr, dist, idx = self.residuals(n, d)
+            Ny = self.N[idx]
+            res = np.einsum("ij,ij->i", Pr - self.P[idx], Ny)
+            normal_ok = np.einsum("ij,ij->i", Nr, Ny) > 0.5
+            u = res / c
+            w = np.where((np.abs(u) < 1) & normal_ok & (dist < 3 * c), (1 - u**2) ** 2, 0.0)
+            if np.count_nonzero(w) < 12:
+                break
+            t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
+            t1 /= np.linalg.norm(t1)
+            t2 = np.cross(n, t1)
+            s = self.P @ n + d
+            J = np.empty((len(res), 3))
+            for col, t in enumerate((t1, t2)):
+                dP = -2.0 * (self.P @ t)[:, None] * n[None, :] - 2.0 * s[:, None] * t[None, :]
+                J[:, col] = np.einsum("ij,ij->i", dP, Ny)
+            J[:, 2] = -2.0 * (Ny @ n)
+            A = J.T @ (w[:, None] * J)
+            g = J.T @ (w * res)
+            try:
+                step = -np.linalg.solve(A + 1e-9 * np.trace(A) * np.eye(3), g)
+            except np.linalg.LinAlgError:
+                break
+            n = n + step[0] * t1 + step[1] * t2
+            n /= np.linalg.norm(n)
+            d = d + step[2]
+            if np.linalg.norm(step) < 1e-7:
+                break
+        return n, d
+
+
+# --------------------------------------------------------------------------
+# the detector
+
+
+def _flatness(Vn):
+    centered = Vn - Vn.mean(axis=0)
+    sv = np.linalg.svd(centered, compute_uv=False, full_matrices=False)
+    return float(sv[-1] / max(sv[0], 1e-300))
+
+
+def _proxy(Vn, Fn, target):
+    if len(Vn) <= target:
+        return Vn, Fn
+    import fast_simplification
+
+    Vp, Fp = fast_simplification.simplify(
+        Vn.astype(np.float32), Fn.astype(np.int32), target_reduction=1.0 - target / len(Vn)
+    )
+    return _mesh.clean(Vp.astype(np.float64), Fp.astype(np.int64))
+
+
+def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
+    """Detect approximate reflective symmetry planes.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+        Vertices.
+    F : (m, 3) int
+        Triangles.
+    rule : {"best", "all"}
+        ``best``: the plane with the highest weight; ``all``: every plane with
+        weight ``>= params.all_ratio x`` the maximum.
+    params : DetectorParams, optional
+    source : str
+        Name used in error messages.
+
+    Returns
+    -------
+    SymmetryResult
+        ``planes`` in the input's coordinates, heaviest first; when none is
+        found, ``planes`` is empty and ``reason`` says why.
+
+    Raises
+    ------
+    MeshError
+        Invalid arrays.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(1.0, 2.0, 3.0)).subdivide().subdivide()
+    >>> res = detect_symmetry(box.vertices, box.faces, rule="all")  # doctest: +SKIP
+    """
+    if rule not in ("best", "all"):
+        raise ValueError("rule must be 'best' or 'all'")
+    params = params or DetectorParams()
+    V, F = _mesh.validate(V, F, source)
+    timings = {}
+    t_start = time.perf_counter()
+    stats = {"vertices": int(len(V)), "faces": int(len(F))}
+    param_dict = dataclasses.asdict(params)
+    param_dict["rule"] = rule
+
+    def nothing(reason):
+        timings["total"] = time.perf_counter() - t_start
+        return SymmetryResult([], reason, timings, stats, param_dict)
+
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    center = 0.5 * (lo + hi)
+    scale = float(np.linalg.norm(hi - lo))
+    if scale <= 0:
+        return nothing("degenerate mesh: all vertices coincide")
+    Vn = (V - center) / scale
+    flat = _flatness(Vn)
+    if flat < 1e-6:
+        return nothing(f"flat mesh: it has no thickness (relative thickness {flat:.1e}), so it has no 3D features to match")
+    Fn = F
+    if _mesh.signed_volume(Vn, Fn) < 0:
+        Fn = _mesh.flip_winding(Fn)  # outward normals: convex = positive curvature
+
+    # ---- spectrum and feature on the (proxy) mesh
+    t0 = time.perf_counter()
+    Vp, Fp = _proxy(Vn, Fn, params.proxy_vertices)
+    stats["proxy_vertices"] = int(len(Vp))
+    L, M = _spectral.laplacian(Vp, Fp)
+    evals, evecs = _spectral.eigenpairs(L, M, params.n_eigen)
+    stats["eigenpairs"] = int(len(evals))
+    t = params.t_factor * _mesh.surface_area(Vp, Fp)
+    H = _spectral.heat_accumulation(evals, evecs, t)
+    if not np.all(np.isfinite(H)) or H.max() <= 0:
+        return nothing("the heat-accumulation feature could not be computed (degenerate spectrum)")
+    H = H / H.max()
+    timings["spectrum"] = time.perf_counter() - t0
+
+    # ---- keypoints and curvature
+    t0 = time.perf_counter()
+    k1, k2 = _curvature.principal_curvatures(Vp, Fp, params.curvature_rings)
+    mean_curv = 0.5 * (k1 + k2)
+    areas = _mesh.vertex_areas(Vp, Fp)
+    mc_mean = float(np.average(mean_curv, weights=areas))
+    mc_spread = float(np.sqrt(np.average((mean_curv - mc_mean) ** 2, weights=areas)))
+    if mc_mean > 0 and mc_spread < 0.1 * mc_mean:
+        return nothing(
+            "featureless surface: its curvature is nearly constant (a sphere-like shape, "
+            f"spread {mc_spread / mc_mean:.1%} of the mean), so no plane is distinguished"
+        )
+    kp = keypoints(H, Fp, params.keypoint_rings)
+    stats["keypoints"] = int(len(kp))
+    if len(kp) < 2:
+        return nothing(f"featureless surface: {len(kp)} keypoint(s) (local maxima of H), at least 2 are needed")
+    normals, offsets, pairs = candidate_planes(Vp[kp], H[kp], params.beta)
+    stats["candidates"] = int(len(normals))
+    if len(normals) == 0:
+        return nothing(f"no keypoint pair has similar features (|dH| <= beta = {params.beta})")
+    vnorm = _mesh.vertex_normals(Vp, Fp)
+    sample_mask = mean_curv > params.delta
+    stats["voting_samples"] = int(sample_mask.sum())
+    if sample_mask.sum() < 2:
+        return nothing(f"no voting samples: no vertex has mean curvature above delta = {params.delta}")
+    E = _mesh.edges_unique(Fp)
+    spacing = float(np.linalg.norm(Vp[E[:, 0]] - Vp[E[:, 1]], axis=1).mean())
+    samples = VotingSamples(Vp[sample_mask], vnorm[sample_mask], H[sample_mask], spacing)
+    try:
+        extreme = Vn[ConvexHull(Vn).vertices]
+    except Exception:  # a degenerate hull: fall back to all vertices
+        extreme = Vn
+    timings["keypoints"] = time.perf_counter() - t0
+
+    # ---- voting
+    t0 = time.perf_counter()
+    weights = np.zeros(len(normals))
+    supports = np.zeros(len(normals))
+    exact = np.arange(len(normals))
+    if params.screen_stride > 1 and len(normals) > params.screen_keep:
+        # Screening: estimate every vote from a fixed subset of the samples and
+        # vote exactly only for candidates near the top; the others keep their
+        # estimate (never reported).
+        coarse = samples.thinned(params.screen_stride)
+        for lo in range(0, len(normals), 256):
+            block = slice(lo, lo + 256)
+            dist_block = coarse.X @ normals[block].T + offsets[block]
+            ext = extreme @ normals[block].T + offsets[block]
+            supports[block] = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))
+            for k, c in enumerate(range(lo, min(lo + 256, len(normals)))):
+                weights[c] = _vote_core(coarse, normals[c], dist_block[:, k], supports[c], params)
+        order = np.argsort(-weights)
+        near_top = np.flatnonzero(weights >= params.screen_ratio * weights.max())
+        exact = np.union1d(order[: params.screen_keep], near_top)
+        stats["screened_candidates"] = int(len(exact))
+    for c in exact:
+        weights[c], supports[c] = vote(samples, extreme, normals[c], offsets[c], params)
+    timings["voting"] = time.perf_counter() - t0
+    if weights.max() <= 0:
+        timings["refinement"] = 0.0
+        return nothing("no candidate plane received a vote")
+
+    # ---- selection
+    wmax = weights.max()
+    chosen = np.flatnonzero(weights >= params.all_ratio * wmax) if rule == "all" else np.array([np.argmax(weights)])
+    keep, sizes = merge_planes(normals[chosen], offsets[chosen], weights[chosen], params.merge_angle, params.merge_offset)
+    chosen_idx = chosen[keep]
+    sizes = dict(zip(chosen_idx.tolist(), sizes))
+
+    # ---- refinement on the full mesh
+    t0 = time.perf_counter()
+    P, Np, _ = _mesh.sample_surface(Vn, Fn, params.refine_samples, seed=0)
+    registration = MirrorRegistration(P, Np)
+    found = []
+    for c in chosen_idx:
+        n0, d0 = normals[c], offsets[c]
+        n1, d1, refined = n0, d0, False
+        if params.refine:
+            n_r, d_r = registration.refine(n0, d0, params.refine_iterations)
+            moved = plane_offset_error(n_r, d_r, n0, d0, np.zeros(3))
+            if plane_angle_deg(n_r, n0) <= params.max_refine_angle and moved <= params.max_refine_offset:
+                err_r, _ = registration.mirror_error(n_r, d_r)
+                err_0, _ = registration.mirror_error(n0, d0)
+                if err_r <= err_0:
+                    n1, d1, refined = n_r, d_r, True
+        if np.dot(n1, n0) < 0:
+            n1, d1 = -n1, -d1  # keep the voted orientation (i < j)
+        err, inliers = registration.mirror_error(n1, d1)
+        found.append((c, n1, d1, refined, err, inliers))
+    timings["refinement"] = time.perf_counter() - t0
+
+    # refined planes may converge onto one another: merge again
+    if len(found) > 1:
+        rn = np.array([f[1] for f in found])
+        rd = np.array([f[2] for f in found])
+        rw = np.array([weights[f[0]] for f in found])
+        keep2, sizes2 = merge_planes(rn, rd, rw, params.merge_angle, params.merge_offset)
+        merged = {}
+        for k, s in zip(keep2, sizes2):
+            members = [found[k][0]]
+            merged[k] = s
+        found = [found[k] for k in keep2]
+        group = [merged[k] for k in keep2]
+    else:
+        group = [1]
+
+    # keypoints mapped back to the full mesh
+    full_tree = cKDTree(Vn)
+    planes = []
+    for (c, n1, d1, refined, err, inliers), g in zip(found, group):
+        i, j = pairs[c]
+        _, vid = full_tree.query(Vp[kp[[i, j]]])
+        n_in, d_in = _to_input_frame(n1, d1, center, scale)
+        nv, dv = _to_input_frame(normals[c], offsets[c], center, scale)
+        planes.append(
+            SymmetryPlane(
+                normal=n_in.tolist(),
+                offset=d_in,
+                weight=float(weights[c]),
+                support=float(supports[c] * scale),
+                keypoints=V[vid].tolist(),
+                voted_normal=nv.tolist(),
+                voted_offset=dv,
+                refined=bool(refined),
+                mirror_error=err,
+                inlier_fraction=inliers,
+                merged=int(sizes.get(int(c), 1) if g == 1 else g),
+            )
+        )
+    planes.sort(key=lambda p: -p.weight)
+    timings["total"] = time.perf_counter() - t_start
+    return SymmetryResult(planes, None, timings, stats, param_dict)

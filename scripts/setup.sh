@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Set up chrepair on a fresh Debian machine: system libraries, a virtualenv
+# in .venv, and the package with pinned dependencies.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SYSTEM_PACKAGES="libusb-1.0-0 libgl1 libegl1 libgomp1"
+missing=""
+for pkg in $SYSTEM_PACKAGES; do
+    dpkg -s "$pkg" >/dev/null 2>&1 || missing="$missing $pkg"
+done
+if [ -n "$missing" ]; then
+    if [ "$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing
+fi
+PYTHON=${PYTHON:-python3}
+[ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
+.venv/bin/python -m pip install -q --upgrade pip
+.venv/bin/python -m pip install -q -e ".[test]"
