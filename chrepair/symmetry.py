@@ -299,6 +299,33 @@ def plane_offset_error(n_est, d_est, n_ref, d_ref, center):
     return abs(float(np.dot(n_est, p) + d_est))
 
 
+def plane_errors(n_est, d_est, n_ref, d_ref, V):
+    """Angle (degrees) and offset error (fraction of the bbox diagonal) of a plane.
+
+    Parameters
+    ----------
+    n_est, d_est : (3,) float, float
+        Estimated plane.
+    n_ref, d_ref : (3,) float, float
+        Reference plane.
+    V : (n, 3) float
+        Vertices of the mesh (the complete one for damaged meshes): the offset
+        is measured at its bounding-box centre and divided by its diagonal.
+
+    Example
+    -------
+    >>> V = np.array([[-1.0, -1, -1], [1, 1, 1]])
+    >>> angle, offset = plane_errors([1, 0, 0], 0.1, [-1, 0, 0], 0.0, V)
+    >>> round(angle, 6), round(offset, 6)
+    (0.0, 0.028868)
+    """
+    V = np.asarray(V, float)
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    n_ref = np.asarray(n_ref, float)
+    offset = plane_offset_error(np.asarray(n_est, float), d_est, n_ref, d_ref, 0.5 * (lo + hi))
+    return plane_angle_deg(n_est, n_ref), offset / float(np.linalg.norm(hi - lo))
+
+
 def _to_input_frame(n, d, center, scale):
     # n . (x - c)/s + d = 0  <=>  n . x + (s d - n . c) = 0
     return n, float(scale * d - np.dot(n, center))
@@ -488,7 +515,9 @@ def vote(samples, extreme_points, n, d, params, stride=1):
 
 
 def _vote_core(samples, n, dist, support, params, stride=1):
-    inside = np.abs(dist) < support
+    # The support's bounding planes pass through extreme vertices; samples
+    # within half a spacing of them count as inside (see docs/algorithm.md).
+    inside = np.abs(dist) < support + 0.5 * samples.spacing
     pos = np.flatnonzero(inside & (dist > 0))[::stride]
     if len(pos) == 0:
         return 0.0
@@ -530,7 +559,7 @@ def vote_brute_force(samples, extreme_points, n, d, params):
     """
     support = plane_support(extreme_points, n, d)
     dist = samples.X @ n + d
-    idx = np.flatnonzero(np.abs(dist) < support)
+    idx = np.flatnonzero(np.abs(dist) < support + 0.5 * samples.spacing)
     q, r = np.triu_indices(len(idx), k=1)
     q, r = idx[q], idx[r]
     if len(q) == 0:

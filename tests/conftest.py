@@ -1,0 +1,30 @@
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+SHARED = Path(os.environ.get("CHREPAIR_SHARED", REPO.parent / "shared"))
+MESHES = SHARED / "data" / "meshes"
+
+
+def pytest_collection_modifyitems(config, items):
+    if not MESHES.is_dir():
+        raise pytest.UsageError(f"shared test meshes not found at {MESHES} (set CHREPAIR_SHARED)")
+
+
+@pytest.fixture(scope="session")
+def reference_planes():
+    return json.loads((MESHES / "planes.json").read_text())["planes"]
+
+
+@pytest.fixture(scope="session")
+def mesh_path():
+    def get(name):
+        return MESHES / name
+
+    return get
+
+

@@ -1,0 +1,59 @@
+import json
+import subprocess
+import sys
+
+import numpy as np
+import trimesh
+
+from chrepair.cli import EXIT_BAD_INPUT, EXIT_NO_SYMMETRY, EXIT_OK, main
+
+
+def _run(*args):
+    return subprocess.run([sys.executable, "-m", "chrepair", *map(str, args)], capture_output=True, text=True)
+
+
+def test_detect_prints_and_writes_json(mesh_path, reference_planes, tmp_path):
+    out = tmp_path / "planes.json"
+    proc = _run("detect", mesh_path("spot.obj"), "--json", out)
+    assert proc.returncode == EXIT_OK, proc.stderr
+    assert "plane 0: normal" in proc.stdout
+    data = json.loads(out.read_text())
+    p = data["planes"][0]
+    n_ref = np.array(reference_planes["spot.obj"]["normal"])
+    assert abs(abs(np.dot(p["normal"], n_ref)) - 1) < 1e-4
+    assert isinstance(p["offset"], float) and p["weight"] > 0
+
+
+def test_detect_all_sorted_by_weight(mesh_path, tmp_path, capsys):
+    out = tmp_path / "all.json"
+    assert main(["detect", str(mesh_path("cow.obj")), "--all", "--json", str(out)]) == EXIT_OK
+    weights = [p["weight"] for p in json.loads(out.read_text())["planes"]]
+    assert weights and weights == sorted(weights, reverse=True)
+
+
+def test_bad_input_gives_a_clear_message_and_nonzero_exit(tmp_path):
+    bad = tmp_path / "broken.ply"
+    bad.write_bytes(b"")
+    out = tmp_path / "never.json"
+    proc = _run("detect", bad, "--json", out)
+    assert proc.returncode == EXIT_BAD_INPUT
+    assert "broken.ply" in proc.stderr and "empty" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not out.exists()
+
+
+def test_featureless_sphere_says_no_symmetry_found(tmp_path):
+    path = tmp_path / "sphere.stl"
+    trimesh.creation.icosphere(subdivisions=4).export(path)
+    out = tmp_path / "sphere.json"
+    proc = _run("detect", path, "--json", out)
+    assert proc.returncode == EXIT_NO_SYMMETRY
+    assert "no symmetry found" in proc.stdout and "Traceback" not in proc.stderr
+    data = json.loads(out.read_text())
+    assert data["planes"] == [] and "featureless" in data["reason"]
+
+
+def test_flat_sheet_says_no_symmetry_found(mesh_path):
+    proc = _run("detect", mesh_path("woody.obj"))
+    assert proc.returncode == EXIT_NO_SYMMETRY
+    assert "flat" in proc.stdout

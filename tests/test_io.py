@@ -1,0 +1,150 @@
+import os
+import struct
+
+import numpy as np
+import pytest
+import trimesh
+
+from chrepair.errors import MeshError
+from chrepair.io import atomic_path, load_mesh
+
+
+@pytest.fixture(scope="module")
+def spot(mesh_path):
+    return load_mesh(mesh_path("spot.obj"))
+
+
+def test_obj_and_binary_ply_load_as_float64_and_int(mesh_path):
+    V, F = load_mesh(mesh_path("spot.obj"))
+    assert V.dtype == np.float64 and F.dtype == np.int64
+    assert V.shape == (2930, 3) and F.shape == (5856, 3)
+    V, F = load_mesh(mesh_path("horse.ply"))  # binary little-endian PLY
+    assert V.shape == (48485, 3) and F.shape == (96966, 3)
+
+
+@pytest.mark.parametrize("ext", ["stl", "off", "glb", "ply"])
+def test_round_trip_formats_keep_the_geometry(spot, tmp_path, ext):
+    V, F = spot
+    path = tmp_path / f"spot.{ext}"
+    trimesh.Trimesh(V, F, process=False).export(path)
+    V2, F2 = load_mesh(path)
+    assert len(F2) == len(F)
+    # same surface: same area and same vertex set
+    assert np.isclose(trimesh.Trimesh(V2, F2).area, trimesh.Trimesh(V, F).area, rtol=1e-5)
+    assert np.allclose(np.sort(V2, axis=0), np.sort(V, axis=0), atol=1e-5)
+
+
+def test_ascii_ply(spot, tmp_path):
+    V, F = spot
+    path = tmp_path / "ascii.ply"
+    path.write_bytes(trimesh.exchange.ply.export_ply(trimesh.Trimesh(V, F, process=False), encoding="ascii"))
+    assert b"format ascii" in path.read_bytes()[:100]
+    V2, F2 = load_mesh(path)
+    assert len(F2) == len(F)
+
+
+def _strip_header(fmt, nv, nidx):
+    return (
+        f"ply\nformat {fmt} 1.0\nelement vertex {nv}\nproperty float x\nproperty float y\nproperty float z\n"
+        f"element tristrips 1\nproperty list int int vertex_indices\nend_header\n"
+    )
+
+
+GRID = np.array([[x, y, 0.0] for y in range(2) for x in range(3)], np.float32)  # 2 x 3 grid
+# two strips separated by a restart (-1): 0 3 1 4 | 1 4 2 5
+STRIP = [0, 3, 1, 4, -1, 1, 4, 2, 5]
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary_little_endian"])
+def test_ply_tristrips_are_decoded(tmp_path, fmt):
+    path = tmp_path / f"strip_{fmt}.ply"
+    header = _strip_header(fmt, len(GRID), len(STRIP)).encode()
+    if fmt == "ascii":
+        body = "".join(" ".join(map(str, v)) + "\n" for v in GRID.tolist())
+        body += f"{len(STRIP)} " + " ".join(map(str, STRIP)) + "\n"
+        path.write_bytes(header + body.encode())
+    else:
+        body = GRID.astype("<f4").tobytes() + struct.pack("<i", len(STRIP)) + np.array(STRIP, "<i4").tobytes()
+        path.write_bytes(header + body)
+    # trimesh alone cannot read this file as a mesh
+    assert not isinstance(trimesh.load(path, process=False), trimesh.Trimesh)
+    V, F = load_mesh(path)
+    assert V.shape == (6, 3)
+    assert F.shape == (4, 3)
+    assert np.isclose(trimesh.Trimesh(V, F).area, 2.0)  # the 2 x 1 rectangle
+
+
+def _expect(path, fragment):
+    with pytest.raises(MeshError) as info:
+        load_mesh(path)
+    message = str(info.value)
+    assert str(path) in message and fragment in message
+    return info.value
+
+
+def test_missing_file(tmp_path):
+    _expect(tmp_path / "nope.obj", "does not exist")
+
+
+def test_directory_is_not_a_mesh(tmp_path):
+    d = tmp_path / "dir.obj"
+    d.mkdir()
+    _expect(d, "not a regular file")
+
+
+def test_empty_file(tmp_path):
+    p = tmp_path / "empty.ply"
+    p.write_bytes(b"")
+    _expect(p, "file is empty")
+
+
+def test_unknown_format(tmp_path):
+    p = tmp_path / "mesh.xyz"
+    p.write_text("0 0 0\n")
+    _expect(p, "unknown mesh format")
+
+
+def test_faceless_obj_and_ply(tmp_path):
+    p = tmp_path / "points.obj"
+    p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n")
+    _expect(p, "no faces")
+    q = tmp_path / "points.ply"
+    trimesh.PointCloud(GRID).export(q)
+    _expect(q, "no faces")
+
+
+def test_non_finite_vertices(tmp_path):
+    p = tmp_path / "nan.obj"
+    p.write_text("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n")
+    _expect(p, "non-finite")
+
+
+def test_garbage_ply(tmp_path):
+    p = tmp_path / "garbage.ply"
+    p.write_bytes(b"this is not a ply file at all")
+    _expect(p, "not a PLY file")
+
+
+def test_unreadable_file(tmp_path):
+    if os.geteuid() == 0:
+        pytest.skip("root reads files regardless of permissions")
+    p = tmp_path / "locked.obj"
+    p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    p.chmod(0)
+    _expect(p, "not readable")
+
+
+def test_mesh_error_is_a_value_error(tmp_path):
+    err = _expect(tmp_path / "x.stl", "does not exist")
+    assert isinstance(err, ValueError) and err.source.endswith("x.stl")
+
+
+def test_atomic_write_leaves_nothing_on_failure(tmp_path):
+    target = tmp_path / "out.txt"
+    with pytest.raises(RuntimeError):
+        with atomic_path(target) as tmp:
+            with open(tmp, "w") as fh:
+                fh.write("half")
+            raise RuntimeError("interrupted")
+    assert not target.exists()
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,207 @@
+import json
+import math
+
+import numpy as np
+import pytest
+import trimesh
+
+from chrepair import damage
+from chrepair.io import load_mesh
+from chrepair.symmetry import (
+    DetectorParams,
+    VotingSamples,
+    detect_symmetry,
+    plane_angle_deg,
+    plane_errors as _plane_errors,
+    reflect_points,
+    reflection_matrix,
+    vote,
+    vote_brute_force,
+)
+
+
+def plane_errors(plane, ref, V):
+    return _plane_errors(plane.n, plane.d, ref["normal"], ref["offset"], V)
+
+
+BILATERAL = ["cow.obj", "spot.obj", "homer.obj", "cheburashka.obj"]
+
+
+def _box(extents=(1.0, 1.6, 2.3), offset=(0.0, 0.0, 0.0)):
+    b = trimesh.creation.box(extents=extents)
+    for _ in range(4):
+        b = b.subdivide()
+    return b.vertices + np.asarray(offset), b.faces
+
+
+def test_reflection_is_an_involution_with_det_minus_one():
+    n = np.array([1.0, 2.0, 2.0]) / 3.0
+    T = reflection_matrix(n, 0.7)
+    assert np.isclose(np.linalg.det(T[:3, :3]), -1.0)
+    P = np.random.default_rng(0).normal(size=(50, 3))
+    assert np.allclose(reflect_points(reflect_points(P, n, 0.7), n, 0.7), P)
+    assert np.allclose(reflect_points(P, n, 0.7), P @ T[:3, :3].T + T[:3, 3])
+
+
+def test_box_with_three_side_lengths_has_exactly_three_planes():
+    V, F = _box(offset=(3.0, -2.0, 7.0))
+    res = detect_symmetry(V, F, rule="all", params=DetectorParams(all_ratio=0.7))
+    assert len(res.planes) == 3
+    axes = sorted(int(np.argmax(np.abs(p.n))) for p in res.planes)
+    assert axes == [0, 1, 2]
+    for p in res.planes:
+        k = int(np.argmax(np.abs(p.n)))
+        assert plane_angle_deg(p.n, np.eye(3)[k]) < 0.5
+        # the plane passes through the box centre
+        assert abs(p.n @ np.array([3.0, -2.0, 7.0]) + p.d) < 1e-3
+        assert p.mirror_error < 0.01
+
+
+def test_mirrored_mesh_has_zero_mirror_error(mesh_path):
+    # a mesh united with its own mirror image is exactly symmetric about that plane
+    V, F = load_mesh(mesh_path("suzanne.obj"))
+    res = detect_symmetry(V, F)
+    p = res.planes[0]
+    assert plane_angle_deg(p.n, [1, 0, 0]) < 0.5
+    Vr = reflect_points(V, p.n, p.d)
+    # every reflected vertex lands on a vertex of the original
+    from scipy.spatial import cKDTree
+
+    gap, _ = cKDTree(V).query(Vr)
+    assert np.percentile(gap, 99) / np.linalg.norm(V.max(0) - V.min(0)) < 1e-3
+
+
+@pytest.mark.parametrize("weights", ["mirror", "paper"])
+def test_fast_vote_equals_brute_force_all_pairs(mesh_path, weights):
+    V, F = load_mesh(mesh_path("suzanne.obj"))
+    from chrepair import mesh as M
+
+    Vn = (V - 0.5 * (V.max(0) + V.min(0))) / M.bbox_diagonal(V)
+    N = M.vertex_normals(Vn, F)
+    H = np.random.default_rng(1).uniform(0.3, 1.0, len(Vn))
+    E = M.edges_unique(F)
+    spacing = float(np.linalg.norm(Vn[E[:, 0]] - Vn[E[:, 1]], axis=1).mean())
+    samples = VotingSamples(Vn, N, H, spacing)
+    params = DetectorParams(weights=weights)
+    rng = np.random.default_rng(2)
+    planes = [(np.array([1.0, 0, 0]), float(2.493886 / M.bbox_diagonal(V) * 0))]
+    for _ in range(12):
+        n = rng.normal(size=3)
+        n /= np.linalg.norm(n)
+        planes.append((n, float(rng.uniform(-0.1, 0.1))))
+    nonzero = 0
+    for n, d in planes:
+        fast, s1 = vote(samples, Vn, n, d, params)
+        slow, s2 = vote_brute_force(samples, Vn, n, d, params)
+        assert s1 == s2
+        assert math.isclose(fast, slow, rel_tol=1e-9, abs_tol=1e-9)
+        nonzero += fast > 0
+    assert nonzero >= 5  # the comparison is not between zeros
+
+
+def test_suzanne_within_half_a_degree(mesh_path, reference_planes):
+    V, F = load_mesh(mesh_path("suzanne.obj"))
+    res = detect_symmetry(V, F)
+    angle, offset = plane_errors(res.planes[0], reference_planes["suzanne.obj"], V)
+    assert angle < 0.5 and offset < 0.005
+
+
+def test_teapot_open_mesh_uncut(mesh_path, reference_planes):
+    V, F = load_mesh(mesh_path("teapot.obj"))
+    res = detect_symmetry(V, F)
+    angle, offset = plane_errors(res.planes[0], reference_planes["teapot.obj"], V)
+    assert angle < 3.0 and offset < 0.01
+
+
+@pytest.mark.parametrize("name", BILATERAL)
+def test_bilateral_meshes_complete(mesh_path, reference_planes, name):
+    V, F = load_mesh(mesh_path(name))
+    res = detect_symmetry(V, F)
+    angle, offset = plane_errors(res.planes[0], reference_planes[name], V)
+    assert angle < 3.0 and offset < 0.01
+    p = res.planes[0]
+    # voted and refined planes are both reported; refinement never makes it worse
+    v_angle = plane_angle_deg(p.voted_normal, reference_planes[name]["normal"])
+    assert angle <= v_angle + 0.05
+
+
+def _tilted(normal, degrees):
+    n = np.asarray(normal, float)
+    perp = np.cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0])
+    perp /= np.linalg.norm(perp)
+    return math.cos(math.radians(degrees)) * n + math.sin(math.radians(degrees)) * perp
+
+
+@pytest.mark.parametrize("name", BILATERAL)
+def test_bilateral_meshes_with_a_quarter_cut_away_on_one_side(mesh_path, reference_planes, name):
+    V, F = load_mesh(mesh_path(name))
+    ref = reference_planes[name]
+    Vc, Fc, region = damage.cut_halfspace(V, F, _tilted(ref["normal"], 60.0), 0.25)
+    assert abs(damage.removed_share(V, F, [region]) - 0.25) < 0.01
+    cut = trimesh.Trimesh(Vc, Fc)
+    assert cut.is_watertight  # a boolean cut, as in the paper's Fig. 5
+    res = detect_symmetry(Vc, Fc)
+    angle, offset = plane_errors(res.planes[0], ref, V)
+    assert angle < 3.0 and offset < 0.01
+
+
+def test_same_planes_after_scaling_and_moving_far(mesh_path):
+    V, F = load_mesh(mesh_path("spot.obj"))
+    base = detect_symmetry(V, F).planes[0]
+    for scale, shift in ((1000.0, 0.0), (1.0, 1e5), (1e-3, -50.0)):
+        W = V * scale + shift
+        p = detect_symmetry(W, F).planes[0]
+        assert plane_angle_deg(p.n, base.n) < 1e-3
+        # same plane: map the base plane into the new frame
+        d_expected = base.d * scale - shift * base.n.sum()
+        sign = np.sign(p.n @ base.n)
+        assert abs(sign * p.d - d_expected) < 1e-4 * scale * np.linalg.norm(V.max(0) - V.min(0))
+        assert np.isclose(p.weight, base.weight, rtol=1e-3)  # float rounding far from the origin
+
+
+def test_large_mesh_runs_on_a_proxy_and_maps_keypoints_back(mesh_path, reference_planes):
+    V, F = load_mesh(mesh_path("horse.ply"))
+    res = detect_symmetry(V, F)
+    assert res.stats["proxy_vertices"] <= 4100 < res.stats["vertices"]
+    p = res.planes[0]
+    # keypoints are vertices of the full mesh
+    for kpt in p.keypoints:
+        assert np.min(np.linalg.norm(V - np.asarray(kpt), axis=1)) == 0.0
+    angle, offset = plane_errors(p, reference_planes["horse.ply"], V)
+    assert angle < 3.0 and offset < 0.01
+
+
+def test_result_serialises_to_json(mesh_path):
+    V, F = load_mesh(mesh_path("cow.obj"))
+    res = detect_symmetry(V, F, rule="all")
+    data = json.loads(json.dumps(res.to_dict()))
+    assert data["planes"] and "reason" not in data
+    weights = [p["weight"] for p in data["planes"]]
+    assert weights == sorted(weights, reverse=True)
+    first = data["planes"][0]
+    assert np.isclose(np.linalg.norm(first["normal"]), 1.0)
+    assert set(["normal", "offset", "weight", "support", "keypoints", "voted_normal", "voted_offset"]) <= set(first)
+    assert set(data["timings"]) >= {"spectrum", "keypoints", "voting", "refinement", "total"}
+
+
+def test_sphere_is_featureless():
+    s = trimesh.creation.icosphere(subdivisions=4, radius=3.0)
+    res = detect_symmetry(s.vertices, s.faces)
+    assert res.planes == [] and "featureless" in res.reason
+
+
+def test_flat_sheet_has_no_symmetry(mesh_path):
+    V, F = load_mesh(mesh_path("woody.obj"))
+    res = detect_symmetry(V, F)
+    assert res.planes == [] and "flat" in res.reason
+
+
+def test_bad_arrays_raise_mesh_error():
+    from chrepair.errors import MeshError
+
+    with pytest.raises(MeshError, match="faces must be"):
+        detect_symmetry(np.zeros((3, 3)), np.zeros((1, 4), int))
+    with pytest.raises(MeshError, match="non-finite"):
+        detect_symmetry(np.full((3, 3), np.nan), [[0, 1, 2]])
+    with pytest.raises(MeshError, match="out of range"):
+        detect_symmetry(np.eye(3), [[0, 1, 5]])
