@@ -80,3 +80,57 @@ def from_pymeshlab(ms):
     """``(V, F)`` arrays of the current mesh of a ``pymeshlab.MeshSet``."""
     m = ms.current_mesh()
     return np.asarray(m.vertex_matrix(), np.float64), np.asarray(m.face_matrix(), np.int64)
+
+
+def closest_on_surface(V, F, Q, signed=True):
+    """Exact closest points of ``Q`` on the surface ``(V, F)`` (open3d RaycastingScene).
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    Q : (k, 3) float
+        Query points.
+    signed : bool
+        Also return signed distances (negative inside; needs a closed mesh).
+
+    Returns
+    -------
+    points : (k, 3) float
+    face : (k,) int
+        Index of the closest face.
+    distance : (k,) float
+        Unsigned distance, or signed when ``signed``.
+    """
+    import open3d as o3d
+
+    scene = o3d.t.geometry.RaycastingScene()
+    scene.add_triangles(
+        o3d.core.Tensor(np.ascontiguousarray(V, np.float32)), o3d.core.Tensor(np.ascontiguousarray(F, np.uint32))
+    )
+    q = o3d.core.Tensor(np.ascontiguousarray(Q, np.float32))
+    ans = scene.compute_closest_points(q)
+    points = ans["points"].numpy().astype(np.float64)
+    face = ans["primitive_ids"].numpy().astype(np.int64)
+    dist = np.linalg.norm(points - np.asarray(Q, float), axis=1)
+    if signed:
+        # a ray-parity occupancy test decides the sign; it is robust on closed meshes
+        occ = scene.compute_occupancy(q, nsamples=3).numpy() > 0.5
+        dist = np.where(occ, -dist, dist)
+    return points, face, dist
+
+
+def manifold_hull(points):
+    """Convex hull of points as a ``manifold3d.Manifold``."""
+    import manifold3d
+
+    return manifold3d.Manifold.hull_points(np.ascontiguousarray(points, np.float64))
+
+
+def manifold_union(parts):
+    """Union of a list of manifolds (empty list: an empty manifold)."""
+    import manifold3d
+
+    if not parts:
+        return manifold3d.Manifold()
+    return manifold3d.Manifold.batch_boolean(list(parts), manifold3d.OpType.Add)

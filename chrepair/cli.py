@@ -1,8 +1,9 @@
 """The ``chrepair`` command line.
 
 Exit codes: 0 success; 2 bad input (unreadable or invalid mesh, bad
-arguments); 3 no symmetry found (the result, with its reason, is still printed
-and written).
+arguments); 3 no symmetry found (``detect`` still prints and writes the
+result with its reason; ``repair`` writes nothing); 4 the repair failed
+(Poisson, union) or ``check`` found the mesh not printable.
 """
 import argparse
 import json
@@ -13,6 +14,7 @@ from . import _threads  # noqa: F401  (thread policy before numpy loads)
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_NO_SYMMETRY = 3
+EXIT_FAILED = 4
 
 
 def _detect(args):
@@ -46,6 +48,82 @@ def _detect(args):
     return EXIT_OK if result.planes else EXIT_NO_SYMMETRY
 
 
+def _plane_arg(text):
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--plane needs nx,ny,nz,d, got {text!r}") from None
+    if len(values) != 4:
+        raise argparse.ArgumentTypeError(f"--plane needs four numbers nx,ny,nz,d, got {text!r}")
+    return tuple(values)
+
+
+def _planes_arg(text):
+    if text in ("best", "all"):
+        return text
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--planes takes best, all or a number, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError("--planes N needs N >= 1")
+    return n
+
+
+def _repair(args):
+    from .errors import MeshError
+    from .merge import MergeError
+    from .repair import RepairError, RepairOptions, repair
+    from .union import UnionError
+
+    options = RepairOptions(
+        planes=args.planes,
+        plane=args.plane,
+        depth=args.depth,
+        force_merge=args.force_merge,
+        drop_fracture=not args.keep_fracture,
+        units=args.units,
+        scale=args.scale,
+    )
+    try:
+        options.scale_to_mm()
+        report = repair(args.inputs, args.output, options)
+    except MeshError as exc:
+        print(f"chrepair repair: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except (RepairError, MergeError, UnionError, ValueError) as exc:
+        print(f"chrepair repair: failed: {exc}", file=sys.stderr)
+        return EXIT_NO_SYMMETRY if "no symmetry found" in str(exc) else EXIT_FAILED
+    c = report.check
+    print(
+        f"replica written to {args.output}: volume {report.volumes['replica']:.6g} (merged {report.volumes['merged']:.6g}), "
+        f"added area {report.areas['added']:.4g}, {c['parts']} part(s), open edges {c['open_edges']}, "
+        f"{report.timings['total']:.1f} s"
+    )
+    return EXIT_OK
+
+
+def _check(args):
+    from .check import check_mesh
+    from .errors import MeshError
+    from .io import load_mesh
+
+    try:
+        V, F = load_mesh(args.mesh, clean=False)
+    except MeshError as exc:
+        print(f"chrepair check: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    r = check_mesh(V, F)
+    for k, v in r.to_dict().items():
+        print(f"{k} = {v}")
+    print(f"printable = {r.printable}")
+    if args.json:
+        from .io import write_text_atomic
+
+        write_text_atomic(args.json, json.dumps(r.to_dict() | {"printable": r.printable}, indent=1) + "\n")
+    return EXIT_OK if r.printable else EXIT_FAILED
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="chrepair", description="Symmetry-based repair of scanned cultural-heritage objects.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -57,6 +135,23 @@ def build_parser():
     p.add_argument("--proxy-vertices", type=int, default=4000, help="size of the spectral/voting proxy (default 4000)")
     p.add_argument("-v", "--verbose", action="store_true", help="also print the JSON")
     p.set_defaults(func=_detect)
+
+    r = sub.add_parser("repair", help="complete an object by symmetry and write a printable replica")
+    r.add_argument("inputs", nargs="+", help="one mesh, fragment meshes, folders of fragments, or PLY point clouds with normals")
+    r.add_argument("-o", "--output", required=True, help="output folder")
+    r.add_argument("--planes", type=_planes_arg, default="best", help="best (default), all, or N heaviest")
+    r.add_argument("--plane", type=_plane_arg, help="use this plane nx,ny,nz,d instead of detecting")
+    r.add_argument("--depth", type=int, default=7, help="Poisson octree depth (default 7, see docs/benchmarks.md)")
+    r.add_argument("--force-merge", action="store_true", help="run Poisson even on a single watertight mesh")
+    r.add_argument("--keep-fracture", action="store_true", help="keep fracture faces of fragments for Poisson")
+    r.add_argument("--units", default="mm", choices=["mm", "cm", "m", "in"], help="units of the input (outputs are mm)")
+    r.add_argument("--scale", type=float, help="factor from input units to mm (overrides --units)")
+    r.set_defaults(func=_repair)
+
+    c = sub.add_parser("check", help="print-preparation checks (open edges, reversed facets, parts, volume, size, ...)")
+    c.add_argument("mesh")
+    c.add_argument("--json", metavar="OUT")
+    c.set_defaults(func=_check)
     return parser
 
 

@@ -140,6 +140,45 @@ def load_mesh(path, clean=True):
     return _mesh.validate(V, F, source=str(path))
 
 
+def load_points(path):
+    """Load a PLY point cloud, with its normals when it has them.
+
+    Returns
+    -------
+    P : (k, 3) float64
+    N : (k, 3) float64 or None
+        Unit normals (``None`` when the file has none).
+
+    Raises
+    ------
+    MeshError
+        Unreadable file, no points, non-finite values.
+    """
+    path, fmt = _check_file(path)
+    if fmt != "ply":
+        raise MeshError(path, "point clouds are read from PLY files only")
+    header = ply_header(path)
+    if _ply_elements(header).get("vertex", 0) == 0:
+        raise MeshError(path, "PLY has no vertices")
+    import open3d as o3d
+
+    pc = o3d.io.read_point_cloud(str(path), format="ply")
+    P = np.asarray(pc.points, dtype=np.float64)
+    if len(P) == 0:
+        raise MeshError(path, "cannot parse PLY point cloud (no points read)")
+    if not np.all(np.isfinite(P)):
+        raise MeshError(path, "points have non-finite coordinates")
+    N = None
+    if pc.has_normals():
+        N = np.asarray(pc.normals, dtype=np.float64)
+        length = np.linalg.norm(N, axis=1)
+        if not np.all(np.isfinite(N)) or np.any(length < 1e-12):
+            N = None  # unusable normals: estimated later
+        else:
+            N = N / length[:, None]
+    return P, N
+
+
 @contextlib.contextmanager
 def atomic_path(path):
     """Yield a temporary path next to ``path``; rename it over ``path`` on success.

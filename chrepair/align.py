@@ -1,0 +1,200 @@
+"""Reflection of a mesh across a plane and its robust alignment to the original.
+
+The paper (Section 6.1) reflects the object across each detected plane and
+aligns the reflection to the object with an iteratively reweighted local
+registration.  Here: open3d point-to-plane ICP with a Tukey kernel, coarse to
+fine, with normals on the target.  The ICP's correction is a proper rotation
+(det = +1); composed with the reflection it gives an improper isometry whose
+mirror plane is compared with the detected plane, and an alignment that
+drifts too far from it is rejected.
+"""
+import dataclasses
+import math
+
+import numpy as np
+
+from . import backends as _backends
+from . import mesh as _mesh
+from .symmetry import plane_angle_deg, plane_offset_error, reflection_matrix
+
+
+def reflect_mesh(V, F, n, d):
+    """Mirror image of a mesh across ``n . x + d = 0``, winding flipped so it stays outward.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    n : (3,) float
+        Unit normal.
+    d : float
+
+    Returns
+    -------
+    V_reflected : (n, 3) float
+    F_reflected : (m, 3) int
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box()
+    >>> Vr, Fr = reflect_mesh(box.vertices, box.faces, np.array([1.0, 0, 0]), -2.0)
+    >>> round(float(trimesh.Trimesh(Vr, Fr).volume), 6)   # positive: still outward
+    1.0
+    """
+    T = reflection_matrix(n, d)
+    Vr = np.asarray(V, float) @ T[:3, :3].T + T[:3, 3]
+    return Vr, _mesh.flip_winding(np.asarray(F))
+
+
+def mirror_plane_of(A, b):
+    """The mirror plane of an improper isometry ``x -> A x + b`` (det A = -1).
+
+    A reflection composed with a small rotation is a rotoreflection; its
+    plane is the eigenvector of ``A`` whose eigenvalue is closest to -1, with
+    ``d = -n . b / 2``.
+
+    Returns
+    -------
+    n : (3,) float
+    d : float
+    """
+    w, vecs = np.linalg.eig(A)
+    k = int(np.argmin(np.abs(w + 1.0)))
+    n = np.real(vecs[:, k])
+    n /= np.linalg.norm(n)
+    return n, float(-0.5 * n @ b)
+
+
+@dataclasses.dataclass
+class AlignmentResult:
+    """Outcome of aligning a reflection to the original.
+
+    Attributes
+    ----------
+    correction : (4, 4) list
+        Rigid transform applied to the reflected mesh (det of its rotation = +1).
+    fitness : float
+        open3d's fitness: inliers / source points (capped by the overlap on
+        partial data).
+    inlier_rmse : float
+        RMSE of the inlier correspondences, in input units.
+    rotation_det : float
+    rotation_deg : float
+        Rotation angle of the correction.
+    translation : float
+        Length of the correction's translation, in input units.
+    plane_normal, plane_offset
+        Mirror plane of the aligned reflection (correction o reflection).
+    plane_angle_deg : float
+        Angle between that plane and the detected plane.
+    plane_offset_diag : float
+        Their offset at the object's centre, over the bbox diagonal.
+    accepted : bool
+        False when the alignment drifted beyond the bounds (then the plain
+        reflection is used).
+    reason : str or None
+    """
+
+    correction: list
+    fitness: float
+    inlier_rmse: float
+    rotation_det: float
+    rotation_deg: float
+    translation: float
+    plane_normal: list
+    plane_offset: float
+    plane_angle_deg: float
+    plane_offset_diag: float
+    accepted: bool
+    reason: object = None
+
+    def to_dict(self):
+        return dataclasses.asdict(self)
+
+
+def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_plane_angle=3.0, max_plane_offset=0.01, seed=0):
+    """Align the reflection of ``(V, F)`` across ``(n, d)`` to ``(V, F)``.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+        The (merged) object.
+    n : (3,) float
+    d : float
+        The detected symmetry plane.
+    samples : int
+        Surface samples of source and target.
+    scales : tuple of float
+        Coarse-to-fine correspondence distances, in bbox diagonals; the Tukey
+        kernel's scale is half of each.
+    max_plane_angle : float
+        Degrees: an alignment whose mirror plane turns more than this from
+        the detected plane is rejected.
+    max_plane_offset : float
+        Same for the offset, in diagonals.
+
+    Returns
+    -------
+    AlignmentResult
+    """
+    import open3d as o3d
+
+    reg = o3d.pipelines.registration
+    V = np.asarray(V, float)
+    diag = _mesh.bbox_diagonal(V)
+    center = 0.5 * (V.min(axis=0) + V.max(axis=0))
+    n = np.asarray(n, float) / np.linalg.norm(n)
+    Vr, Fr = reflect_mesh(V, F, n, d)
+    P, N, _ = _mesh.sample_surface(V, F, samples, seed=seed)
+    Pr, Nr, _ = _mesh.sample_surface(Vr, Fr, samples, seed=seed + 1)
+    # open3d point-to-plane ICP needs target normals: without them it
+    # silently returns the identity with fitness 0.
+    target = _backends.to_open3d_points(P, N)
+    source = _backends.to_open3d_points(Pr, Nr)
+    T = np.eye(4)
+    result = None
+    for scale in scales:
+        dist = scale * diag
+        estimation = reg.TransformationEstimationPointToPlane(reg.TukeyLoss(k=0.5 * dist))
+        result = reg.registration_icp(source, target, dist, T, estimation, reg.ICPConvergenceCriteria(max_iteration=40))
+        T = np.asarray(result.transformation)
+    R, t = T[:3, :3], T[:3, 3]
+    det = float(np.linalg.det(R))
+    angle = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2))))
+    S = reflection_matrix(n, d)
+    M = T @ S
+    pn, pd = mirror_plane_of(M[:3, :3], M[:3, 3])
+    if pn @ n < 0:
+        pn, pd = -pn, -pd
+    p_angle = plane_angle_deg(pn, n)
+    p_off = plane_offset_error(pn, pd, n, d, center) / diag
+    accepted, reason = True, None
+    if abs(det - 1.0) > 1e-6:
+        accepted, reason = False, f"ICP correction is not a proper rotation (det = {det:.6f})"
+    elif p_angle > max_plane_angle or p_off > max_plane_offset:
+        accepted, reason = False, (
+            f"alignment drifted from the detected plane by {p_angle:.2f} deg and {p_off:.4f} diagonal "
+            f"(bounds {max_plane_angle} deg, {max_plane_offset})"
+        )
+    return AlignmentResult(
+        correction=T.tolist(),
+        fitness=float(result.fitness),
+        inlier_rmse=float(result.inlier_rmse),
+        rotation_det=det,
+        rotation_deg=angle,
+        translation=float(np.linalg.norm(t)),
+        plane_normal=pn.tolist(),
+        plane_offset=pd,
+        plane_angle_deg=p_angle,
+        plane_offset_diag=p_off,
+        accepted=accepted,
+        reason=reason,
+    )
+
+
+def apply_transform(V, T):
+    """Apply a 4x4 transform to ``(n, 3)`` points."""
+    T = np.asarray(T, float)
+    return np.asarray(V, float) @ T[:3, :3].T + T[:3, 3]

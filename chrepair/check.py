@@ -1,0 +1,163 @@
+"""Print-preparation checks, as PrusaSlicer's ``--info`` reports them, and more.
+
+Vertices are first welded by exact position, as STL readers do (STL stores
+unconnected triangles), so the checks see what a slicer sees.
+"""
+import dataclasses
+
+import numpy as np
+
+from . import backends as _backends
+from . import mesh as _mesh
+
+
+@dataclasses.dataclass
+class CheckReport:
+    """Printability of a mesh.
+
+    Attributes
+    ----------
+    open_edges : int
+        Edges with one adjacent face (holes).
+    non_manifold_edges : int
+        Edges with more than two adjacent faces.
+    reversed_facets : int
+        Faces touching an edge that both its faces traverse in the same
+        direction (winding disagrees with a neighbour's).
+    parts : int
+        Connected components (shells).
+    volume : float
+    area : float
+    size : list of float
+        Bounding-box extents x, y, z.
+    self_intersecting_faces : int
+        Faces that intersect another face (MeshLab's test).
+    min_wall_thickness : float
+        Estimate: 1st percentile of the inward ray distance from 4000 surface
+        samples to the opposite surface.
+    coincident_vertices : int
+        Vertices sharing a position with another vertex before welding.
+    watertight : bool
+        No open, non-manifold or reversed edges.
+    manifold3d_status : str
+    faces : int
+    """
+
+    open_edges: int
+    non_manifold_edges: int
+    reversed_facets: int
+    parts: int
+    volume: float
+    area: float
+    size: list
+    self_intersecting_faces: int
+    min_wall_thickness: float
+    coincident_vertices: int
+    watertight: bool
+    manifold3d_status: str
+
+    def to_dict(self):
+        return dataclasses.asdict(self)
+
+    faces: int = 0
+
+    #: Sliver self-intersections tolerated, as a share of the faces: grazing
+    #: booleans of nearly coincident surfaces (an object and its mirror image
+    #: along the seam) leave a few needle triangles that slicers heal.
+    SELF_INTERSECTION_TOLERANCE = 0.001
+
+    @property
+    def printable(self):
+        """Watertight, accepted by manifold3d, positive volume, and at most 0.1 % sliver self-intersections."""
+        slivers_ok = self.self_intersecting_faces <= self.SELF_INTERSECTION_TOLERANCE * self.faces
+        return self.watertight and slivers_ok and self.volume > 0 and self.manifold3d_status == "NoError"
+
+
+def _edge_stats(F):
+    half = F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    key = np.sort(half, axis=1)
+    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.reshape(-1)
+    open_edges = int((counts == 1).sum())
+    non_manifold = int((counts > 2).sum())
+    # two faces on a manifold edge must traverse it in opposite directions
+    forward = half[:, 0] < half[:, 1]
+    fwd_count = np.bincount(inverse, weights=forward, minlength=len(counts))
+    manifold = counts == 2
+    reversed_edges = manifold & (fwd_count != 1)
+    face_of = np.repeat(np.arange(len(F)), 3)
+    bad_faces = np.unique(face_of[reversed_edges[inverse]])
+    return open_edges, non_manifold, int(len(bad_faces))
+
+
+def self_intersecting_faces(V, F):
+    """Number of faces that intersect another face (pymeshlab)."""
+    ms = _backends.to_pymeshlab(V, F)
+    ms.compute_selection_by_self_intersections_per_face()
+    return int(ms.current_mesh().selected_face_number())
+
+
+def min_wall_thickness(V, F, samples=4000, seed=0):
+    """1st percentile of the distance from the surface inward to the opposite surface."""
+    import open3d as o3d
+
+    P, N, _ = _mesh.sample_surface(V, F, samples, seed)
+    scene = o3d.t.geometry.RaycastingScene()
+    scene.add_triangles(o3d.core.Tensor(V.astype(np.float32)), o3d.core.Tensor(F.astype(np.uint32)))
+    eps = 1e-6 * _mesh.bbox_diagonal(V)
+    rays = np.concatenate([P - eps * N, -N], axis=1).astype(np.float32)
+    hit = scene.cast_rays(o3d.core.Tensor(rays))["t_hit"].numpy()
+    hit = hit[np.isfinite(hit)]
+    return float(np.percentile(hit, 1)) if len(hit) else float("nan")
+
+
+def check_mesh(V, F):
+    """Check a mesh for 3D printing.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+
+    Returns
+    -------
+    CheckReport
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(10, 20, 30))
+    >>> r = check_mesh(box.vertices, box.faces)
+    >>> r.watertight, r.parts, round(r.volume), r.size
+    (True, 1, 6000, [10.0, 20.0, 30.0])
+    """
+    import manifold3d
+
+    V = np.asarray(V, float)
+    F = np.asarray(F, np.int64)
+    Vw, inverse = np.unique(V, axis=0, return_inverse=True)
+    Fw = inverse.reshape(-1)[F]
+    coincident = len(V) - len(Vw)
+    open_edges, non_manifold, reversed_facets = _edge_stats(Fw)
+    from scipy.sparse.csgraph import connected_components
+
+    parts = connected_components(_mesh.adjacency(Fw, len(Vw)), directed=False)[0] - int(np.sum(np.bincount(Fw.reshape(-1), minlength=len(Vw)) == 0))
+    try:
+        status = _backends.to_manifold(V, F).status().name
+    except ValueError as exc:
+        status = str(exc).split("rejected the mesh: ")[-1].split(" ")[0]
+    return CheckReport(
+        open_edges=open_edges,
+        non_manifold_edges=non_manifold,
+        reversed_facets=reversed_facets,
+        parts=int(parts),
+        volume=_mesh.signed_volume(Vw, Fw),
+        area=_mesh.surface_area(Vw, Fw),
+        size=(Vw.max(axis=0) - Vw.min(axis=0)).tolist(),
+        self_intersecting_faces=self_intersecting_faces(Vw, Fw),
+        min_wall_thickness=min_wall_thickness(Vw, Fw),
+        coincident_vertices=int(coincident),
+        watertight=open_edges == 0 and non_manifold == 0 and reversed_facets == 0,
+        manifold3d_status=status if status else manifold3d.Error.NoError.name,
+        faces=int(len(Fw)),
+    )

@@ -1,0 +1,287 @@
+"""The repair pipeline: load -> merge -> detect -> reflect/align -> union -> export.
+
+``repair(inputs, outdir)`` runs it for one object and returns a
+:class:`RepairReport`; ``chrepair repair INPUT... -o OUTDIR`` is the same
+from the command line.  Everything is computed before anything is written,
+and every file is written atomically, so a failed or interrupted run never
+leaves a replica that looks finished.
+"""
+import dataclasses
+import json
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from . import backends as _backends
+from . import export as _export
+from . import mesh as _mesh
+from .align import align_reflection, apply_transform, reflect_mesh
+from .check import check_mesh
+from .merge import load_inputs, merge
+from .symmetry import DetectorParams, detect_symmetry
+from .union import compose_replica
+
+UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
+OUTPUT_FILES = ("replica.stl", "replica.3mf", "replica.ply", "overlay.ply", "overlay.glb", "deviation.ply", "before_after.png", "report.json")
+
+
+class RepairError(RuntimeError):
+    """The repair cannot produce a replica (the message says why); nothing was written."""
+
+
+@dataclasses.dataclass
+class RepairOptions:
+    """Options of :func:`repair`.
+
+    Attributes
+    ----------
+    planes : str or int
+        ``"best"``, ``"all"`` or the number of heaviest planes to use.
+    plane : tuple of 4 floats, optional
+        Use this plane ``(nx, ny, nz, d)`` instead of detecting one.
+    depth : int
+        Poisson octree depth.
+    force_merge : bool
+        Reconstruct even a single watertight input.
+    drop_fracture : bool
+        Drop fracture faces of fragments before Poisson.
+    units : str
+        Units of the input (``mm``, ``cm``, ``m``, ``in``); the outputs are in mm.
+    scale : float, optional
+        Factor from input units to mm (overrides ``units``).
+    tau : float
+        "Far from data" distance, in bbox diagonals.
+    min_height : float
+        Minimum height of a completion region above the data, in diagonals.
+    min_area : float
+        Minimum area of a completion region, as a share of the surface.
+    added_distance : float
+        Replica faces farther than this (diagonals) from the input are "added".
+    """
+
+    planes: object = "best"
+    plane: object = None
+    depth: int = 7
+    force_merge: bool = False
+    drop_fracture: bool = True
+    units: str = "mm"
+    scale: object = None
+    tau: float = 0.01
+    min_height: float = 0.03
+    min_area: float = 0.002
+    added_distance: float = 0.005
+
+    def scale_to_mm(self):
+        if self.scale is not None:
+            return float(self.scale)
+        if self.units not in UNITS_TO_MM:
+            raise ValueError(f"unknown units {self.units!r} (known: {', '.join(UNITS_TO_MM)})")
+        return UNITS_TO_MM[self.units]
+
+
+@dataclasses.dataclass
+class RepairReport:
+    """What the repair did; ``to_dict()`` is ``report.json``."""
+
+    inputs: list
+    outdir: str
+    planes: list
+    alignments: list
+    regions: list
+    merge: dict
+    union: dict
+    volumes: dict
+    areas: dict
+    check: dict
+    timings: dict
+    parameters: dict
+    versions: dict
+    scale_to_output: float
+    files: list
+
+    def to_dict(self):
+        return _jsonable(dataclasses.asdict(self))
+
+
+def _jsonable(v):
+    if isinstance(v, dict):
+        return {k: _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return _jsonable(v.tolist())
+    if isinstance(v, (np.floating, float)):
+        return float(v) if np.isfinite(v) else None
+    if isinstance(v, np.integer):
+        return int(v)
+    if isinstance(v, np.bool_):
+        return bool(v)
+    return v
+
+
+def _versions():
+    import importlib.metadata as md
+
+    out = {"chrepair": __version__, "python": platform.python_version()}
+    for pkg in ("numpy", "scipy", "trimesh", "open3d", "pymeshlab", "manifold3d", "robust-laplacian", "fast-simplification"):
+        try:
+            out[pkg] = md.version(pkg)
+        except md.PackageNotFoundError:
+            out[pkg] = None
+    return out
+
+
+def _choose_planes(V, F, options, timings):
+    from .symmetry import SymmetryPlane
+
+    if options.plane is not None:
+        n = np.asarray(options.plane[:3], float)
+        if n.shape != (3,) or not np.all(np.isfinite(options.plane)) or np.linalg.norm(n) == 0:
+            raise RepairError(f"--plane needs four finite numbers nx,ny,nz,d with a non-zero normal, got {options.plane}")
+        length = float(np.linalg.norm(n))
+        p = SymmetryPlane((n / length).tolist(), float(options.plane[3]) / length, float("nan"), float("nan"), [], (n / length).tolist(), float(options.plane[3]) / length)
+        return [p]
+    rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
+    t0 = time.perf_counter()
+    result = detect_symmetry(V, F, rule=rule, params=DetectorParams())
+    timings["detect"] = time.perf_counter() - t0
+    if not result.planes:
+        raise RepairError(f"no symmetry found: {result.reason}")
+    planes = result.planes
+    if isinstance(options.planes, int):
+        planes = planes[: max(1, options.planes)]
+    return planes
+
+
+def repair(inputs, outdir, options=None):
+    """Repair one object and write the replica, overlays and report into ``outdir``.
+
+    Parameters
+    ----------
+    inputs : list of str or Path
+        One mesh, several fragment meshes, folders of fragments, or PLY point
+        clouds with normals, all in one frame.
+    outdir : str or Path
+    options : RepairOptions, optional
+
+    Returns
+    -------
+    RepairReport
+
+    Raises
+    ------
+    chrepair.errors.MeshError
+        An unreadable or invalid input (named in the message).
+    RepairError, chrepair.merge.MergeError, chrepair.union.UnionError
+        No plane found, Poisson failure, invalid union.  Nothing is written.
+    """
+    options = options or RepairOptions()
+    scale = options.scale_to_mm()
+    timings = {}
+    t_all = time.perf_counter()
+    t0 = time.perf_counter()
+    fragments = load_inputs(inputs)
+    timings["load"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    merged = merge(fragments, depth=options.depth, force=options.force_merge, drop_fracture=options.drop_fracture)
+    O_V, O_F = merged.V, merged.F
+    timings["merge"] = time.perf_counter() - t0
+    diag = _mesh.bbox_diagonal(O_V)
+
+    planes = _choose_planes(O_V, O_F, options, timings)
+
+    t0 = time.perf_counter()
+    reflections, alignments = [], []
+    for p in planes:
+        Rv, Rf = reflect_mesh(O_V, O_F, p.n, p.d)
+        reflection_det = float(np.linalg.det(np.eye(3) - 2 * np.outer(p.n, p.n)))
+        al = align_reflection(O_V, O_F, p.n, p.d)
+        entry = al.to_dict()
+        entry["reflection_det"] = reflection_det
+        if al.accepted:
+            Rv = apply_transform(Rv, al.correction)
+        alignments.append(entry)
+        reflections.append((Rv, Rf))
+    timings["align"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    V, F, regions, union_info = compose_replica(
+        O_V, O_F, reflections, merged.real_points, options.tau * diag, options.min_height * diag, options.min_area * _mesh.surface_area(O_V, O_F)
+    )
+    timings["union"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    real = merged.real_points
+    from scipy.spatial import cKDTree
+
+    d_real = cKDTree(real).query(V[F].mean(axis=1))[0]
+    added = d_real > options.added_distance * diag
+    _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
+    check = check_mesh(V * scale, F)
+    timings["check"] = time.perf_counter() - t0
+    if not check.printable:
+        from .union import UnionError
+
+        raise UnionError(f"the replica fails the print check: {check.to_dict()}")
+
+    volumes = {
+        # signed volumes of the mesh inputs (meaningful for closed fragments)
+        "input": float(sum(_mesh.signed_volume(f.V, f.F) for f in fragments if f.is_mesh)),
+        "merged": _mesh.signed_volume(O_V, O_F),
+        "replica": _mesh.signed_volume(V, F),
+    }
+    areas = {
+        "merged": _mesh.surface_area(O_V, O_F),
+        "replica": _mesh.surface_area(V, F),
+        "added": _export.surface_area_of(V, F, added),
+    }
+
+    report = RepairReport(
+        inputs=[f.name for f in fragments],
+        outdir=str(Path(outdir)),
+        planes=[p.to_dict() for p in planes],
+        alignments=alignments,
+        regions=[[r.to_dict() for r in rs] for rs in regions],
+        merge={k: v for k, v in merged.info.items()} | {"skipped": merged.skipped},
+        union=union_info,
+        volumes=volumes,
+        areas=areas,
+        check=check.to_dict(),
+        timings=timings,
+        parameters=_jsonable(dataclasses.asdict(options)),
+        versions=_versions(),
+        scale_to_output=scale,
+        files=list(OUTPUT_FILES),
+    )
+    json.dumps(report.to_dict())  # fails here, before any file is written, if not serialisable
+
+    # ---- write (everything above succeeded); the picture first, report.json last
+    before = [(f.V * scale, f.F) for f in fragments if f.is_mesh] or [(O_V * scale, O_F)]
+    Vb = np.concatenate([b[0] for b in before])
+    Fb = np.concatenate([b[1] + off for b, off in zip(before, np.cumsum([0] + [len(b[0]) for b in before[:-1]]))])
+    t0 = time.perf_counter()
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    Vmm = V * scale
+    _export.write_before_after(out / "before_after.png", (Vb, Fb), (Vmm, F), added)
+    _export.write_stl(out / "replica.stl", Vmm, F)
+    _export.write_3mf(out / "replica.3mf", Vmm, F)
+    _export.write_ply(out / "replica.ply", Vmm, F)
+    Vo, Fo, colors = _export.overlay_mesh(Vmm, F, added)
+    _export.write_ply(out / "overlay.ply", Vo, Fo, vertex_colors=colors)
+    _export.write_glb(out / "overlay.glb", Vo, Fo, colors)
+    dev_mm = deviation * scale
+    limit = max(float(np.percentile(np.abs(dev_mm), 99)), 1e-9)
+    _export.write_ply(out / "deviation.ply", Vmm, F, vertex_colors=_export.deviation_colors(dev_mm, limit), scalars={"Deviation": dev_mm})
+    timings["export"] = time.perf_counter() - t0
+    timings["total"] = time.perf_counter() - t_all
+    report.timings = timings
+
+    from .io import write_text_atomic
+
+    write_text_atomic(out / "report.json", json.dumps(report.to_dict(), indent=1) + "\n")
+    return report
