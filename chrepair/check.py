@@ -61,16 +61,15 @@ class CheckReport:
 
     faces: int = 0
 
-    #: Sliver self-intersections tolerated, as a share of the faces: grazing
-    #: booleans of nearly coincident surfaces (an object and its mirror image
-    #: along the seam) leave a few needle triangles that slicers heal.
-    SELF_INTERSECTION_TOLERANCE = 0.001
+    @property
+    def solid(self):
+        """Watertight, accepted by manifold3d, one or more closed shells of positive volume."""
+        return self.watertight and self.volume > 0 and self.manifold3d_status == "NoError"
 
     @property
     def printable(self):
-        """Watertight, accepted by manifold3d, positive volume, and at most 0.1 % sliver self-intersections."""
-        slivers_ok = self.self_intersecting_faces <= self.SELF_INTERSECTION_TOLERANCE * self.faces
-        return self.watertight and slivers_ok and self.volume > 0 and self.manifold3d_status == "NoError"
+        """:attr:`solid` and free of self-intersections."""
+        return self.solid and self.self_intersecting_faces == 0
 
 
 def _edge_stats(F):

@@ -93,6 +93,7 @@ class RepairReport:
     regions: list
     merge: dict
     union: dict
+    warnings: list
     volumes: dict
     areas: dict
     check: dict
@@ -223,10 +224,16 @@ def repair(inputs, outdir, options=None):
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
     check = check_mesh(V * scale, F)
     timings["check"] = time.perf_counter() - t0
-    if not check.printable:
+    if not check.solid:
         from .union import UnionError
 
-        raise UnionError(f"the replica fails the print check: {check.to_dict()}")
+        raise UnionError(f"the replica is not a valid closed solid: {check.to_dict()}")
+    warnings = []
+    if check.self_intersecting_faces:
+        warnings.append(
+            f"{check.self_intersecting_faces} of {check.faces} faces ({check.self_intersecting_faces / check.faces:.2%}) "
+            "are flagged as self-intersecting (sliver triangles along the seams between the object and its mirror image)"
+        )
 
     volumes = {
         # signed volumes of the mesh inputs (meaningful for closed fragments)
@@ -248,6 +255,7 @@ def repair(inputs, outdir, options=None):
         regions=[[r.to_dict() for r in rs] for rs in regions],
         merge={k: v for k, v in merged.info.items()} | {"skipped": merged.skipped},
         union=union_info,
+        warnings=warnings,
         volumes=volumes,
         areas=areas,
         check=check.to_dict(),

@@ -162,7 +162,7 @@ def _drop_slivers(manifold, relative=1e-5):
     return manifold3d.Manifold.compose(keep), len(parts) - len(keep)
 
 
-def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None):
+def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None, input_tolerance=0.0):
     """``(O − K) ∪ (R ∩ K)`` for each aligned reflection ``R`` in turn.
 
     Parameters
@@ -196,6 +196,9 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
         all_regions = []
         for k, (R_V, R_F) in enumerate(reflections):
             R = _backends.to_manifold(R_V, R_F, f"reflection {k}")
+            if input_tolerance:
+                R = R.set_tolerance(input_tolerance)
+                replica = replica.set_tolerance(input_tolerance)
             hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area)
             all_regions.append(regions)
             if not hulls:

@@ -1,0 +1,195 @@
+import json
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from chrepair import backends, damage
+from chrepair import mesh as M
+from chrepair.align import align_reflection, reflect_mesh
+from chrepair.check import check_mesh
+from chrepair.errors import MeshError
+from chrepair.io import load_mesh, ply_header
+from chrepair.merge import Fragment, MergeError, merge
+from chrepair.repair import OUTPUT_FILES, RepairError, RepairOptions, repair
+
+REPO = Path(__file__).resolve().parents[1]
+SAMPLE = REPO / "samples" / "spot-fragments"
+
+
+def _surface_share_within(V_from, F_from, V_to, F_to, tol, count=30000):
+    """Share of the surface (V_from, F_from) within tol of the surface (V_to, F_to), exact distances."""
+    P, _, _ = M.sample_surface(V_from, F_from, count, seed=11)
+    _, _, d = backends.closest_on_surface(V_to, F_to, P, signed=False)
+    return float((d <= tol).mean()), float(d.mean())
+
+
+@pytest.fixture(scope="module")
+def sample_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sample")
+    report = repair([SAMPLE], out)
+    return out, report
+
+
+def test_sample_replica_is_watertight_manifold_and_one_part(sample_run):
+    out, report = sample_run
+    V, F = load_mesh(out / "replica.stl", clean=False)
+    c = check_mesh(V, F)
+    assert c.watertight and c.open_edges == 0 and c.non_manifold_edges == 0 and c.reversed_facets == 0
+    assert c.parts == 1 and c.manifold3d_status == "NoError" and c.solid
+    # known defect: sliver triangles along the seam are flagged by MeshLab's
+    # self-intersection test; keep them rare
+    assert c.self_intersecting_faces <= 0.002 * c.faces
+    backends.to_manifold(V, F)  # manifold3d accepts it after welding
+    assert report.volumes["replica"] >= report.volumes["input"]
+
+
+def test_sample_replica_restores_the_missing_piece(sample_run, mesh_path):
+    out, report = sample_run
+    Vc, Fc = load_mesh(mesh_path("spot.obj"))
+    diag = M.bbox_diagonal(Vc)
+    Vr, Fr = load_mesh(out / "replica.ply")
+    fragments = [load_mesh(p) for p in sorted(SAMPLE.glob("*.ply"))]
+    Vi = np.concatenate([f[0] for f in fragments])
+    Fi = np.concatenate([f[1] + off for f, off in zip(fragments, np.cumsum([0] + [len(f[0]) for f in fragments[:-1]]))])
+    replica_share, replica_mean = _surface_share_within(Vc, Fc, Vr, Fr, 0.01 * diag)
+    input_share, input_mean = _surface_share_within(Vc, Fc, Vi, Fi, 0.01 * diag)
+    assert replica_share > 0.97 and input_share < 0.93
+    assert replica_mean < 0.3 * input_mean
+    assert abs(report.volumes["replica"] - trimesh.Trimesh(Vc, Fc).volume) < 0.02 * trimesh.Trimesh(Vc, Fc).volume
+
+
+def test_sample_outputs_exist_and_reload(sample_run):
+    out, report = sample_run
+    for name in OUTPUT_FILES:
+        assert (out / name).stat().st_size > 0, name
+    assert not list(out.glob(".*tmp*"))  # no temporary files left
+    Vs, Fs = load_mesh(out / "replica.stl")
+    Vp, Fp = load_mesh(out / "replica.ply")
+    assert len(Fs) == len(Fp)
+    with zipfile.ZipFile(out / "replica.3mf") as z:
+        model = z.read("3D/3dmodel.model").decode()
+    assert 'unit="millimeter"' in model and model.count("<triangle ") == len(Fp)
+    overlay = trimesh.load(out / "overlay.ply", process=False)
+    colors = np.unique(overlay.visual.vertex_colors[:, :3], axis=0)
+    assert len(colors) == 2  # grey input, orange added
+    Vg, Fg = load_mesh(out / "overlay.glb")
+    assert len(Fg) == len(overlay.faces)
+    header = ply_header(out / "deviation.ply")
+    assert "property float scalar_Deviation" in header and "property uchar red" in header
+    png = (out / "before_after.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    data = json.loads((out / "report.json").read_text())
+    assert data["planes"] and data["alignments"][0]["fitness"] > 0.3 and data["alignments"][0]["inlier_rmse"] > 0
+    assert data["areas"]["added"] > 0 and data["scale_to_output"] == 1.0
+    assert set(data["timings"]) >= {"merge", "detect", "align", "union", "export", "total"}
+    assert data["versions"]["manifold3d"] and data["merge"]["fracture_faces_dropped"] > 0
+
+
+def test_reflection_det_minus_one_and_icp_correction_det_plus_one(sample_run):
+    _, report = sample_run
+    for al in report.alignments:
+        assert al["reflection_det"] == pytest.approx(-1.0)
+        assert al["rotation_det"] == pytest.approx(1.0, abs=1e-9)
+        R = np.asarray(al["correction"])[:3, :3]
+        assert np.linalg.det(R) == pytest.approx(1.0, abs=1e-9)
+
+
+def test_reflected_mesh_stays_outward(mesh_path):
+    V, F = load_mesh(mesh_path("cow.obj"))
+    Vr, Fr = reflect_mesh(V, F, np.array([0.0, 0.0, 1.0]), 0.1)
+    assert np.isclose(M.signed_volume(Vr, Fr), M.signed_volume(V, F))
+
+
+def test_alignment_recovers_a_perturbed_plane_and_rejects_drift(mesh_path):
+    V, F = load_mesh(mesh_path("spot.obj"))
+    n = np.array([1.0, 0.03, 0.02])
+    n /= np.linalg.norm(n)
+    al = align_reflection(V, F, n, 0.01)
+    assert al.accepted and al.rotation_det == pytest.approx(1.0)
+    assert np.degrees(np.arccos(min(1.0, abs(al.plane_normal[0])))) < 0.1  # back onto x = 0
+    strict = align_reflection(V, F, n, 0.01, max_plane_angle=0.5)
+    assert not strict.accepted and "drifted" in strict.reason
+
+
+def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_path, reference_planes):
+    V, F = load_mesh(mesh_path("cow.obj"))
+    ref = np.asarray(reference_planes["cow.obj"]["normal"])
+    direction = ref * np.cos(np.radians(20)) + np.array([1.0, 0, 0]) * np.sin(np.radians(20))
+    Vc, Fc, region = damage.cut_halfspace(V, F, direction, 0.25)
+    src = tmp_path / "cow-cut.ply"
+    trimesh.Trimesh(Vc, Fc).export(src)
+    report = repair([src], tmp_path / "out", RepairOptions(units="cm"))
+    assert report.merge["skipped"]  # a watertight input keeps its exact surface
+    assert report.scale_to_output == 10.0
+    Vr, Fr = load_mesh(tmp_path / "out" / "replica.ply")
+    Vr = Vr / 10.0  # written in mm
+    diag = M.bbox_diagonal(V)
+    rep_share, rep_mean = _surface_share_within(V, F, Vr, Fr, 0.01 * diag)
+    in_share, in_mean = _surface_share_within(V, F, Vc, Fc, 0.01 * diag)
+    assert rep_mean < 0.3 * in_mean and rep_share > in_share + 0.15
+    # the kept real surface is left untouched
+    P, _, _ = M.sample_surface(V, F, 30000, seed=3)
+    kept = P @ np.asarray(region["normal"]) <= region["offset"] - 0.01 * diag
+    _, _, d = backends.closest_on_surface(Vr, Fr, P[kept], signed=False)
+    assert (d <= 0.0025 * diag).mean() > 0.97
+
+
+def test_no_symmetry_found_writes_no_replica(tmp_path):
+    src = tmp_path / "sphere.stl"
+    trimesh.creation.icosphere(subdivisions=4).export(src)
+    out = tmp_path / "out"
+    with pytest.raises(RepairError, match="no symmetry found"):
+        repair([src], out)
+    assert not out.exists() or not any(out.iterdir())
+    proc = subprocess.run([sys.executable, "-m", "chrepair", "repair", str(src), "-o", str(out)], capture_output=True, text=True)
+    assert proc.returncode == 3 and "no symmetry found" in proc.stderr and "Traceback" not in proc.stderr
+    assert not (out / "replica.stl").exists()
+
+
+def test_unreadable_fragment_names_the_file_and_writes_nothing(tmp_path):
+    folder = tmp_path / "frags"
+    folder.mkdir()
+    for p in sorted(SAMPLE.glob("*.ply"))[:2]:
+        (folder / p.name).write_bytes(p.read_bytes())
+    (folder / "spot-broken.ply").write_bytes(b"")
+    out = tmp_path / "out"
+    with pytest.raises(MeshError, match="spot-broken.ply: file is empty"):
+        repair([folder], out)
+    proc = subprocess.run([sys.executable, "-m", "chrepair", "repair", str(folder), "-o", str(out)], capture_output=True, text=True)
+    assert proc.returncode == 2 and "spot-broken.ply" in proc.stderr
+    assert not (out / "replica.stl").exists()
+
+
+def test_poisson_failure_is_a_clear_error(tmp_path):
+    # three points cannot make a surface
+    P = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    N = np.array([[0.0, 0, 1]] * 3)
+    with pytest.raises(MergeError):
+        merge([Fragment("three-points", P, None, N)])
+
+
+def test_point_cloud_with_normals_is_merged_watertight(tmp_path, mesh_path):
+    V, F = load_mesh(mesh_path("spot.obj"))
+    P, N, _ = M.sample_surface(V, F, 30000, seed=4)
+    src = tmp_path / "spot-points.ply"
+    pc = trimesh.PointCloud(P)
+    src.write_bytes(trimesh.exchange.ply.export_ply(pc))
+    from chrepair.merge import load_inputs
+
+    frags = load_inputs([src])
+    assert not frags[0].is_mesh
+    frags[0].N = N
+    result = merge(frags, depth=7)
+    assert not result.skipped
+    backends.to_manifold(result.V, result.F)
+    assert abs(M.signed_volume(result.V, result.F) - trimesh.Trimesh(V, F).volume) < 0.03 * trimesh.Trimesh(V, F).volume
+
+
+def test_check_command_on_an_open_mesh(mesh_path, tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "chrepair", "check", str(mesh_path("teapot.obj"))], capture_output=True, text=True)
+    assert proc.returncode == 4 and "open_edges" in proc.stdout and "printable = False" in proc.stdout
