@@ -219,6 +219,18 @@ def main(argv=None):
     p.add_argument("--no-speed", dest="speed", action="store_false", help="skip the 100k-vertex timing")
     p.add_argument("--out", help="write all rows as JSON here")
     p.set_defaults(func=run_detect)
+    from . import bench_complete
+
+    c = sub.add_parser("complete", help="completion of cut and fragmented meshes against baselines")
+    c.add_argument("--meshes", default=str(default_meshes))
+    c.add_argument("--names", nargs="+", help="only these meshes (default: the bilateral ones)")
+    c.add_argument("--levels", type=int, nargs="+", default=[10, 25, 40])
+    c.add_argument("--no-fragments", dest="fragments", action="store_false")
+    c.add_argument("--depth", type=int, default=7)
+    c.add_argument("--work", default="bench-out", help="folder for the damaged inputs")
+    c.add_argument("--no-speed", dest="speed", action="store_false")
+    c.add_argument("--out", help="write all rows as JSON here")
+    c.set_defaults(func=bench_complete.run_complete)
     args = parser.parse_args(argv)
     return args.func(args)
 

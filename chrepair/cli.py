@@ -100,6 +100,8 @@ def _repair(args):
         f"added area {report.areas['added']:.4g}, {c['parts']} part(s), open edges {c['open_edges']}, "
         f"{report.timings['total']:.1f} s"
     )
+    for warning in report.warnings:
+        print(f"warning: {warning}")
     return EXIT_OK
 
 

@@ -102,9 +102,12 @@ class RepairReport:
     versions: dict
     scale_to_output: float
     files: list
+    #: the replica ``(V, F)`` in output units (not serialised)
+    replica: object = dataclasses.field(default=None, repr=False)
 
     def to_dict(self):
-        return _jsonable(dataclasses.asdict(self))
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "replica"}
+        return _jsonable(out)
 
 
 def _jsonable(v):
@@ -165,7 +168,9 @@ def repair(inputs, outdir, options=None):
     inputs : list of str or Path
         One mesh, several fragment meshes, folders of fragments, or PLY point
         clouds with normals, all in one frame.
-    outdir : str or Path
+    outdir : str or Path or None
+        Where to write; ``None`` computes everything and writes nothing
+        (the replica is in ``report.replica``).
     options : RepairOptions, optional
 
     Returns
@@ -249,7 +254,7 @@ def repair(inputs, outdir, options=None):
 
     report = RepairReport(
         inputs=[f.name for f in fragments],
-        outdir=str(Path(outdir)),
+        outdir=None if outdir is None else str(Path(outdir)),
         planes=[p.to_dict() for p in planes],
         alignments=alignments,
         regions=[[r.to_dict() for r in rs] for rs in regions],
@@ -266,6 +271,11 @@ def repair(inputs, outdir, options=None):
         files=list(OUTPUT_FILES),
     )
     json.dumps(report.to_dict())  # fails here, before any file is written, if not serialisable
+    report.replica = (V * scale, F)
+    if outdir is None:
+        report.files = []
+        timings["total"] = time.perf_counter() - t_all
+        return report
 
     # ---- write (everything above succeeded); the picture first, report.json last
     before = [(f.V * scale, f.F) for f in fragments if f.is_mesh] or [(O_V * scale, O_F)]

@@ -1,0 +1,221 @@
+"""Completion benchmark: ``python -m chrepair.bench complete``.
+
+For each bilateral shared mesh: cut 10, 25 and 40 % of the surface on one
+side (a half-space cut whose normal is 20 deg from the symmetry normal), and
+a fragment case (split into four pieces, one dropped); run the repair and
+two baselines a user would try:
+
+- Poisson alone: the cut's flat cap deleted and the hole closed by screened
+  Poisson (for fragments: the Poisson merge of the fragments);
+- pymeshfix hole filling of the same open mesh (optional, GPL: used only
+  when installed).
+
+Measured with exact point-to-surface distances (open3d RaycastingScene) on
+samples of the complete mesh:
+
+- recovery: of the removed surface whose mirror image (across the reference
+  plane) lies on the kept surface within 1 % of the diagonal, the share the
+  result reproduces within 1 %; also the raw share of all removed surface and
+  the restorable share;
+- fidelity: share of the kept surface within 1 % of the result, and strictly
+  within 0.25 %;
+- Chamfer (mean of the two mean distances) and Hausdorff distance between the
+  result and the complete mesh, over the diagonal; time.
+"""
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from . import backends as _backends
+from . import damage
+from . import mesh as _mesh
+from .io import load_mesh
+from .merge import Fragment, merge
+from .repair import RepairOptions, repair
+from .symmetry import reflect_points
+
+BILATERAL = ["cow.obj", "spot.obj", "homer.obj", "cheburashka.obj"]
+
+
+def _tilted(n, degrees):
+    n = np.asarray(n, float)
+    perp = np.cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0])
+    perp /= np.linalg.norm(perp)
+    return np.cos(np.radians(degrees)) * n + np.sin(np.radians(degrees)) * perp
+
+
+def _remove_cap(V, F, normal, offset, tol):
+    """Delete the faces of a boolean cut's flat cap (the hole a user would fill)."""
+    C = V[F].mean(axis=1)
+    on_plane = np.abs(C @ normal - offset) < tol
+    Nf, _ = _mesh.face_normals_and_areas(V, F)
+    facing = Nf @ normal > 0.99
+    return _mesh.clean(V, F[~(on_plane & facing)])
+
+
+def fragment_case(V, F, n_ref, d_ref):
+    """Four pieces from two planes (one parallel to the symmetry plane, off-centre), one dropped."""
+    diag = _mesh.bbox_diagonal(V)
+    m = _backends.to_manifold(V, F)
+    c = 0.5 * (V.min(axis=0) + V.max(axis=0))
+    n1 = np.asarray(n_ref, float)
+    off1 = float(-d_ref + 0.06 * diag)
+    perp = np.cross(n1, [0.0, 1.0, 0.0] if abs(n1[1]) < 0.9 else [1.0, 0.0, 0.0])
+    perp /= np.linalg.norm(perp)
+    off2 = float(perp @ c + 0.1 * diag)
+    a, b = m.split_by_plane(n1.tolist(), off1)
+    pieces = [*a.split_by_plane(perp.tolist(), off2), *b.split_by_plane(perp.tolist(), off2)]
+    dropped = pieces[0]  # side of n1 beyond off1 and of perp beyond off2
+    kept = [_backends.from_manifold(p) for p in pieces[1:] if not p.is_empty()]
+    return kept, _backends.from_manifold(dropped)
+
+
+def evaluate(result, V, F, removed_mask, P, n_ref, d_ref, kept_tree, diag):
+    """Recovery, fidelity, Chamfer and Hausdorff of a result against the complete mesh."""
+    Vr, Fr = result
+    _, _, d_gt_to_res = _backends.closest_on_surface(Vr, Fr, P, signed=False)
+    removed = removed_mask
+    mirrored = reflect_points(P[removed], n_ref, d_ref)
+    restorable = kept_tree.query(mirrored)[0] <= 0.01 * diag
+    rec_d = d_gt_to_res[removed]
+    Q, _, _ = _mesh.sample_surface(Vr, Fr, 30000, seed=21)
+    _, _, d_res_to_gt = _backends.closest_on_surface(V, F, Q, signed=False)
+    kept = ~removed
+    return {
+        "restorable": float(restorable.mean()) if removed.any() else float("nan"),
+        "recovery": float((rec_d[restorable] <= 0.01 * diag).mean()) if restorable.any() else float("nan"),
+        "raw_recovery": float((rec_d <= 0.01 * diag).mean()) if removed.any() else float("nan"),
+        "fidelity": float((d_gt_to_res[kept] <= 0.01 * diag).mean()),
+        "strict_fidelity": float((d_gt_to_res[kept] < 0.0025 * diag).mean()),
+        "chamfer": float(0.5 * (d_gt_to_res.mean() + d_res_to_gt.mean()) / diag),
+        "hausdorff": float(max(d_gt_to_res.max(), d_res_to_gt.max()) / diag),
+    }
+
+
+def _pymeshfix(V, F):
+    try:
+        import pymeshfix
+    except ImportError:
+        return None
+    v, f = pymeshfix.clean_from_arrays(np.ascontiguousarray(V, np.float64), np.ascontiguousarray(F, np.int32), remove_smallest_components=False)
+    return np.asarray(v, float), np.asarray(f, np.int64)
+
+
+def run_complete(args):
+    meshes_dir = Path(args.meshes)
+    refs = json.loads((meshes_dir / "planes.json").read_text())["planes"]
+    rows = []
+    work = Path(args.work)
+    work.mkdir(parents=True, exist_ok=True)
+    for name in args.names or BILATERAL:
+        V, F = load_mesh(meshes_dir / name)
+        ref = refs[name]
+        n_ref, d_ref = np.asarray(ref["normal"], float), float(ref["offset"])
+        diag = _mesh.bbox_diagonal(V)
+        P, _, _ = _mesh.sample_surface(V, F, 40000, seed=9)
+        dense, _, _ = _mesh.sample_surface(V, F, 200000, seed=10)
+        cases = [(f"cut-{lv}", lv) for lv in args.levels] + ([("fragments", None)] if args.fragments else [])
+        for case, level in cases:
+            if level is not None:
+                direction = _tilted(n_ref, 20.0)
+                Vc, Fc, region = damage.cut_halfspace(V, F, direction, level / 100.0)
+                nrm, off = np.asarray(region["normal"]), region["offset"]
+                removed = P @ nrm > off
+                kept_tree = cKDTree(dense[dense @ nrm <= off])
+                src = work / f"{Path(name).stem}-{case}.ply"
+                import trimesh
+
+                trimesh.Trimesh(Vc, Fc, process=False).export(src)
+                inputs = [src]
+                Vo, Fo = _remove_cap(Vc, Fc, nrm, off, 1e-4 * diag)
+                t0 = time.perf_counter()
+                poisson = merge([Fragment("open", Vo, Fo)], depth=args.depth, force=True)
+                poisson_time = time.perf_counter() - t0
+                open_mesh = (Vo, Fo)
+            else:
+                pieces, (Vd, Fd) = fragment_case(V, F, n_ref, d_ref)
+                folder = work / f"{Path(name).stem}-fragments"
+                folder.mkdir(exist_ok=True)
+                import trimesh
+
+                for k, (Vp, Fp) in enumerate(pieces):
+                    trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
+                inputs = [folder]
+                _, _, sd = _backends.closest_on_surface(Vd, Fd, P, signed=True)
+                removed = sd < 0.002 * diag  # on or inside the dropped piece
+                _, _, sdd = _backends.closest_on_surface(Vd, Fd, dense, signed=True)
+                kept_tree = cKDTree(dense[sdd >= 0.002 * diag])
+                t0 = time.perf_counter()
+                poisson = merge([Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)], depth=args.depth)
+                poisson_time = time.perf_counter() - t0
+                Vall = np.concatenate([p[0] for p in pieces])
+                Fall = np.concatenate([p[1] + o for p, o in zip(pieces, np.cumsum([0] + [len(p[0]) for p in pieces[:-1]]))])
+                open_mesh = (Vall, Fall)
+            t0 = time.perf_counter()
+            try:
+                report = repair(inputs, None, RepairOptions(depth=args.depth))
+                ours = report.replica
+                ours_time = time.perf_counter() - t0
+            except Exception as exc:  # a failed case is a result, not a crash
+                ours, ours_time = None, time.perf_counter() - t0
+                print(f"  {name} {case}: repair failed: {exc}", flush=True)
+            t0 = time.perf_counter()
+            fixed = _pymeshfix(*open_mesh) if level is not None else None
+            fix_time = time.perf_counter() - t0
+            for method, result, elapsed in (("chrepair", ours, ours_time), ("poisson", (poisson.V, poisson.F), poisson_time), ("pymeshfix", fixed, fix_time)):
+                if result is None:
+                    continue
+                metrics = evaluate(result, V, F, removed, P, n_ref, d_ref, kept_tree, diag)
+                row = {"mesh": name, "case": case, "method": method, "time": elapsed, **metrics}
+                rows.append(row)
+                print(
+                    f"  {name:16s} {case:10s} {method:9s} recovery {row['recovery']:.1%} (raw {row['raw_recovery']:.1%}, restorable {row['restorable']:.1%}) "
+                    f"fidelity {row['fidelity']:.1%} strict {row['strict_fidelity']:.1%} chamfer {row['chamfer']:.4f} hausdorff {row['hausdorff']:.3f} {elapsed:5.1f}s",
+                    flush=True,
+                )
+    print_table(rows)
+    if args.speed:
+        speed(meshes_dir, refs, args)
+    if args.out:
+        Path(args.out).write_text(json.dumps(rows, indent=1))
+    return 0
+
+
+def print_table(rows):
+    print("\n| case | method | n | recovery | raw recovery | restorable | fidelity | strict fidelity | Chamfer | Hausdorff | time (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    cases = sorted({r["case"] for r in rows}, key=lambda c: (c == "fragments", c))
+    for case in cases:
+        for method in ("chrepair", "poisson", "pymeshfix"):
+            rs = [r for r in rows if r["case"] == case and r["method"] == method]
+            if not rs:
+                continue
+            med = lambda k: float(np.nanmedian([r[k] for r in rs]))  # noqa: E731
+            mean = lambda k: float(np.nanmean([r[k] for r in rs]))  # noqa: E731
+            print(
+                f"| {case} | {method} | {len(rs)} | {mean('recovery'):.1%} | {mean('raw_recovery'):.1%} | {mean('restorable'):.1%} "
+                f"| {mean('fidelity'):.1%} | {mean('strict_fidelity'):.1%} | {med('chamfer'):.4f} | {med('hausdorff'):.3f} | {med('time'):.1f} |"
+            )
+    print("(recovery, fidelity: means over meshes; Chamfer, Hausdorff (diagonals) and time: medians)")
+
+
+def speed(meshes_dir, refs, args):
+    import trimesh
+
+    from .bench import hundred_k_mesh
+
+    V, F = hundred_k_mesh(meshes_dir)
+    ref = refs["homer.obj"]
+    Vc, Fc, _ = damage.cut_halfspace(V, F, _tilted(np.asarray(ref["normal"]), 20.0), 0.25)
+    src = Path(args.work) / "homer-100k-cut25.ply"
+    trimesh.Trimesh(Vc, Fc, process=False).export(src)
+    print(f"\nSpeed: repair of a {len(Vc)}-vertex input (homer subdivided twice, 25 % cut), written to disk")
+    print("| run | load | merge | detect | align | union | check | export | total (s) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for run in range(2):
+        r = repair([src], Path(args.work) / "speed-out", RepairOptions(depth=args.depth))
+        t = r.timings
+        print(f"| {run + 1} | {t['load']:.2f} | {t['merge']:.2f} | {t['detect']:.2f} | {t['align']:.2f} | {t['union']:.2f} | {t['check']:.2f} | {t['export']:.2f} | {t['total']:.2f} |", flush=True)
