@@ -82,6 +82,24 @@ def from_pymeshlab(ms):
     return np.asarray(m.vertex_matrix(), np.float64), np.asarray(m.face_matrix(), np.int64)
 
 
+def _raycasting_scene(V, F):
+    import open3d as o3d
+
+    scene = o3d.t.geometry.RaycastingScene()
+    scene.add_triangles(
+        o3d.core.Tensor(np.ascontiguousarray(V, np.float32)), o3d.core.Tensor(np.ascontiguousarray(F, np.uint32))
+    )
+    return scene
+
+
+def ray_hits(V, F, origins, directions):
+    """Distance along each ray to the first hit on ``(V, F)`` (``inf`` where none), ``(k,) float``."""
+    import open3d as o3d
+
+    rays = np.concatenate([origins, directions], axis=1).astype(np.float32)
+    return _raycasting_scene(V, F).cast_rays(o3d.core.Tensor(rays))["t_hit"].numpy().astype(np.float64)
+
+
 def closest_on_surface(V, F, Q, signed=True):
     """Exact closest points of ``Q`` on the surface ``(V, F)`` (open3d RaycastingScene).
 
@@ -104,10 +122,7 @@ def closest_on_surface(V, F, Q, signed=True):
     """
     import open3d as o3d
 
-    scene = o3d.t.geometry.RaycastingScene()
-    scene.add_triangles(
-        o3d.core.Tensor(np.ascontiguousarray(V, np.float32)), o3d.core.Tensor(np.ascontiguousarray(F, np.uint32))
-    )
+    scene = _raycasting_scene(V, F)
     q = o3d.core.Tensor(np.ascontiguousarray(Q, np.float32))
     ans = scene.compute_closest_points(q)
     points = ans["points"].numpy().astype(np.float64)
@@ -134,3 +149,27 @@ def manifold_union(parts):
     if not parts:
         return manifold3d.Manifold()
     return manifold3d.Manifold.batch_boolean(list(parts), manifold3d.OpType.Add)
+
+
+def meshlab_repair_manifold(V, F):
+    """MeshLab's repairs towards a closed 2-manifold: weld, drop duplicate faces, remove the
+    extra faces of non-manifold edges, split non-manifold vertices, close the holes this
+    leaves, orient coherently and outward.
+
+    Returns
+    -------
+    V, F : arrays
+        Check the result (e.g. :func:`to_manifold`): the repair is not guaranteed.
+    """
+    V, F = _mesh.clean(V, F)
+    ms = to_pymeshlab(V, F)
+    ms.meshing_remove_duplicate_faces()
+    ms.meshing_repair_non_manifold_edges(method="Remove Faces")
+    ms.meshing_repair_non_manifold_vertices(vertdispratio=0)
+    ms.meshing_close_holes(maxholesize=100000, selfintersection=False)
+    ms.meshing_re_orient_faces_coherently()
+    V, F = from_pymeshlab(ms)
+    V, F = _mesh.clean(V, F)
+    if _mesh.signed_volume(V, F) < 0:
+        F = _mesh.flip_winding(F)
+    return V, F

@@ -104,6 +104,14 @@ def _pymeshfix(V, F):
     return np.asarray(v, float), np.asarray(f, np.int64)
 
 
+def _try(fn, name, case, method):
+    try:
+        return fn()
+    except Exception as exc:  # a failed baseline is a result, not a crash
+        print(f"  {name} {case}: {method} failed: {exc}", flush=True)
+        return None
+
+
 def run_complete(args):
     meshes_dir = Path(args.meshes)
     refs = json.loads((meshes_dir / "planes.json").read_text())["planes"]
@@ -132,7 +140,7 @@ def run_complete(args):
                 inputs = [src]
                 Vo, Fo = _remove_cap(Vc, Fc, nrm, off, 1e-4 * diag)
                 t0 = time.perf_counter()
-                poisson = merge([Fragment("open", Vo, Fo)], depth=args.depth, force=True)
+                poisson = _try(lambda: merge([Fragment("open", Vo, Fo)], depth=args.depth, force=True), name, case, "poisson")
                 poisson_time = time.perf_counter() - t0
                 open_mesh = (Vo, Fo)
             else:
@@ -149,7 +157,7 @@ def run_complete(args):
                 _, _, sdd = _backends.closest_on_surface(Vd, Fd, dense, signed=True)
                 kept_tree = cKDTree(dense[sdd >= 0.002 * diag])
                 t0 = time.perf_counter()
-                poisson = merge([Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)], depth=args.depth)
+                poisson = _try(lambda: merge([Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)], depth=args.depth), name, case, "poisson")
                 poisson_time = time.perf_counter() - t0
                 Vall = np.concatenate([p[0] for p in pieces])
                 Fall = np.concatenate([p[1] + o for p, o in zip(pieces, np.cumsum([0] + [len(p[0]) for p in pieces[:-1]]))])
@@ -163,9 +171,9 @@ def run_complete(args):
                 ours, ours_time = None, time.perf_counter() - t0
                 print(f"  {name} {case}: repair failed: {exc}", flush=True)
             t0 = time.perf_counter()
-            fixed = _pymeshfix(*open_mesh) if level is not None else None
+            fixed = _try(lambda: _pymeshfix(*open_mesh), name, case, "pymeshfix") if level is not None else None
             fix_time = time.perf_counter() - t0
-            for method, result, elapsed in (("chrepair", ours, ours_time), ("poisson", (poisson.V, poisson.F), poisson_time), ("pymeshfix", fixed, fix_time)):
+            for method, result, elapsed in (("chrepair", ours, ours_time), ("poisson", None if poisson is None else (poisson.V, poisson.F), poisson_time), ("pymeshfix", fixed, fix_time)):
                 if result is None:
                     continue
                 metrics = evaluate(result, V, F, removed, P, n_ref, d_ref, kept_tree, diag)

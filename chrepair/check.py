@@ -98,14 +98,9 @@ def self_intersecting_faces(V, F):
 
 def min_wall_thickness(V, F, samples=4000, seed=0):
     """1st percentile of the distance from the surface inward to the opposite surface."""
-    import open3d as o3d
-
     P, N, _ = _mesh.sample_surface(V, F, samples, seed)
-    scene = o3d.t.geometry.RaycastingScene()
-    scene.add_triangles(o3d.core.Tensor(V.astype(np.float32)), o3d.core.Tensor(F.astype(np.uint32)))
     eps = 1e-6 * _mesh.bbox_diagonal(V)
-    rays = np.concatenate([P - eps * N, -N], axis=1).astype(np.float32)
-    hit = scene.cast_rays(o3d.core.Tensor(rays))["t_hit"].numpy()
+    hit = _backends.ray_hits(V, F, P - eps * N, -N)
     hit = hit[np.isfinite(hit)]
     return float(np.percentile(hit, 1)) if len(hit) else float("nan")
 

@@ -126,6 +126,21 @@ def _check(args):
     return EXIT_OK if r.printable else EXIT_FAILED
 
 
+def _batch(args):
+    from .batch import discover_objects, run_batch
+
+    objects = discover_objects(args.folder)
+    if not objects:
+        print(f"chrepair batch: error: {args.folder}: no mesh files or fragment folders", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    results = run_batch(objects, args.output, {"planes": args.planes, "depth": args.depth, "units": args.units}, args.workers, args.scheduler)
+    for r in results:
+        print(f"{r['status']:6s} {r['object']}  {r.get('error', '')}")
+    failed = sum(r["status"] != "ok" for r in results)
+    print(f"{len(results) - failed} repaired, {failed} failed; summary in {args.output}/batch.json")
+    return EXIT_OK if failed == 0 else EXIT_FAILED
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="chrepair", description="Symmetry-based repair of scanned cultural-heritage objects.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -149,6 +164,16 @@ def build_parser():
     r.add_argument("--units", default="mm", choices=["mm", "cm", "m", "in"], help="units of the input (outputs are mm)")
     r.add_argument("--scale", type=float, help="factor from input units to mm (overrides --units)")
     r.set_defaults(func=_repair)
+
+    b = sub.add_parser("batch", help="repair every object (mesh file or fragment folder) in a folder")
+    b.add_argument("folder")
+    b.add_argument("-o", "--output", required=True, help="output folder: one subfolder per object and batch.json")
+    b.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    b.add_argument("--scheduler", help="Dask scheduler address (optional; needs dask.distributed)")
+    b.add_argument("--planes", type=_planes_arg, default="best")
+    b.add_argument("--depth", type=int, default=7)
+    b.add_argument("--units", default="mm", choices=["mm", "cm", "m", "in"])
+    b.set_defaults(func=_batch)
 
     c = sub.add_parser("check", help="print-preparation checks (open edges, reversed facets, parts, volume, size, ...)")
     c.add_argument("mesh")

@@ -252,8 +252,12 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         keep_v = np.isin(labels, keep_comp)
         F = F[keep_v[F[:, 0]]]
         V, F = _mesh.clean(V, F, "<poisson>")
+    repaired = False
     if not is_watertight_manifold(V, F):
-        raise MergeError("Poisson reconstruction is not closed and 2-manifold (manifold3d rejected it)")
+        V, F = _backends.meshlab_repair_manifold(V, F)
+        repaired = True
+        if not is_watertight_manifold(V, F):
+            raise MergeError("Poisson reconstruction is not closed and 2-manifold, and MeshLab's repair did not fix it (manifold3d rejected it)")
     info = {
         "depth": int(depth),
         "points": int(len(P)),
@@ -261,6 +265,7 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         "blobs_removed": removed,
         "flipped_orientation": flipped,
         "components": int(len(keep_comp)),
+        "repaired_to_manifold": repaired,
     }
     return MergeResult(V, F, P, False, info)
 

@@ -173,6 +173,21 @@ def edges_unique(F):
     return np.unique(E, axis=0)
 
 
+def _edge_face_counts(F):
+    E = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    return np.unique(E, axis=0, return_counts=True)[1]
+
+
+def non_manifold_edge_count(F):
+    """Number of edges shared by more than two faces."""
+    return int((_edge_face_counts(F) > 2).sum())
+
+
+def open_edge_count(F):
+    """Number of edges with a single face (boundary edges)."""
+    return int((_edge_face_counts(F) == 1).sum())
+
+
 def adjacency(F, n):
     """Vertex adjacency as a symmetric boolean ``(n, n)`` sparse matrix (no diagonal)."""
     E = edges_unique(F)

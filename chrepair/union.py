@@ -162,7 +162,27 @@ def _drop_slivers(manifold, relative=1e-5):
     return manifold3d.Manifold.compose(keep), len(parts) - len(keep)
 
 
-def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None, input_tolerance=0.0):
+def _separate_pinches(V, F, distance):
+    """Move apart vertices that share a position, each towards the centroid of its faces."""
+    _, inverse, counts = np.unique(V, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.reshape(-1)
+    shared = np.flatnonzero(counts[inverse] > 1)
+    if len(shared) == 0:
+        return V, F, 0
+    centroid_sum = np.zeros_like(V)
+    degree = np.zeros(len(V))
+    C = V[F].mean(axis=1)
+    for k in range(3):
+        np.add.at(centroid_sum, F[:, k], C)
+        np.add.at(degree, F[:, k], 1)
+    V = V.copy()
+    direction = centroid_sum[shared] / np.maximum(degree[shared], 1)[:, None] - V[shared]
+    length = np.linalg.norm(direction, axis=1, keepdims=True)
+    V[shared] += distance * direction / np.maximum(length, 1e-300)
+    return V, F, len(shared)
+
+
+def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None):
     """``(O − K) ∪ (R ∩ K)`` for each aligned reflection ``R`` in turn.
 
     Parameters
@@ -189,16 +209,13 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
         When manifold3d rejects an input or the result.
     """
     if weld_tolerance is None:
-        weld_tolerance = 1e-5 * _mesh.bbox_diagonal(O_V)
+        weld_tolerance = 1e-7 * _mesh.bbox_diagonal(O_V)
     grow = 0.1 * tau
     try:
         replica = _backends.to_manifold(O_V, O_F, "merged mesh")
         all_regions = []
         for k, (R_V, R_F) in enumerate(reflections):
             R = _backends.to_manifold(R_V, R_F, f"reflection {k}")
-            if input_tolerance:
-                R = R.set_tolerance(input_tolerance)
-                replica = replica.set_tolerance(input_tolerance)
             hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area)
             all_regions.append(regions)
             if not hulls:
@@ -224,4 +241,10 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
     if replica.is_empty():
         raise UnionError("manifold3d union produced an empty result")
     V, F = _backends.from_manifold(replica)
-    return V, F, all_regions, {"sliver_shells_removed": dropped, "weld_tolerance": weld_tolerance}
+    # STL readers and slicers weld vertices by position; where the boolean
+    # left two sheets meeting at one position (a pinch), welding would make
+    # the edges there non-manifold.  Each copy of a shared position is moved
+    # 1e-6 of the diagonal towards its own faces, so welding keeps the
+    # manifold's topology.
+    V, F, pinched = _separate_pinches(V, F, 1e-6 * _mesh.bbox_diagonal(O_V))
+    return V, F, all_regions, {"sliver_shells_removed": dropped, "weld_tolerance": weld_tolerance, "pinched_vertices_separated": int(pinched)}

@@ -193,3 +193,22 @@ def test_point_cloud_with_normals_is_merged_watertight(tmp_path, mesh_path):
 def test_check_command_on_an_open_mesh(mesh_path, tmp_path):
     proc = subprocess.run([sys.executable, "-m", "chrepair", "check", str(mesh_path("teapot.obj"))], capture_output=True, text=True)
     assert proc.returncode == 4 and "open_edges" in proc.stdout and "printable = False" in proc.stdout
+
+
+def test_batch_one_bad_object_does_not_stop_the_others(tmp_path, mesh_path):
+    from chrepair.batch import discover_objects, run_batch
+
+    scans = tmp_path / "scans"
+    scans.mkdir()
+    V, F = load_mesh(mesh_path("spot.obj"))
+    Vc, Fc, _ = damage.cut_halfspace(V, F, [0.9, 0.0, -0.43], 0.2)
+    trimesh.Trimesh(Vc, Fc).export(scans / "a-spot-cut.ply")
+    (scans / "b-broken.obj").write_text("this is not an obj\n")
+    objects = discover_objects(scans)
+    assert [o.name for o in objects] == ["a-spot-cut.ply", "b-broken.obj"]
+    results = run_batch(objects, tmp_path / "out", workers=2)
+    assert [r["status"] for r in results] == ["ok", "failed"]
+    assert "b-broken.obj" in results[1]["error"]
+    assert (tmp_path / "out" / "a-spot-cut" / "replica.stl").exists()
+    assert not (tmp_path / "out" / "b-broken" / "replica.stl").exists()
+    assert json.loads((tmp_path / "out" / "batch.json").read_text())[0]["status"] == "ok"

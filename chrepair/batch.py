@@ -1,0 +1,80 @@
+"""Batch repair of many objects, one process per object.
+
+Each object is a mesh file or a folder of fragments.  Objects run in separate
+worker processes (pymeshlab is not thread-safe and library objects do not
+pickle: only paths and JSON cross the process boundary); a failing object is
+recorded with its error and never stops the others.  With ``scheduler`` the
+same function runs on a Dask cluster (``dask.distributed``, optional).
+"""
+import concurrent.futures
+import json
+import multiprocessing
+import time
+import traceback
+from pathlib import Path
+
+from .io import MESH_FORMATS, write_text_atomic
+
+
+def discover_objects(root):
+    """Objects under ``root``: each mesh file and each folder of mesh files directly inside it."""
+    root = Path(root)
+    objects = []
+    for p in sorted(root.iterdir()):
+        if p.is_file() and p.suffix.lower() in MESH_FORMATS:
+            objects.append(p)
+        elif p.is_dir() and any(f.suffix.lower() in MESH_FORMATS for f in p.iterdir()):
+            objects.append(p)
+    return objects
+
+
+def repair_one(obj, outdir, options_dict):
+    """Repair one object; returns a JSON-ready status (never raises)."""
+    from . import _threads  # noqa: F401
+    from .repair import RepairOptions, repair
+
+    t0 = time.perf_counter()
+    try:
+        report = repair([obj], outdir, RepairOptions(**options_dict))
+        return {"object": str(obj), "status": "ok", "outdir": str(outdir), "seconds": time.perf_counter() - t0,
+                "volume": report.volumes["replica"], "added_area": report.areas["added"], "warnings": report.warnings}
+    except Exception as exc:  # recorded, not raised: one bad object never stops the batch
+        return {"object": str(obj), "status": "failed", "error": f"{type(exc).__name__}: {exc}", "seconds": time.perf_counter() - t0,
+                "traceback": traceback.format_exc(limit=3)}
+
+
+def run_batch(objects, outroot, options_dict=None, workers=2, scheduler=None):
+    """Repair every object into ``outroot/<object name>``; write ``outroot/batch.json``.
+
+    Parameters
+    ----------
+    objects : list of Path
+    outroot : str or Path
+    options_dict : dict
+        Fields of :class:`chrepair.repair.RepairOptions`.
+    workers : int
+        Worker processes on this machine.
+    scheduler : str, optional
+        Address of a Dask scheduler; the objects are mapped over the cluster.
+
+    Returns
+    -------
+    list of dict
+        One status per object, in input order.
+    """
+    outroot = Path(outroot)
+    outroot.mkdir(parents=True, exist_ok=True)
+    options_dict = options_dict or {}
+    jobs = [(str(o), str(outroot / Path(o).stem), options_dict) for o in objects]
+    if scheduler:
+        from dask.distributed import Client
+
+        with Client(scheduler) as client:
+            futures = client.map(repair_one, *zip(*jobs), pure=False)
+            results = client.gather(futures)
+    else:
+        ctx = multiprocessing.get_context("spawn")  # fresh interpreters: no inherited library state
+        with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            results = list(pool.map(repair_one, *zip(*jobs)))
+    write_text_atomic(outroot / "batch.json", json.dumps(results, indent=1) + "\n")
+    return results
