@@ -230,7 +230,8 @@ def main(argv=None):
     c.add_argument("--work", default="bench-out", help="folder for the damaged inputs")
     c.add_argument("--no-speed", dest="speed", action="store_false")
     c.add_argument("--out", help="write all rows as JSON here")
-    c.set_defaults(func=bench_complete.run_complete)
+    c.add_argument("--speed-only", action="store_true", help="only time the repair of a 100k-vertex input")
+    c.set_defaults(func=lambda a: bench_complete.run_speed(a) if a.speed_only else bench_complete.run_complete(a))
     args = parser.parse_args(argv)
     return args.func(args)
 

@@ -8,7 +8,9 @@ two baselines a user would try:
 - Poisson alone: the cut's flat cap deleted and the hole closed by screened
   Poisson (for fragments: the Poisson merge of the fragments);
 - pymeshfix hole filling of the same open mesh (optional, GPL: used only
-  when installed).
+  when installed);
+- for reference, the naive completion chrepair avoids: the input united
+  with its whole aligned mirror image (same plane and alignment).
 
 Measured with exact point-to-surface distances (open3d RaycastingScene) on
 samples of the complete mesh:
@@ -95,6 +97,18 @@ def evaluate(result, V, F, removed_mask, P, n_ref, d_ref, kept_tree, diag):
     }
 
 
+def whole_union(V, F, plane):
+    """The naive completion: the object united with its whole aligned mirror image."""
+    from .align import align_reflection, apply_transform, reflect_mesh
+
+    n, d = np.asarray(plane["normal"], float), float(plane["offset"])
+    Vr, Fr = reflect_mesh(V, F, n, d)
+    al = align_reflection(V, F, n, d)
+    if al.accepted:
+        Vr = apply_transform(Vr, al.correction)
+    return _backends.from_manifold(_backends.to_manifold(V, F) + _backends.to_manifold(Vr, Fr))
+
+
 def _pymeshfix(V, F):
     try:
         import pymeshfix
@@ -110,6 +124,14 @@ def _try(fn, name, case, method):
     except Exception as exc:  # a failed baseline is a result, not a crash
         print(f"  {name} {case}: {method} failed: {exc}", flush=True)
         return None
+
+
+def run_speed(args):
+    meshes_dir = Path(args.meshes)
+    refs = json.loads((meshes_dir / "planes.json").read_text())["planes"]
+    Path(args.work).mkdir(parents=True, exist_ok=True)
+    speed(meshes_dir, refs, args)
+    return 0
 
 
 def run_complete(args):
@@ -170,10 +192,15 @@ def run_complete(args):
             except Exception as exc:  # a failed case is a result, not a crash
                 ours, ours_time = None, time.perf_counter() - t0
                 print(f"  {name} {case}: repair failed: {exc}", flush=True)
+            naive, naive_time = None, 0.0
+            if ours is not None and level is not None:
+                t0 = time.perf_counter()
+                naive = _try(lambda: whole_union(Vc, Fc, report.planes[0]), name, case, "whole-union")
+                naive_time = time.perf_counter() - t0
             t0 = time.perf_counter()
             fixed = _try(lambda: _pymeshfix(*open_mesh), name, case, "pymeshfix") if level is not None else None
             fix_time = time.perf_counter() - t0
-            for method, result, elapsed in (("chrepair", ours, ours_time), ("poisson", None if poisson is None else (poisson.V, poisson.F), poisson_time), ("pymeshfix", fixed, fix_time)):
+            for method, result, elapsed in (("chrepair", ours, ours_time), ("poisson", None if poisson is None else (poisson.V, poisson.F), poisson_time), ("pymeshfix", fixed, fix_time), ("whole-union", naive, naive_time)):
                 if result is None:
                     continue
                 metrics = evaluate(result, V, F, removed, P, n_ref, d_ref, kept_tree, diag)
@@ -197,7 +224,7 @@ def print_table(rows):
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     cases = sorted({r["case"] for r in rows}, key=lambda c: (c == "fragments", c))
     for case in cases:
-        for method in ("chrepair", "poisson", "pymeshfix"):
+        for method in ("chrepair", "poisson", "pymeshfix", "whole-union"):
             rs = [r for r in rows if r["case"] == case and r["method"] == method]
             if not rs:
                 continue
@@ -213,14 +240,14 @@ def print_table(rows):
 def speed(meshes_dir, refs, args):
     import trimesh
 
-    from .bench import hundred_k_mesh
-
-    V, F = hundred_k_mesh(meshes_dir)
-    ref = refs["homer.obj"]
-    Vc, Fc, _ = damage.cut_halfspace(V, F, _tilted(np.asarray(ref["normal"]), 20.0), 0.25)
-    src = Path(args.work) / "homer-100k-cut25.ply"
+    V, F = load_mesh(Path(meshes_dir) / "cheburashka.obj")
+    m = trimesh.Trimesh(V, F, process=False).subdivide().subdivide()
+    V, F = np.asarray(m.vertices), np.asarray(m.faces)
+    ref = refs["cheburashka.obj"]
+    Vc, Fc, _ = damage.cut_halfspace(V, F, _tilted(np.asarray(ref["normal"]), 20.0), 0.05)
+    src = Path(args.work) / "cheburashka-100k-cut5.ply"
     trimesh.Trimesh(Vc, Fc, process=False).export(src)
-    print(f"\nSpeed: repair of a {len(Vc)}-vertex input (homer subdivided twice, 25 % cut), written to disk")
+    print(f"\nSpeed: repair of a {len(Vc)}-vertex input (cheburashka subdivided twice, 5 % cut), written to disk")
     print("| run | load | merge | detect | align | union | check | export | total (s) |")
     print("|---|---|---|---|---|---|---|---|---|")
     for run in range(2):

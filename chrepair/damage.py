@@ -10,21 +10,6 @@ from . import backends as _backends
 from . import mesh as _mesh
 
 
-def _removed_share(P, inside_fn, radius):
-    return float(inside_fn(P, radius).mean())
-
-
-def _solve_share(P, inside_fn, share, lo, hi, iterations=40):
-    """Bisection on the region size so that ``share`` of the samples fall inside."""
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        if _removed_share(P, inside_fn, mid) < share:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
-
-
 def halfspace_region(V, F, normal, share, samples=40000, seed=1):
     """The half-space ``normal . x > c`` holding ``share`` of the surface area.
 

@@ -29,7 +29,6 @@ from scipy.spatial import ConvexHull, cKDTree
 from . import curvature as _curvature
 from . import mesh as _mesh
 from . import spectral as _spectral
-from .errors import MeshError
 
 
 @dataclasses.dataclass
@@ -750,8 +749,10 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     Example
     -------
     >>> import trimesh
-    >>> box = trimesh.creation.box(extents=(1.0, 2.0, 3.0)).subdivide().subdivide()
-    >>> res = detect_symmetry(box.vertices, box.faces, rule="all")  # doctest: +SKIP
+    >>> box = trimesh.creation.box(extents=(1.0, 1.6, 2.3)).subdivide().subdivide().subdivide()
+    >>> plane = detect_symmetry(box.vertices, box.faces).planes[0]
+    >>> np.round(np.abs(plane.normal), 3).tolist(), round(abs(plane.offset), 3)
+    ([0.0, 0.0, 1.0], 0.0)
     """
     if rule not in ("best", "all"):
         raise ValueError("rule must be 'best' or 'all'")
