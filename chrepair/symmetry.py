@@ -213,7 +213,9 @@ class SymmetryResult:
     Attributes
     ----------
     planes : list of SymmetryPlane
-        Sorted by weight, heaviest first; empty when none was found.
+        Sorted by weight, heaviest first (the selection itself may use the
+        re-scored overlap, see ``DetectorParams.rescore``); empty when none
+        was found.
     reason : str or None
         Why no plane was found (``None`` when planes were found).
     timings : dict
@@ -490,7 +492,7 @@ def _query_radius(a, params, samples, cos_min, support):
     return np.sqrt(params.theta**2 + ((2 * a + params.theta) * tan_max) ** 2)
 
 
-def vote(samples, extreme_points, n, d, params, stride=1):
+def vote(samples, extreme_points, n, d, params):
     """Accumulated weight of one candidate plane (Eq. 9), without enumerating all pairs.
 
     A pair can pass the tests only if ``r`` lies near the reflection ``q'`` of
@@ -510,9 +512,6 @@ def vote(samples, extreme_points, n, d, params, stride=1):
         Unit plane normal.
     d : float
     params : DetectorParams
-    stride : int
-        Use every ``stride``-th positive-side sample only (a cheap estimate,
-        about ``1/stride`` of the vote, for screening).
 
     Returns
     -------
@@ -520,14 +519,14 @@ def vote(samples, extreme_points, n, d, params, stride=1):
     support : float
     """
     support = plane_support(extreme_points, n, d)
-    return _vote_core(samples, n, samples.X @ n + d, support, params, stride), support
+    return _vote_core(samples, n, samples.X @ n + d, support, params), support
 
 
-def _vote_core(samples, n, dist, support, params, stride=1):
+def _vote_core(samples, n, dist, support, params):
     # The support's bounding planes pass through extreme vertices; samples
     # within half a spacing of them count as inside (see docs/algorithm.md).
     inside = np.abs(dist) < support + 0.5 * samples.spacing
-    pos = np.flatnonzero(inside & (dist > 0))[::stride]
+    pos = np.flatnonzero(inside & (dist > 0))
     if len(pos) == 0:
         return 0.0
     cos_min = _orientation_cos_min(params)
@@ -863,9 +862,10 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     registration = MirrorRegistration(P, Np)
     if params.rescore > 0:
         # Improvement beyond the paper: refine the heaviest distinct
-        # candidates first and apply the selection rule to the votes of the
-        # refined planes (a voted plane through two keypoints can be a few
-        # degrees off, which costs it many mirror pairs).
+        # candidates first and apply the selection rule to the share of the
+        # surface each refined plane maps onto the surface (a local symmetry,
+        # such as the mid-plane of a thin ear, can out-vote the global one
+        # on a cut mesh; see docs/algorithm.md).
         voted = np.flatnonzero(weights > 0)
         keep, _ = merge_planes(normals[voted], offsets[voted], weights[voted], params.merge_angle, params.merge_offset)
         pool = voted[keep][: params.rescore]
@@ -880,7 +880,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
         err, overlap = registration.mirror_error(n1, d1)
         final_weight = vote(samples, extreme, n1, d1, params)[0] if params.rescore > 0 else weights[c]
         score = overlap if params.rescore > 0 else final_weight
-        found.append({"c": int(c), "n": n1, "d": d1, "refined": refined, "weight": float(final_weight), "score": float(score)})
+        found.append({"c": int(c), "n": n1, "d": d1, "refined": refined, "weight": float(final_weight), "score": float(score), "error": err, "overlap": overlap})
     # refined planes may converge onto one another: merge, then apply the rule
     fw = np.array([f["score"] for f in found])
     keep, sizes = merge_planes(np.array([f["n"] for f in found]), np.array([f["d"] for f in found]), fw, params.merge_angle, params.merge_offset)
@@ -899,7 +899,6 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
         c = f["c"]
         i, j = pairs[c]
         _, vid = full_tree.query(Vp[kp[[i, j]]])
-        err, inliers = registration.mirror_error(f["n"], f["d"])
         n_in, d_in = _to_input_frame(f["n"], f["d"], center, scale)
         nv, dv = _to_input_frame(normals[c], offsets[c], center, scale)
         planes.append(
@@ -913,12 +912,11 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
                 voted_offset=dv,
                 voted_weight=float(weights[c]),
                 refined=bool(f["refined"]),
-                mirror_error=err,
-                inlier_fraction=inliers,
+                mirror_error=f["error"],
+                inlier_fraction=f["overlap"],
                 merged=int(f["merged"]),
             )
         )
-    if params.rescore == 0:
-        planes.sort(key=lambda p: -p.weight)
+    planes.sort(key=lambda p: -p.weight)
     timings["total"] = time.perf_counter() - t_start
     return SymmetryResult(planes, None, timings, stats, param_dict)
