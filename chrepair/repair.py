@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from . import __version__
 from . import backends as _backends
@@ -22,7 +23,7 @@ from .align import align_reflection, apply_transform, reflect_mesh
 from .check import check_mesh
 from .merge import load_inputs, merge
 from .symmetry import DetectorParams, detect_symmetry
-from .union import compose_replica
+from .union import UnionError, compose_replica
 
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
 OUTPUT_FILES = ("replica.stl", "replica.3mf", "replica.ply", "overlay.ply", "overlay.glb", "deviation.ply", "before_after.png", "report.json")
@@ -221,17 +222,13 @@ def repair(inputs, outdir, options=None):
     timings["union"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    real = merged.real_points
-    from scipy.spatial import cKDTree
-
-    d_real = cKDTree(real).query(V[F].mean(axis=1))[0]
+    d_real = cKDTree(merged.real_points).query(V[F].mean(axis=1))[0]
     added = d_real > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
-    check = check_mesh(V * scale, F)
+    # check what is written: STL and PLY store float32 coordinates
+    check = check_mesh((V * scale).astype(np.float32).astype(np.float64), F)
     timings["check"] = time.perf_counter() - t0
     if not check.solid:
-        from .union import UnionError
-
         raise UnionError(f"the replica is not a valid closed solid: {check.to_dict()}")
     warnings = []
     if check.self_intersecting_faces:

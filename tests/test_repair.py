@@ -41,8 +41,9 @@ def test_sample_replica_is_watertight_manifold_and_one_part(sample_run):
     c = check_mesh(V, F)
     assert c.watertight and c.open_edges == 0 and c.non_manifold_edges == 0 and c.reversed_facets == 0
     assert c.parts == 1 and c.manifold3d_status == "NoError" and c.solid
-    # known defect: sliver triangles along the seam are flagged by MeshLab's
-    # self-intersection test; keep them rare
+    # known defect (docs/repair.md): sliver triangles along the seam; in the
+    # float32 coordinates written MeshLab's test flags none on this sample,
+    # in float64 about 0.1 % of the faces.  Keep them rare at the least.
     assert c.self_intersecting_faces <= 0.002 * c.faces
     backends.to_manifold(V, F)  # manifold3d accepts it after welding
     assert report.volumes["replica"] >= report.volumes["input"]
