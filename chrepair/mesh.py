@@ -243,3 +243,35 @@ def sample_surface(V, F, count, seed=0):
 def flip_winding(F):
     """Reverse the orientation of every face, ``(m, 3) int``."""
     return np.ascontiguousarray(F[:, ::-1])
+
+
+def separate_coincident_vertices(V, F, distance):
+    """Move apart distinct vertices that share a position, each towards the centroid of its faces.
+
+    Booleans can return two sheets that meet at one position with separate
+    vertex indices (valid topology); an STL reader, welding by position,
+    would make that point non-manifold.
+
+    Returns
+    -------
+    V : (n, 3) float
+    F : (m, 3) int
+    moved : int
+        Number of vertices moved.
+    """
+    _, inverse, counts = np.unique(V, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.reshape(-1)
+    shared = np.flatnonzero(counts[inverse] > 1)
+    if len(shared) == 0:
+        return V, F, 0
+    centroid_sum = np.zeros_like(V)
+    degree = np.zeros(len(V))
+    C = V[F].mean(axis=1)
+    for k in range(3):
+        np.add.at(centroid_sum, F[:, k], C)
+        np.add.at(degree, F[:, k], 1)
+    V = V.copy()
+    direction = centroid_sum[shared] / np.maximum(degree[shared], 1)[:, None] - V[shared]
+    length = np.linalg.norm(direction, axis=1, keepdims=True)
+    V[shared] += distance * direction / np.maximum(length, 1e-300)
+    return V, F, len(shared)

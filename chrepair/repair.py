@@ -225,8 +225,14 @@ def repair(inputs, outdir, options=None):
     d_real = cKDTree(merged.real_points).query(V[F].mean(axis=1))[0]
     added = d_real > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
-    # check what is written: STL and PLY store float32 coordinates
-    check = check_mesh((V * scale).astype(np.float32).astype(np.float64), F)
+    # Check what is written: STL and PLY store float32 coordinates, and
+    # rounding can make distinct vertices coincide; those are moved apart
+    # by 1e-6 of the diagonal before the final rounding.
+    Vmm = (V * scale).astype(np.float32).astype(np.float64)
+    Vmm, F, rounded_apart = _mesh.separate_coincident_vertices(Vmm, F, 1e-6 * diag * scale)
+    Vmm = Vmm.astype(np.float32).astype(np.float64)
+    union_info["coincident_after_rounding_separated"] = int(rounded_apart)
+    check = check_mesh(Vmm, F)
     timings["check"] = time.perf_counter() - t0
     if not check.solid:
         raise UnionError(f"the replica is not a valid closed solid: {check.to_dict()}")
@@ -268,7 +274,7 @@ def repair(inputs, outdir, options=None):
         files=list(OUTPUT_FILES),
     )
     json.dumps(report.to_dict())  # fails here, before any file is written, if not serialisable
-    report.replica = (V * scale, F)
+    report.replica = (Vmm, F)
     if outdir is None:
         report.files = []
         timings["total"] = time.perf_counter() - t_all
@@ -281,7 +287,6 @@ def repair(inputs, outdir, options=None):
     t0 = time.perf_counter()
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
-    Vmm = V * scale
     _export.write_before_after(out / "before_after.png", (Vb, Fb), (Vmm, F), added)
     _export.write_stl(out / "replica.stl", Vmm, F)
     _export.write_3mf(out / "replica.3mf", Vmm, F)

@@ -162,26 +162,6 @@ def _drop_slivers(manifold, relative=1e-5):
     return manifold3d.Manifold.compose(keep), len(parts) - len(keep)
 
 
-def _separate_pinches(V, F, distance):
-    """Move apart vertices that share a position, each towards the centroid of its faces."""
-    _, inverse, counts = np.unique(V, axis=0, return_inverse=True, return_counts=True)
-    inverse = inverse.reshape(-1)
-    shared = np.flatnonzero(counts[inverse] > 1)
-    if len(shared) == 0:
-        return V, F, 0
-    centroid_sum = np.zeros_like(V)
-    degree = np.zeros(len(V))
-    C = V[F].mean(axis=1)
-    for k in range(3):
-        np.add.at(centroid_sum, F[:, k], C)
-        np.add.at(degree, F[:, k], 1)
-    V = V.copy()
-    direction = centroid_sum[shared] / np.maximum(degree[shared], 1)[:, None] - V[shared]
-    length = np.linalg.norm(direction, axis=1, keepdims=True)
-    V[shared] += distance * direction / np.maximum(length, 1e-300)
-    return V, F, len(shared)
-
-
 def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None):
     """``(O − K) ∪ (R ∩ K)`` for each aligned reflection ``R`` in turn.
 
@@ -246,5 +226,5 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
     # the edges there non-manifold.  Each copy of a shared position is moved
     # 1e-6 of the diagonal towards its own faces, so welding keeps the
     # manifold's topology.
-    V, F, pinched = _separate_pinches(V, F, 1e-6 * _mesh.bbox_diagonal(O_V))
+    V, F, pinched = _mesh.separate_coincident_vertices(V, F, 1e-6 * _mesh.bbox_diagonal(O_V))
     return V, F, all_regions, {"sliver_shells_removed": dropped, "weld_tolerance": weld_tolerance, "pinched_vertices_separated": int(pinched)}
