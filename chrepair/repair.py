@@ -19,6 +19,7 @@ from . import __version__
 from . import backends as _backends
 from . import export as _export
 from . import mesh as _mesh
+from ._json import jsonable
 from .align import align_reflection, apply_transform, reflect_mesh
 from .check import check_mesh
 from .merge import load_inputs, merge
@@ -108,23 +109,7 @@ class RepairReport:
 
     def to_dict(self):
         out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "replica"}
-        return _jsonable(out)
-
-
-def _jsonable(v):
-    if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
-    if isinstance(v, np.ndarray):
-        return _jsonable(v.tolist())
-    if isinstance(v, (np.floating, float)):
-        return float(v) if np.isfinite(v) else None
-    if isinstance(v, np.integer):
-        return int(v)
-    if isinstance(v, np.bool_):
-        return bool(v)
-    return v
+        return jsonable(out)
 
 
 def _versions():
@@ -268,7 +253,7 @@ def repair(inputs, outdir, options=None):
         areas=areas,
         check=check.to_dict(),
         timings=timings,
-        parameters=_jsonable(dataclasses.asdict(options)),
+        parameters=jsonable(dataclasses.asdict(options)),
         versions=_versions(),
         scale_to_output=scale,
         files=list(OUTPUT_FILES),

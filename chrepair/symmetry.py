@@ -28,6 +28,7 @@ from scipy.spatial import ConvexHull, cKDTree
 
 from . import curvature as _curvature
 from . import mesh as _mesh
+from ._json import jsonable
 from . import spectral as _spectral
 
 
@@ -195,7 +196,7 @@ class SymmetryPlane:
 
     def to_dict(self):
         """JSON-ready dictionary."""
-        return {k: _jsonable(v) for k, v in dataclasses.asdict(self).items()}
+        return {k: jsonable(v) for k, v in dataclasses.asdict(self).items()}
 
     @property
     def n(self):
@@ -238,23 +239,9 @@ class SymmetryResult:
         if self.reason is not None:
             out["reason"] = self.reason
         out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
-        out["stats"] = _jsonable(self.stats)
-        out["params"] = _jsonable(self.params)
+        out["stats"] = jsonable(self.stats)
+        out["params"] = jsonable(self.params)
         return out
-
-
-def _jsonable(value):
-    if isinstance(value, dict):
-        return {k: _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, (np.floating, float)):
-        return None if not np.isfinite(value) else float(value)
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
 
 
 # --------------------------------------------------------------------------
