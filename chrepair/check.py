@@ -57,7 +57,7 @@ class CheckReport:
     manifold3d_status: str
 
     def to_dict(self):
-        return dataclasses.asdict(self)
+        return dataclasses.asdict(self) | {"solid": self.solid, "printable": self.printable}
 
     faces: int = 0
 

@@ -118,11 +118,10 @@ def _check(args):
     r = check_mesh(V, F)
     for k, v in r.to_dict().items():
         print(f"{k} = {v}")
-    print(f"printable = {r.printable}")
     if args.json:
         from .io import write_text_atomic
 
-        write_text_atomic(args.json, json.dumps(r.to_dict() | {"printable": r.printable}, indent=1) + "\n")
+        write_text_atomic(args.json, json.dumps(r.to_dict(), indent=1) + "\n")
     return EXIT_OK if r.printable else EXIT_FAILED
 
 

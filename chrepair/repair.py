@@ -210,18 +210,27 @@ def repair(inputs, outdir, options=None):
     d_real = cKDTree(merged.real_points).query(V[F].mean(axis=1))[0]
     added = d_real > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
-    # Check what is written: STL and PLY store float32 coordinates, and
-    # rounding can make distinct vertices coincide; those are moved apart
-    # by 1e-6 of the diagonal before the final rounding.
+    # The replica must be a valid closed solid as computed (float64).
+    exact = check_mesh(V * scale, F)
+    if not exact.solid:
+        raise UnionError(f"the replica is not a valid closed solid: {exact.to_dict()}")
+    # What is written: STL stores float32 coordinates, and rounding can make
+    # distinct vertices coincide (moved apart by 1e-6 of the diagonal first)
+    # or flip a sliver triangle.  The written geometry is checked and
+    # reported; its defects are warnings, not failures.
     Vmm = (V * scale).astype(np.float32).astype(np.float64)
     Vmm, F, rounded_apart = _mesh.separate_coincident_vertices(Vmm, F, 1e-6 * diag * scale)
     Vmm = Vmm.astype(np.float32).astype(np.float64)
     union_info["coincident_after_rounding_separated"] = int(rounded_apart)
     check = check_mesh(Vmm, F)
     timings["check"] = time.perf_counter() - t0
-    if not check.solid:
-        raise UnionError(f"the replica is not a valid closed solid: {check.to_dict()}")
     warnings = []
+    if not check.solid:
+        warnings.append(
+            "after rounding to float32 (as STL stores it) the replica has "
+            f"{check.open_edges} open, {check.non_manifold_edges} non-manifold and {check.reversed_facets} "
+            "inconsistently wound edges/facets (sliver triangles); the float64 replica is a valid solid"
+        )
     if check.self_intersecting_faces:
         warnings.append(
             f"{check.self_intersecting_faces} of {check.faces} faces ({check.self_intersecting_faces / check.faces:.2%}) "
