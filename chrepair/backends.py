@@ -23,15 +23,20 @@ def to_manifold(V, F, source="<array>"):
         When manifold3d rejects the mesh; the message names the status
         (e.g. ``NotManifold``).
     """
+    result, status = manifold_with_status(V, F, source)
+    if status != "NoError":
+        raise MeshError(source, f"manifold3d rejected the mesh: {status} (it must be closed, 2-manifold and consistently wound)")
+    return result
+
+
+def manifold_with_status(V, F, source="<array>"):
+    """The ``manifold3d.Manifold`` of a welded mesh and manifold3d's status name (``"NoError"`` when valid)."""
     import manifold3d
 
     V, F = _mesh.clean(V, F, source)
     mesh = manifold3d.Mesh64(vert_properties=np.ascontiguousarray(V, np.float64), tri_verts=np.ascontiguousarray(F, np.uint64))
     result = manifold3d.Manifold(mesh)
-    status = result.status()
-    if status != manifold3d.Error.NoError:
-        raise MeshError(source, f"manifold3d rejected the mesh: {status.name} (it must be closed, 2-manifold and consistently wound)")
-    return result
+    return result, result.status().name
 
 
 def from_manifold(manifold):

@@ -8,7 +8,6 @@ and median times, plus per-stage times and the speed on a 100k-vertex mesh.
 """
 import argparse
 import json
-import math
 import statistics
 import sys
 import time
@@ -53,14 +52,6 @@ def principal_plane_baseline(V, F, samples=8000):
     return n, -float(n @ centroid)
 
 
-def _tilted(normal, degrees, seed):
-    rng = np.random.default_rng(seed)
-    n = np.asarray(normal, float)
-    perp = np.cross(n, rng.normal(size=3))
-    perp /= np.linalg.norm(perp)
-    return math.cos(math.radians(degrees)) * n + math.sin(math.radians(degrees)) * perp
-
-
 def damage_cases(V, F, ref, level):
     """The damaged versions of one mesh at one level (share of surface removed).
 
@@ -76,7 +67,7 @@ def damage_cases(V, F, ref, level):
         yield "complete", V, F
         return
     for kind, tilt, seed in (("broken-half-15", 15, 1), ("broken-half-30", 30, 2), ("oblique-60", 60, 3), ("oblique-90", 90, 4)):
-        direction = _tilted(n_ref if seed % 2 else -n_ref, tilt, seed)
+        direction = damage.tilted(n_ref if seed % 2 else -n_ref, tilt, seed)
         Vc, Fc, _ = damage.cut_halfspace(V, F, direction, share)
         yield kind, Vc, Fc
     P, _, _ = _mesh.sample_surface(V, F, 2000, seed=7)

@@ -42,13 +42,6 @@ from .symmetry import reflect_points
 BILATERAL = ["cow.obj", "spot.obj", "homer.obj", "cheburashka.obj"]
 
 
-def _tilted(n, degrees):
-    n = np.asarray(n, float)
-    perp = np.cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0])
-    perp /= np.linalg.norm(perp)
-    return np.cos(np.radians(degrees)) * n + np.sin(np.radians(degrees)) * perp
-
-
 def _remove_cap(V, F, normal, offset, tol):
     """Delete the faces of a boolean cut's flat cap (the hole a user would fill)."""
     C = V[F].mean(axis=1)
@@ -150,7 +143,7 @@ def run_complete(args):
         cases = [(f"cut-{lv}", lv) for lv in args.levels] + ([("fragments", None)] if args.fragments else [])
         for case, level in cases:
             if level is not None:
-                direction = _tilted(n_ref, 20.0)
+                direction = damage.tilted(n_ref, 20.0)
                 Vc, Fc, region = damage.cut_halfspace(V, F, direction, level / 100.0)
                 nrm, off = np.asarray(region["normal"]), region["offset"]
                 removed = P @ nrm > off
@@ -244,7 +237,7 @@ def speed(meshes_dir, refs, args):
     m = trimesh.Trimesh(V, F, process=False).subdivide().subdivide()
     V, F = np.asarray(m.vertices), np.asarray(m.faces)
     ref = refs["cheburashka.obj"]
-    Vc, Fc, _ = damage.cut_halfspace(V, F, _tilted(np.asarray(ref["normal"]), 20.0), 0.05)
+    Vc, Fc, _ = damage.cut_halfspace(V, F, damage.tilted(ref["normal"], 20.0), 0.05)
     src = Path(args.work) / "cheburashka-100k-cut5.ply"
     trimesh.Trimesh(Vc, Fc, process=False).export(src)
     print(f"\nSpeed: repair of a {len(Vc)}-vertex input (cheburashka subdivided twice, 5 % cut), written to disk")

@@ -9,6 +9,7 @@ import numpy as np
 
 from . import backends as _backends
 from . import mesh as _mesh
+from .errors import MeshError
 
 
 @dataclasses.dataclass
@@ -64,7 +65,7 @@ class CheckReport:
     @property
     def solid(self):
         """Watertight, accepted by manifold3d, one or more closed shells of positive volume."""
-        return self.watertight and self.volume > 0 and self.manifold3d_status == "NoError"
+        return is_solid_fields(self.watertight, self.volume, self.manifold3d_status)
 
     @property
     def printable(self):
@@ -125,33 +126,55 @@ def check_mesh(V, F):
     >>> r.watertight, r.parts, round(r.volume), r.size
     (True, 1, 6000, [10.0, 20.0, 30.0])
     """
-    import manifold3d
-
     V = np.asarray(V, float)
     F = np.asarray(F, np.int64)
-    Vw, inverse = np.unique(V, axis=0, return_inverse=True)
-    Fw = inverse.reshape(-1)[F]
-    coincident = len(V) - len(Vw)
-    open_edges, non_manifold, reversed_facets = _edge_stats(Fw)
-    from scipy.sparse.csgraph import connected_components
-
-    parts = connected_components(_mesh.adjacency(Fw, len(Vw)), directed=False)[0] - int(np.sum(np.bincount(Fw.reshape(-1), minlength=len(Vw)) == 0))
-    try:
-        status = _backends.to_manifold(V, F).status().name
-    except ValueError as exc:
-        status = str(exc).split("rejected the mesh: ")[-1].split(" ")[0]
+    Vw, Fw, solid = _solid_fields(V, F)
     return CheckReport(
-        open_edges=open_edges,
-        non_manifold_edges=non_manifold,
-        reversed_facets=reversed_facets,
-        parts=int(parts),
-        volume=_mesh.signed_volume(Vw, Fw),
+        **solid,
         area=_mesh.surface_area(Vw, Fw),
         size=(Vw.max(axis=0) - Vw.min(axis=0)).tolist(),
         self_intersecting_faces=self_intersecting_faces(Vw, Fw),
         min_wall_thickness=min_wall_thickness(Vw, Fw),
-        coincident_vertices=int(coincident),
-        watertight=open_edges == 0 and non_manifold == 0 and reversed_facets == 0,
-        manifold3d_status=status if status else manifold3d.Error.NoError.name,
         faces=int(len(Fw)),
     )
+
+
+def _solid_fields(V, F):
+    """Welded mesh and the fields :attr:`CheckReport.solid` depends on (the cheap part of the check)."""
+    Vw, inverse = np.unique(V, axis=0, return_inverse=True)
+    Fw = inverse.reshape(-1)[F]
+    open_edges, non_manifold, reversed_facets = _edge_stats(Fw)
+    labels = _mesh.component_labels(Fw, len(Vw))
+    referenced = np.bincount(Fw.reshape(-1), minlength=len(Vw)) > 0
+    try:
+        _, status = _backends.manifold_with_status(V, F)
+    except MeshError as exc:  # nothing left to build a manifold from
+        status = f"not built: {exc.problem}"
+    return Vw, Fw, {
+        "open_edges": open_edges,
+        "non_manifold_edges": non_manifold,
+        "reversed_facets": reversed_facets,
+        "parts": int(len(np.unique(labels[referenced]))),
+        "volume": _mesh.signed_volume(Vw, Fw),
+        "coincident_vertices": int(len(V) - len(Vw)),
+        "watertight": open_edges == 0 and non_manifold == 0 and reversed_facets == 0,
+        "manifold3d_status": status,
+    }
+
+
+def is_solid(V, F):
+    """The :attr:`CheckReport.solid` verdict without the costly tests; also returns its fields.
+
+    Returns
+    -------
+    solid : bool
+    fields : dict
+    """
+    _, _, fields = _solid_fields(np.asarray(V, float), np.asarray(F, np.int64))
+    return is_solid_fields(fields["watertight"], fields["volume"], fields["manifold3d_status"]), fields
+
+
+def is_solid_fields(watertight, volume, manifold3d_status):
+    """The one definition of a valid closed solid."""
+    return bool(watertight and volume > 0 and manifold3d_status == "NoError")
+

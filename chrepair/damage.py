@@ -10,6 +10,22 @@ from . import backends as _backends
 from . import mesh as _mesh
 
 
+def tilted(normal, degrees, seed=None):
+    """A unit direction ``degrees`` away from ``normal``.
+
+    The tilt is towards a fixed perpendicular (``seed=None``) or a random one
+    drawn with ``seed``.
+    """
+    n = np.asarray(normal, float)
+    if seed is None:
+        other = [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0]
+    else:
+        other = np.random.default_rng(seed).normal(size=3)
+    perp = np.cross(n, other)
+    perp /= np.linalg.norm(perp)
+    return np.cos(np.radians(degrees)) * n + np.sin(np.radians(degrees)) * perp
+
+
 def halfspace_region(V, F, normal, share, samples=40000, seed=1):
     """The half-space ``normal . x > c`` holding ``share`` of the surface area.
 

@@ -57,7 +57,8 @@ def ply_header(path):
     raise MeshError(path, "PLY header has no end_header line")
 
 
-def _ply_elements(header):
+def ply_elements(header):
+    """Element counts of a PLY header, ``{name: count}``."""
     return {parts[1]: int(parts[2]) for parts in (l.split() for l in header) if len(parts) == 3 and parts[0] == "element"}
 
 
@@ -124,7 +125,7 @@ def load_mesh(path, clean=True):
     path, fmt = _check_file(path)
     if fmt == "ply":
         header = ply_header(path)
-        elements = _ply_elements(header)
+        elements = ply_elements(header)
         if elements.get("vertex", 0) == 0:
             raise MeshError(path, "PLY has no vertices")
         if elements.get("tristrips", 0) > 0:
@@ -158,7 +159,7 @@ def load_points(path):
     if fmt != "ply":
         raise MeshError(path, "point clouds are read from PLY files only")
     header = ply_header(path)
-    if _ply_elements(header).get("vertex", 0) == 0:
+    if ply_elements(header).get("vertex", 0) == 0:
         raise MeshError(path, "PLY has no vertices")
     import open3d as o3d
 

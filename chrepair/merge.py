@@ -25,7 +25,7 @@ from scipy.spatial import cKDTree
 from . import backends as _backends
 from . import mesh as _mesh
 from .errors import MeshError
-from .io import MESH_FORMATS, load_mesh, load_points, ply_header
+from .io import MESH_FORMATS, load_mesh, load_points, ply_elements, ply_header
 
 
 class MergeError(RuntimeError):
@@ -47,8 +47,7 @@ class Fragment:
 
 
 def _is_point_cloud_ply(path):
-    header = ply_header(path)
-    elements = {p[1]: int(p[2]) for p in (l.split() for l in header) if len(p) == 3 and p[0] == "element"}
+    elements = ply_elements(ply_header(path))
     return elements.get("face", 0) == 0 and elements.get("tristrips", 0) == 0
 
 
@@ -243,7 +242,7 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         F = _mesh.flip_winding(F)  # the normals were inward
         flipped = True
     # spurious blobs: components far from every input point
-    labels = _components(F, len(V))
+    labels = _mesh.component_labels(F, len(V))
     tree = cKDTree(P)
     dist, _ = tree.query(V)
     keep_comp = [c for c in np.unique(labels) if dist[labels == c].min() <= blob_distance * diag]
@@ -269,9 +268,3 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
     }
     return MergeResult(V, F, P, False, info)
 
-
-def _components(F, n):
-    from scipy.sparse.csgraph import connected_components
-
-    _, labels = connected_components(_mesh.adjacency(F, n), directed=False)
-    return labels

@@ -196,6 +196,13 @@ def adjacency(F, n):
     return A.tocsr()
 
 
+def component_labels(F, n):
+    """Connected component (by shared vertices) of each of the ``n`` vertices, ``(n,) int``."""
+    from scipy.sparse.csgraph import connected_components
+
+    return connected_components(adjacency(F, n), directed=False)[1]
+
+
 def ring_adjacency(F, n, rings):
     """Vertices within ``rings`` edges of each vertex (no diagonal), sparse ``(n, n)``."""
     A = adjacency(F, n).astype(np.int32)

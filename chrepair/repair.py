@@ -21,7 +21,7 @@ from . import export as _export
 from . import mesh as _mesh
 from ._json import jsonable
 from .align import align_reflection, apply_transform, reflect_mesh
-from .check import check_mesh
+from .check import check_mesh, is_solid
 from .merge import load_inputs, merge
 from .symmetry import DetectorParams, detect_symmetry
 from .union import UnionError, compose_replica
@@ -211,9 +211,9 @@ def repair(inputs, outdir, options=None):
     added = d_real > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
     # The replica must be a valid closed solid as computed (float64).
-    exact = check_mesh(V * scale, F)
-    if not exact.solid:
-        raise UnionError(f"the replica is not a valid closed solid: {exact.to_dict()}")
+    solid, fields = is_solid(V * scale, F)
+    if not solid:
+        raise UnionError(f"the replica is not a valid closed solid: {fields}")
     # What is written: STL stores float32 coordinates, and rounding can make
     # distinct vertices coincide (moved apart by 1e-6 of the diagonal first)
     # or flip a sliver triangle.  The written geometry is checked and

@@ -125,18 +125,11 @@ def test_bilateral_meshes_complete(mesh_path, reference_planes, name):
     assert angle <= v_angle + 0.05
 
 
-def _tilted(normal, degrees):
-    n = np.asarray(normal, float)
-    perp = np.cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0])
-    perp /= np.linalg.norm(perp)
-    return math.cos(math.radians(degrees)) * n + math.sin(math.radians(degrees)) * perp
-
-
 @pytest.mark.parametrize("name", BILATERAL)
 def test_bilateral_meshes_with_a_quarter_cut_away_on_one_side(mesh_path, reference_planes, name):
     V, F = load_mesh(mesh_path(name))
     ref = reference_planes[name]
-    Vc, Fc, region = damage.cut_halfspace(V, F, _tilted(ref["normal"], 60.0), 0.25)
+    Vc, Fc, region = damage.cut_halfspace(V, F, damage.tilted(ref["normal"], 60.0), 0.25)
     assert abs(damage.removed_share(V, F, [region]) - 0.25) < 0.01
     cut = trimesh.Trimesh(Vc, Fc)
     assert cut.is_watertight  # a boolean cut, as in the paper's Fig. 5
