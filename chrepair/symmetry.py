@@ -22,14 +22,15 @@ the paper is ambiguous is written down in ``docs/algorithm.md``.
 import dataclasses
 import math
 import time
+import types
 
 import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
 from . import curvature as _curvature
 from . import mesh as _mesh
-from ._json import jsonable
 from . import spectral as _spectral
+from ._json import jsonable
 
 
 @dataclasses.dataclass
@@ -705,6 +706,96 @@ def _proxy(Vn, Fn, target):
     return _mesh.clean(Vp.astype(np.float64), Fp.astype(np.int64))
 
 
+def _voted_candidates(Vn, Fn, params, stats, timings):
+    """Steps 1-4 on the normalised mesh: spectrum, keypoints, candidates, votes.
+
+    Returns the reason (str) when no candidate can be voted, else a
+    namespace with the proxy mesh ``Vp, Fp``, the keypoint indices ``kp``,
+    the candidates ``normals, offsets, pairs``, their ``weights`` and
+    ``supports``, the voting ``samples``, the hull points ``extreme`` and the
+    proxy's ``mean_curv``.
+    """
+    # ---- spectrum and feature on the (proxy) mesh
+    t0 = time.perf_counter()
+    Vp, Fp = _proxy(Vn, Fn, params.proxy_vertices)
+    stats["proxy_vertices"] = int(len(Vp))
+    L, M = _spectral.laplacian(Vp, Fp)
+    evals, evecs = _spectral.eigenpairs(L, M, params.n_eigen)
+    stats["eigenpairs"] = int(len(evals))
+    t = params.t_factor * _mesh.surface_area(Vp, Fp)
+    H = _spectral.heat_accumulation(evals, evecs, t)
+    if not np.all(np.isfinite(H)) or H.max() <= 0:
+        return "the heat-accumulation feature could not be computed (degenerate spectrum)"
+    H = H / H.max()
+    timings["spectrum"] = time.perf_counter() - t0
+
+    # ---- keypoints and curvature
+    t0 = time.perf_counter()
+    k1, k2 = _curvature.principal_curvatures(Vp, Fp, params.curvature_rings)
+    mean_curv = 0.5 * (k1 + k2)
+    areas = _mesh.vertex_areas(Vp, Fp)
+    mc_mean = float(np.average(mean_curv, weights=areas))
+    mc_spread = float(np.sqrt(np.average((mean_curv - mc_mean) ** 2, weights=areas)))
+    if mc_mean > 0 and mc_spread < 0.1 * mc_mean:
+        return (
+            "featureless surface: its curvature is nearly constant (a sphere-like shape, "
+            f"spread {mc_spread / mc_mean:.1%} of the mean), so no plane is distinguished"
+        )
+    kp = keypoints(H, Fp, params.keypoint_rings)
+    stats["keypoints"] = int(len(kp))
+    if len(kp) < 2:
+        return f"featureless surface: {len(kp)} keypoint(s) (local maxima of H), at least 2 are needed"
+    normals, offsets, pairs = candidate_planes(Vp[kp], H[kp], params.beta)
+    stats["candidates"] = int(len(normals))
+    if len(normals) == 0:
+        return f"no keypoint pair has similar features (|dH| <= beta = {params.beta})"
+    vnorm = _mesh.vertex_normals(Vp, Fp)
+    sample_mask = mean_curv > params.delta
+    stats["voting_samples"] = int(sample_mask.sum())
+    if sample_mask.sum() < 2:
+        return f"no voting samples: no vertex has mean curvature above delta = {params.delta}"
+    E = _mesh.edges_unique(Fp)
+    spacing = float(np.linalg.norm(Vp[E[:, 0]] - Vp[E[:, 1]], axis=1).mean())
+    samples = VotingSamples(Vp[sample_mask], vnorm[sample_mask], H[sample_mask], spacing)
+    try:
+        extreme = Vn[ConvexHull(Vn).vertices]
+    except Exception:  # a degenerate hull: fall back to all vertices
+        extreme = Vn
+    timings["keypoints"] = time.perf_counter() - t0
+
+    # ---- voting
+    t0 = time.perf_counter()
+    weights = np.zeros(len(normals))
+    supports = np.zeros(len(normals))
+    exact = np.arange(len(normals))
+    if params.screen_stride > 1 and len(normals) > params.screen_keep:
+        # Screening: estimate every vote from a fixed subset of the samples and
+        # vote exactly only for candidates near the top; the others keep their
+        # estimate (never reported).
+        coarse = samples.thinned(params.screen_stride)
+        for lo in range(0, len(normals), 256):
+            block = slice(lo, lo + 256)
+            dist_block = coarse.X @ normals[block].T + offsets[block]
+            ext = extreme @ normals[block].T + offsets[block]
+            supports[block] = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))
+            for k, c in enumerate(range(lo, min(lo + 256, len(normals)))):
+                weights[c] = _vote_core(coarse, normals[c], dist_block[:, k], supports[c], params)
+        order = np.argsort(-weights)
+        near_top = np.flatnonzero(weights >= params.screen_ratio * weights.max())
+        exact = np.union1d(order[: params.screen_keep], near_top)
+        stats["screened_candidates"] = int(len(exact))
+    for c in exact:
+        weights[c], supports[c] = vote(samples, extreme, normals[c], offsets[c], params)
+    timings["voting"] = time.perf_counter() - t0
+    if weights.max() <= 0:
+        return "no candidate plane received a vote"
+
+    return types.SimpleNamespace(
+        Vp=Vp, Fp=Fp, kp=kp, H=H, mean_curv=mean_curv, normals=normals, offsets=offsets, pairs=pairs,
+        weights=weights, supports=supports, samples=samples, extreme=extreme,
+    )
+
+
 def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     """Detect approximate reflective symmetry planes.
 
@@ -767,81 +858,13 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     if _mesh.signed_volume(Vn, Fn) < 0:
         Fn = _mesh.flip_winding(Fn)  # outward normals: convex = positive curvature
 
-    # ---- spectrum and feature on the (proxy) mesh
-    t0 = time.perf_counter()
-    Vp, Fp = _proxy(Vn, Fn, params.proxy_vertices)
-    stats["proxy_vertices"] = int(len(Vp))
-    L, M = _spectral.laplacian(Vp, Fp)
-    evals, evecs = _spectral.eigenpairs(L, M, params.n_eigen)
-    stats["eigenpairs"] = int(len(evals))
-    t = params.t_factor * _mesh.surface_area(Vp, Fp)
-    H = _spectral.heat_accumulation(evals, evecs, t)
-    if not np.all(np.isfinite(H)) or H.max() <= 0:
-        return nothing("the heat-accumulation feature could not be computed (degenerate spectrum)")
-    H = H / H.max()
-    timings["spectrum"] = time.perf_counter() - t0
-
-    # ---- keypoints and curvature
-    t0 = time.perf_counter()
-    k1, k2 = _curvature.principal_curvatures(Vp, Fp, params.curvature_rings)
-    mean_curv = 0.5 * (k1 + k2)
-    areas = _mesh.vertex_areas(Vp, Fp)
-    mc_mean = float(np.average(mean_curv, weights=areas))
-    mc_spread = float(np.sqrt(np.average((mean_curv - mc_mean) ** 2, weights=areas)))
-    if mc_mean > 0 and mc_spread < 0.1 * mc_mean:
-        return nothing(
-            "featureless surface: its curvature is nearly constant (a sphere-like shape, "
-            f"spread {mc_spread / mc_mean:.1%} of the mean), so no plane is distinguished"
-        )
-    kp = keypoints(H, Fp, params.keypoint_rings)
-    stats["keypoints"] = int(len(kp))
-    if len(kp) < 2:
-        return nothing(f"featureless surface: {len(kp)} keypoint(s) (local maxima of H), at least 2 are needed")
-    normals, offsets, pairs = candidate_planes(Vp[kp], H[kp], params.beta)
-    stats["candidates"] = int(len(normals))
-    if len(normals) == 0:
-        return nothing(f"no keypoint pair has similar features (|dH| <= beta = {params.beta})")
-    vnorm = _mesh.vertex_normals(Vp, Fp)
-    sample_mask = mean_curv > params.delta
-    stats["voting_samples"] = int(sample_mask.sum())
-    if sample_mask.sum() < 2:
-        return nothing(f"no voting samples: no vertex has mean curvature above delta = {params.delta}")
-    E = _mesh.edges_unique(Fp)
-    spacing = float(np.linalg.norm(Vp[E[:, 0]] - Vp[E[:, 1]], axis=1).mean())
-    samples = VotingSamples(Vp[sample_mask], vnorm[sample_mask], H[sample_mask], spacing)
-    try:
-        extreme = Vn[ConvexHull(Vn).vertices]
-    except Exception:  # a degenerate hull: fall back to all vertices
-        extreme = Vn
-    timings["keypoints"] = time.perf_counter() - t0
-
-    # ---- voting
-    t0 = time.perf_counter()
-    weights = np.zeros(len(normals))
-    supports = np.zeros(len(normals))
-    exact = np.arange(len(normals))
-    if params.screen_stride > 1 and len(normals) > params.screen_keep:
-        # Screening: estimate every vote from a fixed subset of the samples and
-        # vote exactly only for candidates near the top; the others keep their
-        # estimate (never reported).
-        coarse = samples.thinned(params.screen_stride)
-        for lo in range(0, len(normals), 256):
-            block = slice(lo, lo + 256)
-            dist_block = coarse.X @ normals[block].T + offsets[block]
-            ext = extreme @ normals[block].T + offsets[block]
-            supports[block] = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))
-            for k, c in enumerate(range(lo, min(lo + 256, len(normals)))):
-                weights[c] = _vote_core(coarse, normals[c], dist_block[:, k], supports[c], params)
-        order = np.argsort(-weights)
-        near_top = np.flatnonzero(weights >= params.screen_ratio * weights.max())
-        exact = np.union1d(order[: params.screen_keep], near_top)
-        stats["screened_candidates"] = int(len(exact))
-    for c in exact:
-        weights[c], supports[c] = vote(samples, extreme, normals[c], offsets[c], params)
-    timings["voting"] = time.perf_counter() - t0
-    if weights.max() <= 0:
-        timings["refinement"] = 0.0
-        return nothing("no candidate plane received a vote")
+    found_candidates = _voted_candidates(Vn, Fn, params, stats, timings)
+    if isinstance(found_candidates, str):
+        timings.setdefault("refinement", 0.0)
+        return nothing(found_candidates)
+    cand = found_candidates
+    Vp, kp, pairs, samples, extreme = cand.Vp, cand.kp, cand.pairs, cand.samples, cand.extreme
+    normals, offsets, weights, supports = cand.normals, cand.offsets, cand.weights, cand.supports
 
     # ---- selection, refinement on the full mesh
     t0 = time.perf_counter()
