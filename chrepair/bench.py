@@ -92,9 +92,16 @@ def run_detect(args):
     meshes_dir = Path(args.meshes)
     ref_all = json.loads((meshes_dir / "planes.json").read_text())["planes"]
     names = args.names or sorted(ref_all)
-    params = DetectorParams(weights=args.weights)
+    params = DetectorParams(
+        weights=args.weights, rescore=args.rescore, pair_candidates=args.pair_candidates,
+        rescore_pool=args.rescore_pool, score=args.score,
+    )
     rows = []
-    print(f"detection benchmark: weights={args.weights}, levels={args.levels}, meshes={names}", flush=True)
+    print(
+        f"detection benchmark: weights={args.weights}, rescore={args.rescore}, rescore_pool={args.rescore_pool}, "
+        f"pair_candidates={args.pair_candidates}, score={args.score}, levels={args.levels}, meshes={names}",
+        flush=True,
+    )
     for name in names:
         V, F = load_mesh(meshes_dir / name)
         ref = ref_all[name]
@@ -207,6 +214,10 @@ def main(argv=None):
     p.add_argument("--levels", type=int, nargs="+", default=[0, 10, 25, 40])
     p.add_argument("--names", nargs="+", help="only these meshes")
     p.add_argument("--weights", choices=["mirror", "paper"], default="mirror")
+    p.add_argument("--rescore", type=int, default=DetectorParams.rescore, help="refined candidates (0: the paper's selection)")
+    p.add_argument("--pair-candidates", type=int, default=DetectorParams.pair_candidates, help="sample-pair candidates (0: keypoint pairs only)")
+    p.add_argument("--rescore-pool", type=int, default=DetectorParams.rescore_pool, help="keypoint candidates screened")
+    p.add_argument("--score", choices=["consistency", "overlap"], default=DetectorParams.score)
     p.add_argument("--no-speed", dest="speed", action="store_false", help="skip the 100k-vertex timing")
     p.add_argument("--out", help="write all rows as JSON here")
     p.set_defaults(func=run_detect)

@@ -97,10 +97,24 @@ class DetectorParams:
     refine : bool
         Refine selected planes by robust mirror registration.
     rescore : int
-        Beyond the paper: refine the ``rescore`` heaviest distinct candidates
-        and apply the selection rule (best, or ``>= all_ratio x max``) to
-        their ``inlier_fraction``, the share of the surface each refined plane
-        maps onto the surface.  0: the paper's rule on the votes, then refine.
+        Beyond the paper: screen a pool of candidates (the ``rescore_pool``
+        heaviest distinct keypoint candidates and the ``pair_candidates``) by
+        their mirror ``score``, refine the best ``rescore`` and apply the
+        selection rule (best, or ``>= all_ratio x max``) to the refined
+        planes' score.  0: the paper's rule on the votes, then refine.
+    rescore_pool : int
+        Keypoint candidates in the screened pool.
+    score : {"consistency", "overlap"}
+        The mirror score used by ``rescore`` (see
+        :meth:`MirrorRegistration.score`).
+    pair_candidates : int
+        Beyond the paper: this many extra candidates voted by pairs of
+        samples whose normals mirror each other (a Hough grid, see
+        :func:`pair_candidate_planes`), added to the pool that ``rescore``
+        ranks.  0: keypoint candidates only, as in the paper.
+    pair_normal_angle : float
+        Largest angle (degrees) between a sample's mirrored normal and its
+        partner's normal for the pair to vote.
     refine_samples : int
         Surface samples used by the refinement.
     refine_iterations : int
@@ -133,6 +147,10 @@ class DetectorParams:
     merge_offset: float = 0.02
     refine: bool = True
     rescore: int = 8
+    rescore_pool: int = 16
+    score: str = "consistency"
+    pair_candidates: int = 16
+    pair_normal_angle: float = 20.0
     refine_samples: int = 8000
     refine_iterations: int = 30
     max_refine_angle: float = 15.0
@@ -164,7 +182,8 @@ class SymmetryPlane:
     support : float
         Plane support (Eq. 8), in the input's units.
     keypoints : (2, 3) list of float
-        The generating keypoints ``s_i, s_j`` (full-mesh vertices).
+        The generating keypoints ``s_i, s_j`` (full-mesh vertices); empty
+        for a sample-pair candidate.
     voted_normal : (3,) list of float
         The candidate plane as voted, before refinement.
     voted_offset : float
@@ -180,6 +199,12 @@ class SymmetryPlane:
         on partial meshes, the overlap of the object with its mirror image.
     merged : int
         Number of voted candidates merged into this plane.
+    score : float
+        The mirror score (``DetectorParams.score``) the selection used, when
+        ``rescore`` is on.
+    source : {"keypoints", "sample-pairs"}
+        Which generator proposed the candidate: a keypoint pair (the paper)
+        or the Hough vote of sample pairs (``keypoints`` is then empty).
     """
 
     normal: list
@@ -194,6 +219,8 @@ class SymmetryPlane:
     mirror_error: float = float("nan")
     inlier_fraction: float = float("nan")
     merged: int = 1
+    score: float = float("nan")
+    source: str = "keypoints"
 
     def to_dict(self):
         """JSON-ready dictionary."""
@@ -390,6 +417,103 @@ def candidate_planes(S, H_s, beta):
     normals = diff / length[:, None]
     offsets = -np.einsum("ij,ij->i", normals, 0.5 * (S[i] + S[j]))
     return normals, offsets, np.stack([i, j], axis=1)
+
+
+def _hemisphere_directions(count):
+    """``count`` nearly uniform unit vectors with ``z > 0`` (a Fibonacci lattice)."""
+    i = np.arange(count) + 0.5
+    z = i / count
+    phi = math.pi * (1.0 + math.sqrt(5.0)) * i
+    r = np.sqrt(1.0 - z * z)
+    return np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
+
+
+def pair_candidate_planes(samples, beta, cos_min, top, min_distance=0.02, max_pairs=1_500_000, directions=4000, offset_bin=0.01, seed=0):
+    """Candidate planes voted by pairs of samples that mirror each other.
+
+    Beyond the paper (whose candidates come from keypoint pairs only): every
+    pair of voting samples with similar feature (``|H_i - H_j| <= beta``)
+    whose normals are mirror images of each other across their bisector
+    (cosine above ``cos_min``) votes for that bisector in a Hough grid of
+    plane directions (a hemisphere lattice) and offsets.  The ``top``
+    heaviest cells, each as the mean plane of its pairs, are returned, near
+    duplicates merged.  A plane survives the loss of most of the surface as
+    long as some symmetric pairs remain, where a keypoint pair needs both of
+    its keypoints to survive.
+
+    Parameters
+    ----------
+    samples : VotingSamples
+    beta : float
+    cos_min : float
+    top : int
+    min_distance : float
+        Pairs closer than this (normalised units) do not vote.
+    max_pairs : int
+        At most this many pairs, drawn at random (fixed seed), are examined.
+    directions : int
+        Cells of the direction grid (4000: about 3 deg apart).
+    offset_bin : float
+        Offset cell size (normalised units).
+
+    Returns
+    -------
+    normals : (c, 3) float
+    offsets : (c,) float
+    counts : (c,) int
+        Pairs in each returned cell.
+    """
+    X, N, H = samples.X, samples.N, samples.H
+    k = len(X)
+    total = k * (k - 1) // 2
+    if total == 0 or top <= 0:
+        return np.zeros((0, 3)), np.zeros(0), np.zeros(0, int)
+    if total > max_pairs:
+        flat = np.random.default_rng(seed).choice(total, max_pairs, replace=False)
+    else:
+        flat = np.arange(total)
+    # flat index -> (i, j), i < j, row-major over the upper triangle
+    i = (k - 0.5 - np.sqrt((k - 0.5) ** 2 - 2.0 * flat)).astype(np.int64)
+    i = np.clip(i, 0, k - 2)
+    start = i * (2 * k - i - 1) // 2
+    i = np.where(flat < start, i - 1, i)
+    start = i * (2 * k - i - 1) // 2
+    over = flat >= start + (k - 1 - i)
+    i = np.where(over, i + 1, i)
+    start = i * (2 * k - i - 1) // 2
+    j = i + 1 + (flat - start)
+    keep = np.abs(H[i] - H[j]) <= beta
+    i, j = i[keep], j[keep]
+    diff = X[i] - X[j]
+    length = np.linalg.norm(diff, axis=1)
+    keep = length > min_distance
+    i, j, diff, length = i[keep], j[keep], diff[keep], length[keep]
+    m = diff / length[:, None]
+    mirrored = N[i] - 2.0 * np.einsum("ij,ij->i", N[i], m)[:, None] * m
+    keep = np.einsum("ij,ij->i", mirrored, N[j]) > cos_min
+    i, j, m = i[keep], j[keep], m[keep]
+    if len(m) == 0:
+        return np.zeros((0, 3)), np.zeros(0), np.zeros(0, int)
+    d = -np.einsum("ij,ij->i", m, 0.5 * (X[i] + X[j]))
+    flip = m[:, 2] < 0
+    m[flip] *= -1.0
+    d[flip] *= -1.0
+    grid = _hemisphere_directions(directions)
+    _, cell_dir = cKDTree(grid).query(m, workers=1)
+    cell_off = np.round(d / offset_bin).astype(np.int64)
+    cell = cell_dir.astype(np.int64) * 1_000_003 + cell_off
+    _, inverse, counts = np.unique(cell, return_inverse=True, return_counts=True)
+    best = np.argsort(-counts, kind="stable")[: 4 * top]
+    normals = np.empty((len(best), 3))
+    offsets = np.empty(len(best))
+    for r, c in enumerate(best):
+        members = inverse == c
+        mean = m[members].mean(axis=0)
+        normals[r] = mean / np.linalg.norm(mean)
+        offsets[r] = d[members].mean()
+    keep, _ = merge_planes(normals, offsets, counts[best].astype(float), 5.0, 2.0 * offset_bin)
+    keep = keep[:top]
+    return normals[keep], offsets[keep], counts[best][keep]
 
 
 def plane_support(extreme_points, n, d):
@@ -624,10 +748,11 @@ class MirrorRegistration:
         Their unit outward normals.
     """
 
-    def __init__(self, P, N):
+    def __init__(self, P, N, hull_equations=None):
         self.P = np.asarray(P, float)
         self.N = np.asarray(N, float)
         self.tree = cKDTree(self.P)
+        self.hull_equations = None if hull_equations is None else np.asarray(hull_equations, float)
 
     def residuals(self, n, d):
         """Nearest-sample distances and normal agreement of the reflected samples."""
@@ -647,6 +772,33 @@ class MirrorRegistration:
         _, Nr, dist, idx = self.residuals(n, d)
         agree = np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5
         return float(dist.mean()), float(((dist < inlier_distance) & agree).mean())
+
+    def score(self, n, d, kind="consistency", inlier_distance=0.01, hull_margin=0.01):
+        """Mirror score of a plane, higher is better.
+
+        ``"overlap"``: the inlier share of :meth:`mirror_error`.
+        ``"consistency"``: ``overlap / sqrt(checkable)``, where a
+        sample is *checkable* when it is an inlier or its reflection lies
+        inside the convex hull of the surface (deeper than ``hull_margin``):
+        a reflection that leaves the hull lands where the surface may be
+        missing, so it neither confirms nor refutes the plane.  The ratio
+        alone would favour planes that shave off a small self-similar tip;
+        the geometric mean with the overlap keeps the amount of evidence.
+        Needs ``hull_equations`` (else it is the overlap).
+        """
+        if kind not in ("overlap", "consistency"):
+            raise ValueError(f"unknown mirror score {kind!r}: use 'overlap' or 'consistency'")
+        Pr, Nr, dist, idx = self.residuals(n, d)
+        inlier = (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
+        overlap = float(inlier.mean())
+        if kind == "overlap" or self.hull_equations is None:
+            return overlap
+        E = self.hull_equations
+        inside = (Pr @ E[:, :3].T + E[:, 3]).max(axis=1) < -hull_margin
+        checkable = float((inside | inlier).mean())
+        # the geometric mean of the overlap and of the share of checkable
+        # samples that are confirmed
+        return overlap / math.sqrt(checkable) if checkable > 0 else 0.0
 
     def refine(self, n, d, iterations=30, scale_start=0.05, scale_end=0.004):
         """Refined ``(n, d)``; lengths are in the samples' units."""
@@ -711,7 +863,8 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
 
     Returns the reason (str) when no candidate can be voted, else a
     namespace with the proxy mesh ``Vp, Fp``, the keypoint indices ``kp``,
-    the candidates ``normals, offsets, pairs``, their ``weights`` and
+    the candidates ``normals, offsets, pairs`` (the first ``n_keypoint`` from
+    keypoint pairs, the rest from sample pairs with ``pairs = (-1, -1)``), their ``weights`` and
     ``supports``, the voting ``samples``, the hull points ``extreme`` and the
     proxy's ``mean_curv``.
     """
@@ -758,9 +911,10 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
     spacing = float(np.linalg.norm(Vp[E[:, 0]] - Vp[E[:, 1]], axis=1).mean())
     samples = VotingSamples(Vp[sample_mask], vnorm[sample_mask], H[sample_mask], spacing)
     try:
-        extreme = Vn[ConvexHull(Vn).vertices]
+        hull = ConvexHull(Vn)
+        extreme, hull_equations = Vn[hull.vertices], hull.equations
     except Exception:  # a degenerate hull: fall back to all vertices
-        extreme = Vn
+        extreme, hull_equations = Vn, None
     timings["keypoints"] = time.perf_counter() - t0
 
     # ---- voting
@@ -786,13 +940,24 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
         stats["screened_candidates"] = int(len(exact))
     for c in exact:
         weights[c], supports[c] = vote(samples, extreme, normals[c], offsets[c], params)
+    n_keypoint = len(normals)
+    if params.pair_candidates > 0:
+        pn, pd, _ = pair_candidate_planes(samples, params.beta, math.cos(math.radians(params.pair_normal_angle)), params.pair_candidates)
+        pw, ps = np.zeros(len(pn)), np.zeros(len(pn))
+        for c in range(len(pn)):
+            pw[c], ps[c] = vote(samples, extreme, pn[c], pd[c], params)
+        normals, offsets = np.concatenate([normals, pn]), np.concatenate([offsets, pd])
+        weights, supports = np.concatenate([weights, pw]), np.concatenate([supports, ps])
+        pairs = np.concatenate([pairs, np.full((len(pn), 2), -1, dtype=pairs.dtype)])
+        stats["pair_candidates"] = len(pn)
     timings["voting"] = time.perf_counter() - t0
     if weights.max() <= 0:
         return "no candidate plane received a vote"
 
     return types.SimpleNamespace(
         Vp=Vp, Fp=Fp, kp=kp, H=H, mean_curv=mean_curv, normals=normals, offsets=offsets, pairs=pairs,
-        weights=weights, supports=supports, samples=samples, extreme=extreme,
+        weights=weights, supports=supports, samples=samples, extreme=extreme, n_keypoint=n_keypoint,
+        hull_equations=hull_equations,
     )
 
 
@@ -827,9 +992,9 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     -------
     >>> import trimesh
     >>> box = trimesh.creation.box(extents=(1.0, 1.6, 2.3)).subdivide().subdivide().subdivide()
-    >>> plane = detect_symmetry(box.vertices, box.faces).planes[0]
-    >>> np.round(np.abs(plane.normal), 3).tolist(), round(abs(plane.offset), 3)
-    ([0.0, 0.0, 1.0], 0.0)
+    >>> planes = detect_symmetry(box.vertices, box.faces, rule="all").planes
+    >>> sorted(np.round(np.abs(p.normal), 3).tolist() for p in planes), [round(abs(p.offset), 3) for p in planes]
+    ([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]], [0.0, 0.0, 0.0])
     """
     if rule not in ("best", "all"):
         raise ValueError("rule must be 'best' or 'all'")
@@ -869,16 +1034,21 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     # ---- selection, refinement on the full mesh
     t0 = time.perf_counter()
     P, Np, _ = _mesh.sample_surface(Vn, Fn, params.refine_samples, seed=0)
-    registration = MirrorRegistration(P, Np)
+    registration = MirrorRegistration(P, Np, hull_equations=cand.hull_equations)
     if params.rescore > 0:
-        # Improvement beyond the paper: refine the heaviest distinct
-        # candidates first and apply the selection rule to the share of the
-        # surface each refined plane maps onto the surface (a local symmetry,
-        # such as the mid-plane of a thin ear, can out-vote the global one
-        # on a cut mesh; see docs/algorithm.md).
-        voted = np.flatnonzero(weights > 0)
-        keep, _ = merge_planes(normals[voted], offsets[voted], weights[voted], params.merge_angle, params.merge_offset)
-        pool = voted[keep][: params.rescore]
+        # Improvement beyond the paper: a pool of the heaviest distinct
+        # keypoint candidates and the sample-pair candidates is screened by
+        # the mirror score of the unrefined planes; the best ``rescore`` are
+        # refined and the selection rule is applied to their mirror score (a
+        # local symmetry, such as the mid-plane of a thin ear or of a flat
+        # cut, can out-vote the global one on a cut mesh; docs/algorithm.md).
+        n_kp = cand.n_keypoint
+        kp_voted = np.flatnonzero(weights[:n_kp] > 0)
+        keep, _ = merge_planes(normals[kp_voted], offsets[kp_voted], weights[kp_voted], params.merge_angle, params.merge_offset)
+        pool = np.concatenate([kp_voted[keep][: params.rescore_pool], np.arange(n_kp, len(normals))]).astype(int)
+        if len(pool) > params.rescore:
+            screen = [registration.score(normals[c], offsets[c], params.score) for c in pool]
+            pool = pool[np.argsort(-np.asarray(screen), kind="stable")[: params.rescore]]
     else:
         wmax = weights.max()
         pool = np.flatnonzero(weights >= params.all_ratio * wmax) if rule == "all" else np.array([np.argmax(weights)])
@@ -889,7 +1059,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
         n1, d1, refined = _refine(registration, normals[c], offsets[c], params)
         err, overlap = registration.mirror_error(n1, d1)
         final_weight = vote(samples, extreme, n1, d1, params)[0] if params.rescore > 0 else weights[c]
-        score = overlap if params.rescore > 0 else final_weight
+        score = registration.score(n1, d1, params.score) if params.rescore > 0 else final_weight
         found.append({"c": int(c), "n": n1, "d": d1, "refined": refined, "weight": float(final_weight), "score": float(score), "error": err, "overlap": overlap})
     # refined planes may converge onto one another: merge, then apply the rule
     fw = np.array([f["score"] for f in found])
@@ -908,7 +1078,9 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     for f in found:
         c = f["c"]
         i, j = pairs[c]
-        _, vid = full_tree.query(Vp[kp[[i, j]]])
+        from_keypoints = i >= 0
+        if from_keypoints:
+            _, vid = full_tree.query(Vp[kp[[i, j]]])
         n_in, d_in = _to_input_frame(f["n"], f["d"], center, scale)
         nv, dv = _to_input_frame(normals[c], offsets[c], center, scale)
         planes.append(
@@ -917,7 +1089,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
                 offset=d_in,
                 weight=f["weight"],
                 support=float(supports[c] * scale),
-                keypoints=V[vid].tolist(),
+                keypoints=V[vid].tolist() if from_keypoints else [],
                 voted_normal=nv.tolist(),
                 voted_offset=dv,
                 voted_weight=float(weights[c]),
@@ -925,6 +1097,8 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
                 mirror_error=f["error"],
                 inlier_fraction=f["overlap"],
                 merged=int(f["merged"]),
+                score=f["score"] if params.rescore > 0 else float("nan"),
+                source="keypoints" if from_keypoints else "sample-pairs",
             )
         )
     planes.sort(key=lambda p: -p.weight)

@@ -11,6 +11,7 @@ from chrepair.symmetry import (
     DetectorParams,
     VotingSamples,
     detect_symmetry,
+    pair_candidate_planes,
     plane_angle_deg,
     plane_errors as _plane_errors,
     reflect_points,
@@ -158,6 +159,7 @@ def test_large_mesh_runs_on_a_proxy_and_maps_keypoints_back(mesh_path, reference
     assert res.stats["proxy_vertices"] <= 4100 < res.stats["vertices"]
     p = res.planes[0]
     # keypoints are vertices of the full mesh
+    assert len(p.keypoints) == (2 if p.source == "keypoints" else 0)
     for kpt in p.keypoints:
         assert np.min(np.linalg.norm(V - np.asarray(kpt), axis=1)) == 0.0
     angle, offset = plane_errors(p, reference_planes["horse.ply"], V)
@@ -198,3 +200,43 @@ def test_bad_arrays_raise_mesh_error():
         detect_symmetry(np.full((3, 3), np.nan), [[0, 1, 2]])
     with pytest.raises(MeshError, match="out of range"):
         detect_symmetry(np.eye(3), [[0, 1, 5]])
+
+
+def test_sample_pairs_vote_for_the_mirror_plane_of_a_mirrored_point_set():
+    rng = np.random.default_rng(3)
+    n = np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0)
+    d = 0.05
+    X = rng.uniform(-0.4, 0.4, (300, 3))
+    X = X[X @ n + d > 0.02]
+    N = rng.normal(size=X.shape)
+    N /= np.linalg.norm(N, axis=1)[:, None]
+    H = rng.random(len(X))
+    # the mirror images, with mirrored normals and the same feature, plus clutter
+    Xm = reflect_points(X, n, d)
+    Nm = N - 2.0 * (N @ n)[:, None] * n
+    clutter = rng.uniform(-0.4, 0.4, (100, 3))
+    Nc = rng.normal(size=clutter.shape)
+    Nc /= np.linalg.norm(Nc, axis=1)[:, None]
+    samples = VotingSamples(np.vstack([X, Xm, clutter]), np.vstack([N, Nm, Nc]), np.concatenate([H, H, rng.random(100)]), 0.01)
+    normals, offsets, counts = pair_candidate_planes(samples, beta=0.05, cos_min=math.cos(math.radians(20)), top=4)
+    assert len(normals) >= 1 and counts[0] > 2 * counts[1:].max(initial=0)
+    assert plane_angle_deg(normals[0], n) < 3.0
+    sign = np.sign(normals[0] @ n)
+    assert abs(sign * offsets[0] - d) < 0.01
+
+
+def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
+    # the broken half at 40 %: both keypoints of the symmetric pairs rarely survive,
+    # the sample-pair candidates and the consistency score find the plane
+    from chrepair.bench import damage_cases
+
+    V, F = load_mesh(mesh_path("suzanne.obj"))
+    ref = reference_planes["suzanne.obj"]
+    cases = {kind: (Vc, Fc) for kind, Vc, Fc in damage_cases(V, F, ref, 40)}
+    Vc, Fc = cases["broken-half-30"]
+    from chrepair import mesh as M
+
+    assert 0.55 < M.surface_area(Vc, Fc) / M.surface_area(V, F) < 0.65
+    res = detect_symmetry(Vc, Fc)
+    angle, offset = plane_errors(res.planes[0], ref, V)
+    assert angle < 3.0 and offset < 0.01
