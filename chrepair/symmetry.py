@@ -25,7 +25,7 @@ import time
 import types
 
 import numpy as np
-from scipy.spatial import ConvexHull, cKDTree
+from scipy.spatial import ConvexHull, Delaunay, cKDTree
 
 from . import curvature as _curvature
 from . import mesh as _mesh
@@ -746,13 +746,28 @@ class MirrorRegistration:
         Surface samples.
     N : (k, 3) float
         Their unit outward normals.
+    hull_points : (h, 3) float, optional
+        Points whose convex hull bounds the object (for the consistency
+        score of :meth:`score`).
+    hull_margin : float
+        The hull is shrunk by about this much (the points' units).
     """
 
-    def __init__(self, P, N, hull_equations=None):
+    def __init__(self, P, N, hull_points=None, hull_margin=0.01):
         self.P = np.asarray(P, float)
         self.N = np.asarray(N, float)
         self.tree = cKDTree(self.P)
-        self.hull_equations = None if hull_equations is None else np.asarray(hull_equations, float)
+        self.hull = None
+        if hull_points is not None:
+            # the hull shrunk by about hull_margin: its points moved toward the centroid
+            X = np.asarray(hull_points, float)
+            c = X.mean(axis=0)
+            r = np.linalg.norm(X - c, axis=1)
+            shrunk = c + (X - c) * np.clip(1.0 - hull_margin / np.maximum(r, 1e-300), 0.0, 1.0)[:, None]
+            try:
+                self.hull = Delaunay(shrunk)
+            except Exception:  # flat or degenerate: no hull test
+                self.hull = None
 
     def residuals(self, n, d):
         """Nearest-sample distances and normal agreement of the reflected samples."""
@@ -773,29 +788,29 @@ class MirrorRegistration:
         agree = np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5
         return float(dist.mean()), float(((dist < inlier_distance) & agree).mean())
 
-    def score(self, n, d, kind="consistency", inlier_distance=0.01, hull_margin=0.01):
+    def score(self, n, d, kind="consistency", inlier_distance=0.01):
         """Mirror score of a plane, higher is better.
 
         ``"overlap"``: the inlier share of :meth:`mirror_error`.
         ``"consistency"``: ``overlap / sqrt(checkable)``, where a
         sample is *checkable* when it is an inlier or its reflection lies
-        inside the convex hull of the surface (deeper than ``hull_margin``):
+        inside the convex hull of ``hull_points`` (shrunk by ``hull_margin``):
         a reflection that leaves the hull lands where the surface may be
         missing, so it neither confirms nor refutes the plane.  The ratio
         alone would favour planes that shave off a small self-similar tip;
         the geometric mean with the overlap keeps the amount of evidence.
-        Needs ``hull_equations`` (else it is the overlap).
+        Without ``hull_points`` it is the overlap.
         """
         if kind not in ("overlap", "consistency"):
             raise ValueError(f"unknown mirror score {kind!r}: use 'overlap' or 'consistency'")
         Pr, Nr, dist, idx = self.residuals(n, d)
         inlier = (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
         overlap = float(inlier.mean())
-        if kind == "overlap" or self.hull_equations is None:
+        if kind == "overlap" or self.hull is None:
             return overlap
-        E = self.hull_equations
-        inside = (Pr @ E[:, :3].T + E[:, 3]).max(axis=1) < -hull_margin
-        checkable = float((inside | inlier).mean())
+        inside = inlier.copy()
+        inside[~inlier] = self.hull.find_simplex(Pr[~inlier]) >= 0
+        checkable = float(inside.mean())
         # the geometric mean of the overlap and of the share of checkable
         # samples that are confirmed
         return overlap / math.sqrt(checkable) if checkable > 0 else 0.0
@@ -911,10 +926,9 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
     spacing = float(np.linalg.norm(Vp[E[:, 0]] - Vp[E[:, 1]], axis=1).mean())
     samples = VotingSamples(Vp[sample_mask], vnorm[sample_mask], H[sample_mask], spacing)
     try:
-        hull = ConvexHull(Vn)
-        extreme, hull_equations = Vn[hull.vertices], hull.equations
+        extreme = Vn[ConvexHull(Vn).vertices]
     except Exception:  # a degenerate hull: fall back to all vertices
-        extreme, hull_equations = Vn, None
+        extreme = Vn
     timings["keypoints"] = time.perf_counter() - t0
 
     # ---- voting
@@ -945,7 +959,12 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
         pn, pd, _ = pair_candidate_planes(samples, params.beta, math.cos(math.radians(params.pair_normal_angle)), params.pair_candidates)
         pw, ps = np.zeros(len(pn)), np.zeros(len(pn))
         for c in range(len(pn)):
-            pw[c], ps[c] = vote(samples, extreme, pn[c], pd[c], params)
+            if params.rescore > 0:
+                # re-scoring ranks them by mirror score, not by vote: only the support now,
+                # the vote of a reported one later
+                ps[c] = plane_support(extreme, pn[c], pd[c])
+            else:
+                pw[c], ps[c] = vote(samples, extreme, pn[c], pd[c], params)
         normals, offsets = np.concatenate([normals, pn]), np.concatenate([offsets, pd])
         weights, supports = np.concatenate([weights, pw]), np.concatenate([supports, ps])
         pairs = np.concatenate([pairs, np.full((len(pn), 2), -1, dtype=pairs.dtype)])
@@ -957,7 +976,6 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
     return types.SimpleNamespace(
         Vp=Vp, Fp=Fp, kp=kp, H=H, mean_curv=mean_curv, normals=normals, offsets=offsets, pairs=pairs,
         weights=weights, supports=supports, samples=samples, extreme=extreme, n_keypoint=n_keypoint,
-        hull_equations=hull_equations,
     )
 
 
@@ -1034,7 +1052,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     # ---- selection, refinement on the full mesh
     t0 = time.perf_counter()
     P, Np, _ = _mesh.sample_surface(Vn, Fn, params.refine_samples, seed=0)
-    registration = MirrorRegistration(P, Np, hull_equations=cand.hull_equations)
+    registration = MirrorRegistration(P, Np, hull_points=extreme)
     if params.rescore > 0:
         # Improvement beyond the paper: a pool of the heaviest distinct
         # keypoint candidates and the sample-pair candidates is screened by
@@ -1083,6 +1101,8 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
             _, vid = full_tree.query(Vp[kp[[i, j]]])
         n_in, d_in = _to_input_frame(f["n"], f["d"], center, scale)
         nv, dv = _to_input_frame(normals[c], offsets[c], center, scale)
+        if not from_keypoints and params.rescore > 0:
+            weights[c] = vote(samples, extreme, normals[c], offsets[c], params)[0]
         planes.append(
             SymmetryPlane(
                 normal=n_in.tolist(),
