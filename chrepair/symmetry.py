@@ -161,9 +161,14 @@ class DetectorParams:
             raise ValueError("weights must be 'mirror' or 'paper'")
         if self.orientation_test not in ("angle", "paper"):
             raise ValueError("orientation_test must be 'angle' or 'paper'")
+        if self.score not in ("consistency", "overlap"):
+            raise ValueError("score must be 'consistency' or 'overlap'")
         for name in ("n_eigen", "proxy_vertices", "refine_samples"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be positive")
+        for name in ("rescore", "rescore_pool", "pair_candidates"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"{name} must not be negative")
 
 
 @dataclasses.dataclass

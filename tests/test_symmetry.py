@@ -240,3 +240,11 @@ def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
     res = detect_symmetry(Vc, Fc)
     angle, offset = plane_errors(res.planes[0], ref, V)
     assert angle < 3.0 and offset < 0.01
+
+
+@pytest.mark.parametrize(
+    "bad", [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"n_eigen": 0}]
+)
+def test_bad_detector_parameters_raise_value_error(bad):
+    with pytest.raises(ValueError, match=next(iter(bad))):
+        DetectorParams(**bad)
