@@ -415,13 +415,18 @@ def candidate_planes(S, H_s, beta):
     i, j = np.triu_indices(len(S), k=1)
     keep = np.abs(H_s[i] - H_s[j]) <= beta
     i, j = i[keep], j[keep]
-    diff = S[i] - S[j]
-    length = np.linalg.norm(diff, axis=1)
-    ok = length > 1e-12
-    i, j, diff, length = i[ok], j[ok], diff[ok], length[ok]
-    normals = diff / length[:, None]
-    offsets = -np.einsum("ij,ij->i", normals, 0.5 * (S[i] + S[j]))
+    ok = np.linalg.norm(S[i] - S[j], axis=1) > 1e-12
+    i, j = i[ok], j[ok]
+    normals, offsets = _bisector_planes(S[i], S[j])
     return normals, offsets, np.stack([i, j], axis=1)
+
+
+def _bisector_planes(A, B):
+    """Planes ``n . x + d = 0`` bisecting ``A[k]`` and ``B[k]``, ``n`` from B to A (points distinct)."""
+    diff = A - B
+    normals = diff / np.linalg.norm(diff, axis=1)[:, None]
+    offsets = -np.einsum("ij,ij->i", normals, 0.5 * (A + B))
+    return normals, offsets
 
 
 def _hemisphere_directions(count):
@@ -489,17 +494,14 @@ def pair_candidate_planes(samples, beta, cos_min, top, min_distance=0.02, max_pa
     j = i + 1 + (flat - start)
     keep = np.abs(H[i] - H[j]) <= beta
     i, j = i[keep], j[keep]
-    diff = X[i] - X[j]
-    length = np.linalg.norm(diff, axis=1)
-    keep = length > min_distance
-    i, j, diff, length = i[keep], j[keep], diff[keep], length[keep]
-    m = diff / length[:, None]
+    keep = np.linalg.norm(X[i] - X[j], axis=1) > min_distance
+    i, j = i[keep], j[keep]
+    m, d = _bisector_planes(X[i], X[j])
     mirrored = N[i] - 2.0 * np.einsum("ij,ij->i", N[i], m)[:, None] * m
     keep = np.einsum("ij,ij->i", mirrored, N[j]) > cos_min
-    i, j, m = i[keep], j[keep], m[keep]
+    m, d = m[keep], d[keep]
     if len(m) == 0:
         return np.zeros((0, 3)), np.zeros(0), np.zeros(0, int)
-    d = -np.einsum("ij,ij->i", m, 0.5 * (X[i] + X[j]))
     flip = m[:, 2] < 0
     m[flip] *= -1.0
     d[flip] *= -1.0
@@ -789,9 +791,13 @@ class MirrorRegistration:
         inlier share is the part of the surface that the plane maps onto the
         surface, a global measure of the symmetry.
         """
-        _, Nr, dist, idx = self.residuals(n, d)
-        agree = np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5
-        return float(dist.mean()), float(((dist < inlier_distance) & agree).mean())
+        _, dist, inlier = self._inliers(n, d, inlier_distance)
+        return float(dist.mean()), float(inlier.mean())
+
+    def _inliers(self, n, d, inlier_distance):
+        """Reflected samples, their nearest-sample distances, and the inlier mask."""
+        Pr, Nr, dist, idx = self.residuals(n, d)
+        return Pr, dist, (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
 
     def score(self, n, d, kind="consistency", inlier_distance=0.01):
         """Mirror score of a plane, higher is better.
@@ -808,8 +814,7 @@ class MirrorRegistration:
         """
         if kind not in ("overlap", "consistency"):
             raise ValueError(f"unknown mirror score {kind!r}: use 'overlap' or 'consistency'")
-        Pr, Nr, dist, idx = self.residuals(n, d)
-        inlier = (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
+        Pr, _, inlier = self._inliers(n, d, inlier_distance)
         overlap = float(inlier.mean())
         if kind == "overlap" or self.hull is None:
             return overlap
