@@ -94,12 +94,15 @@ def run_detect(args):
     names = args.names or sorted(ref_all)
     params = DetectorParams(
         weights=args.weights, rescore=args.rescore, pair_candidates=args.pair_candidates,
-        rescore_pool=args.rescore_pool, score=args.score,
+        rescore_pool=args.rescore_pool, score=args.score, revolution=args.revolution,
     )
+    if args.speed_only:
+        speed(meshes_dir, params)
+        return 0
     rows = []
     print(
         f"detection benchmark: weights={args.weights}, rescore={args.rescore}, rescore_pool={args.rescore_pool}, "
-        f"pair_candidates={args.pair_candidates}, score={args.score}, levels={args.levels}, meshes={names}",
+        f"pair_candidates={args.pair_candidates}, score={args.score}, revolution={args.revolution}, levels={args.levels}, meshes={names}",
         flush=True,
     )
     for name in names:
@@ -110,7 +113,8 @@ def run_detect(args):
                 t0 = time.perf_counter()
                 res = detect_symmetry(Vc, Fc, params=params)
                 elapsed = time.perf_counter() - t0
-                row = {"mesh": name, "level": level, "kind": kind, "time": elapsed, "timings": res.timings}
+                row = {"mesh": name, "level": level, "kind": kind, "time": elapsed, "timings": res.timings,
+                       "revolution_share": res.stats.get("revolution_share")}
                 if res.planes:
                     p = res.planes[0]
                     row["angle"], row["offset"] = plane_errors(p.n, p.d, ref["normal"], ref["offset"], V)
@@ -218,7 +222,9 @@ def main(argv=None):
     p.add_argument("--pair-candidates", type=int, default=DetectorParams.pair_candidates, help="sample-pair candidates (0: keypoint pairs only)")
     p.add_argument("--rescore-pool", type=int, default=DetectorParams.rescore_pool, help="keypoint candidates screened")
     p.add_argument("--score", choices=["consistency", "overlap"], default=DetectorParams.score)
+    p.add_argument("--no-revolution", dest="revolution", action="store_false", help="no body-of-revolution handling")
     p.add_argument("--no-speed", dest="speed", action="store_false", help="skip the 100k-vertex timing")
+    p.add_argument("--speed-only", action="store_true", help="only time detection on a 100k-vertex mesh")
     p.add_argument("--out", help="write all rows as JSON here")
     p.set_defaults(func=run_detect)
     from . import bench_complete

@@ -115,6 +115,16 @@ class DetectorParams:
     pair_normal_angle : float
         Largest angle (degrees) between a sample's mirrored normal and its
         partner's normal for the pair to vote.
+    revolution : bool
+        Beyond the paper, with ``rescore``: when most of the surface is a
+        surface of revolution (a pot, a vase, an amphora), every plane
+        through its axis maps that part onto itself, so only the other
+        samples (handles, spouts, decoration) decide the plane: they alone
+        are scored (see :func:`revolution_axis` and ``docs/algorithm.md``).
+    revolution_share : float
+        Share of the surface samples that rotations about the fitted axis
+        must map onto the surface for the object to count as a body of
+        revolution.
     refine_samples : int
         Surface samples used by the refinement.
     refine_iterations : int
@@ -151,6 +161,8 @@ class DetectorParams:
     score: str = "consistency"
     pair_candidates: int = 16
     pair_normal_angle: float = 20.0
+    revolution: bool = True
+    revolution_share: float = 0.4
     refine_samples: int = 8000
     refine_iterations: int = 30
     max_refine_angle: float = 15.0
@@ -169,6 +181,8 @@ class DetectorParams:
         for name in ("rescore", "rescore_pool", "pair_candidates"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must not be negative")
+        if not 0.0 <= self.revolution_share <= 1.0:
+            raise ValueError("revolution_share must be between 0 and 1")
 
 
 @dataclasses.dataclass
@@ -758,12 +772,19 @@ class MirrorRegistration:
         score of :meth:`score`).
     hull_margin : float
         The hull is shrunk by about this much (the points' units).
+
+    Attributes
+    ----------
+    score_rows : (r,) int or None
+        When set, :meth:`score` reflects and counts only these samples (the
+        detector sets the non-rotational samples of a body of revolution).
     """
 
     def __init__(self, P, N, hull_points=None, hull_margin=0.01):
         self.P = np.asarray(P, float)
         self.N = np.asarray(N, float)
         self.tree = cKDTree(self.P)
+        self.score_rows = None
         self.hull = None
         if hull_points is not None:
             # the hull shrunk by about hull_margin: its points moved toward the centroid
@@ -776,10 +797,11 @@ class MirrorRegistration:
             except Exception:  # flat or degenerate: no hull test
                 self.hull = None
 
-    def residuals(self, n, d):
-        """Nearest-sample distances and normal agreement of the reflected samples."""
-        Pr = reflect_points(self.P, n, d)
-        Nr = self.N - 2.0 * (self.N @ n)[:, None] * n[None, :]
+    def residuals(self, n, d, rows=None):
+        """Reflected samples (``rows`` of them, default all), their normals, nearest-sample distances and indices."""
+        P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
+        Pr = reflect_points(P, n, d)
+        Nr = N - 2.0 * (N @ n)[:, None] * n[None, :]
         dist, idx = self.tree.query(Pr, workers=1)
         return Pr, Nr, dist, idx
 
@@ -794,9 +816,9 @@ class MirrorRegistration:
         _, dist, inlier = self._inliers(n, d, inlier_distance)
         return float(dist.mean()), float(inlier.mean())
 
-    def _inliers(self, n, d, inlier_distance):
+    def _inliers(self, n, d, inlier_distance, rows=None):
         """Reflected samples, their nearest-sample distances, and the inlier mask."""
-        Pr, Nr, dist, idx = self.residuals(n, d)
+        Pr, Nr, dist, idx = self.residuals(n, d, rows)
         return Pr, dist, (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
 
     def score(self, n, d, kind="consistency", inlier_distance=0.01):
@@ -810,11 +832,13 @@ class MirrorRegistration:
         missing, so it neither confirms nor refutes the plane.  The ratio
         alone would favour planes that shave off a small self-similar tip;
         the geometric mean with the overlap keeps the amount of evidence.
-        Without ``hull_points`` it is the overlap.
+        Without ``hull_points`` it is the overlap.  When ``score_rows`` is
+        set (indices of samples), only those samples are reflected and
+        counted; they are still matched against all samples.
         """
         if kind not in ("overlap", "consistency"):
             raise ValueError(f"unknown mirror score {kind!r}: use 'overlap' or 'consistency'")
-        Pr, _, inlier = self._inliers(n, d, inlier_distance)
+        Pr, _, inlier = self._inliers(n, d, inlier_distance, self.score_rows)
         overlap = float(inlier.mean())
         if kind == "overlap" or self.hull is None:
             return overlap
@@ -860,6 +884,136 @@ class MirrorRegistration:
             if np.linalg.norm(step) < 1e-7:
                 break
         return n, d
+
+
+# --------------------------------------------------------------------------
+# bodies of revolution
+
+
+def _line_complex(R, w):
+    """Least-squares linear complex ``(c, cbar)``, ``|c| = 1``, of weighted lines ``R``."""
+    M = (R * w[:, None]).T @ R
+    A, B, C = M[:3, :3], M[:3, 3:], M[3:, 3:]
+    Ci = np.linalg.pinv(C)
+    _, evec = np.linalg.eigh(A - B @ Ci @ B.T)
+    c = evec[:, 0]
+    return c, -Ci @ B.T @ c
+
+
+def revolution_axis(P, N, tolerance=0.005, trials=500, subset=6, seed=0):
+    """Axis of the best-fitting surface of revolution (Pottmann and Randrup 1998).
+
+    Every normal line of a surface of revolution meets its axis: in Plücker
+    coordinates the normal lines ``(n, p x n)`` lie in the linear complex of
+    the axis ``(u, a x u)``, a linear condition solved as a small eigenvalue
+    problem.  Handles and spouts are outliers: random subsets propose axes
+    (fixed seed), the one whose normal lines pass closest to the most samples
+    is refitted to its inliers.
+
+    Parameters
+    ----------
+    P : (k, 3) float
+        Surface samples.
+    N : (k, 3) float
+        Their unit normals.
+    tolerance : float
+        Distance (the samples' units) within which a normal line meets the
+        axis for its sample to count as an inlier.
+    trials, subset, seed : int
+        Random subsets: how many, of how many samples, and the seed.
+
+    Returns
+    -------
+    direction : (3,) float
+        Unit axis direction.
+    point : (3,) float
+        The axis point nearest the origin.
+    inliers : float
+        Share of samples whose normal line meets the axis.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> cone = trimesh.creation.cone(radius=1.0, height=2.0, sections=720)
+    >>> P, face = trimesh.sample.sample_surface(cone, 4000, seed=0)
+    >>> u, a, share = revolution_axis(P, cone.face_normals[face], tolerance=0.01)
+    >>> bool(abs(u[2]) > 0.9999), bool(np.allclose(a, 0.0, atol=0.005)), share > 0.6  # the base is not rotational
+    (True, True, True)
+    """
+    P = np.asarray(P, float)
+    N = np.asarray(N, float)
+    if P.ndim != 2 or P.shape[1] != 3 or P.shape != N.shape or len(P) < subset:
+        raise ValueError(f"revolution_axis: P and N must be matching (k, 3) arrays with k >= {subset}")
+    R = np.concatenate([np.cross(P, N), N], axis=1)
+
+    def meets(c, cbar):
+        # distance between each normal line and the axis (reciprocal product / sine)
+        return np.abs(R @ np.concatenate([c, cbar])) / np.maximum(np.linalg.norm(np.cross(N, c), axis=1), 1e-3) < tolerance
+
+    rng = np.random.default_rng(seed)
+    best, best_count = None, -1
+    for _ in range(trials):
+        pick = rng.choice(len(P), subset, replace=False)
+        c, cbar = _line_complex(R[pick], np.ones(subset))
+        count = int(np.count_nonzero(meets(c, cbar)))
+        if count > best_count:
+            best, best_count = (c, cbar), count
+    c, cbar = best
+    for _ in range(3):
+        inlier = meets(c, cbar)
+        if inlier.sum() < subset:
+            break
+        c, cbar = _line_complex(R, inlier.astype(float))
+    # c is a unit vector; the complex's moment gives the axis point (pitch ignored)
+    return c, np.cross(c, cbar), float(meets(c, cbar).mean())
+
+
+def _rotation_matrix(u, degrees):
+    u = np.asarray(u, float)
+    a = math.radians(degrees)
+    K = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
+    return np.eye(3) + math.sin(a) * K + (1.0 - math.cos(a)) * (K @ K)
+
+
+def rotational_samples(P, N, tree, direction, point, angles=(30.0, 60.0, -30.0, -60.0), distance=0.006, min_cos=0.95, hits=2):
+    """Samples that rotations about an axis map onto the surface.
+
+    A sample counts when at least ``hits`` of the rotations by ``angles``
+    (degrees) land within ``distance`` of a sample with an agreeing normal:
+    two of four, so that a sample next to missing surface still counts.
+
+    Returns
+    -------
+    (k,) bool
+    """
+    count = np.zeros(len(P), int)
+    for angle in angles:
+        Rm = _rotation_matrix(direction, angle)
+        Pr = (P - point) @ Rm.T + point
+        dist, idx = tree.query(Pr, workers=1)
+        count += (dist < distance) & (np.einsum("ij,ij->i", N @ Rm.T, N[idx]) > min_cos)
+    return count >= hits
+
+
+def _body_of_revolution(registration, params):
+    """Axis, share of rotational samples and, for a body of revolution, the indices of the decisive (non-rotational) samples."""
+    P, N = registration.P, registration.N
+    out = {"share": 0.0, "decisive": None}
+    if len(P) < 100:
+        return out
+    direction, point, _ = revolution_axis(P, N)
+    rotational = rotational_samples(P, N, registration.tree, direction, point)
+    out["share"] = float(rotational.mean())
+    decisive = np.flatnonzero(~rotational)
+    # a complete surface of revolution (nothing decisive) has every axial plane
+    # as a symmetry: the ordinary score then picks one
+    if out["share"] >= params.revolution_share and len(decisive) >= 0.02 * len(P):
+        out.update(direction=direction, point=point, decisive=decisive)
+    return out
+
+
+def _to_input_frame_point(p, center, scale):
+    return np.asarray(p, float) * scale + center
 
 
 # --------------------------------------------------------------------------
@@ -1074,6 +1228,14 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
         kp_voted = np.flatnonzero(weights[:n_kp] > 0)
         keep, _ = merge_planes(normals[kp_voted], offsets[kp_voted], weights[kp_voted], params.merge_angle, params.merge_offset)
         pool = np.concatenate([kp_voted[keep][: params.rescore_pool], np.arange(n_kp, len(normals))]).astype(int)
+        revolution = _body_of_revolution(registration, params) if params.revolution else None
+        if revolution is not None:
+            stats["revolution_share"] = revolution["share"]
+            if revolution["decisive"] is not None:
+                # a body of revolution: every plane through its axis maps the
+                # rotational part onto itself, so only the other samples decide
+                stats["revolution_axis"] = {"direction": revolution["direction"].tolist(), "point": _to_input_frame_point(revolution["point"], center, scale).tolist()}
+                registration.score_rows = revolution["decisive"]
         if len(pool) > params.rescore:
             screen = [registration.score(normals[c], offsets[c], params.score) for c in pool]
             pool = pool[np.argsort(-np.asarray(screen), kind="stable")[: params.rescore]]

@@ -16,6 +16,8 @@ from chrepair.symmetry import (
     plane_errors as _plane_errors,
     reflect_points,
     reflection_matrix,
+    revolution_axis,
+    rotational_samples,
     vote,
     vote_brute_force,
 )
@@ -124,6 +126,8 @@ def test_bilateral_meshes_complete(mesh_path, reference_planes, name):
     # voted and refined planes are both reported; refinement never makes it worse
     v_angle = plane_angle_deg(p.voted_normal, reference_planes[name]["normal"])
     assert angle <= v_angle + 0.05
+    # none of them is taken for a body of revolution
+    assert res.stats["revolution_share"] < 0.3
 
 
 @pytest.mark.parametrize("name", BILATERAL)
@@ -243,8 +247,49 @@ def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
 
 
 @pytest.mark.parametrize(
-    "bad", [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"n_eigen": 0}]
+    "bad",
+    [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"n_eigen": 0}, {"revolution_share": 1.5}],
 )
 def test_bad_detector_parameters_raise_value_error(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
         DetectorParams(**bad)
+
+
+def test_vase_with_a_handle_axis_and_rotational_samples():
+    from scipy.spatial import cKDTree
+
+    # a vase about the axis (1, 2, 0) + t (0, 0, 1), and a box handle on one side
+    z = np.linspace(0.0, 2.0, 40)
+    profile = np.stack([0.6 + 0.3 * np.sin(2.5 * z), z], axis=1)
+    vase = trimesh.creation.revolve(profile, sections=256)
+    handle = trimesh.creation.box(extents=(0.3, 0.15, 0.8))
+    handle.apply_translation((0.95, 0.0, 1.0))
+    shape = trimesh.util.concatenate([vase, handle])
+    shape.apply_translation((1.0, 2.0, 0.0))
+    P, face = trimesh.sample.sample_surface(shape, 6000, seed=1)
+    N = shape.face_normals[face]
+    u, a, _ = revolution_axis(P, N, tolerance=0.01)
+    assert abs(u[2]) > 0.999
+    assert np.linalg.norm((a - [1.0, 2.0, 0.0])[:2]) < 0.01
+    rotational = rotational_samples(P, N, cKDTree(P), u, a, distance=0.03)
+    on_handle = face >= len(vase.faces)
+    assert rotational[~on_handle].mean() > 0.9
+    assert rotational[on_handle].mean() < 0.05
+
+
+def test_teapot_with_forty_percent_of_one_side_gone(mesh_path, reference_planes):
+    # a body of revolution: every plane through the axis maps most of what is
+    # left onto itself; only spout and handle decide
+    from chrepair.bench import damage_cases
+
+    V, F = load_mesh(mesh_path("teapot.obj"))
+    ref = reference_planes["teapot.obj"]
+    Vc, Fc = next((Vc, Fc) for kind, Vc, Fc in damage_cases(V, F, ref, 40) if kind == "broken-half-15")
+    res = detect_symmetry(Vc, Fc)
+    angle, offset = plane_errors(res.planes[0], ref, V)
+    assert angle < 3.0 and offset < 0.01
+    assert res.stats["revolution_share"] > 0.4
+    assert abs(res.stats["revolution_axis"]["direction"][1]) > 0.99  # the teapot stands on y
+    # without it a plane through the axis at another angle wins
+    without = detect_symmetry(Vc, Fc, params=DetectorParams(revolution=False))
+    assert plane_errors(without.planes[0], ref, V)[0] > 30.0
