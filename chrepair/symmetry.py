@@ -270,7 +270,10 @@ class SymmetryResult:
         Seconds per stage (``spectrum``, ``keypoints``, ``voting``,
         ``refinement``, ``total``).
     stats : dict
-        Counts (vertices, proxy vertices, keypoints, candidates, samples).
+        Counts (vertices, proxy vertices, keypoints, candidates, samples);
+        with ``rescore``, ``revolution_share`` (share of rotational samples)
+        and, for a body of revolution, ``revolution_axis`` (``direction``
+        and ``point`` in the input's coordinates).
     params : dict
         The parameters used.
     """
