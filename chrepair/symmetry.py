@@ -982,12 +982,34 @@ def rotational_samples(P, N, tree, direction, point, angles=(30.0, 60.0, -30.0, 
     """Samples that rotations about an axis map onto the surface.
 
     A sample counts when at least ``hits`` of the rotations by ``angles``
-    (degrees) land within ``distance`` of a sample with an agreeing normal:
-    two of four, so that a sample next to missing surface still counts.
+    (degrees) land within ``distance`` of a sample with an agreeing normal
+    (cosine above ``min_cos``): two of four, so that a sample next to
+    missing surface still counts.
+
+    Parameters
+    ----------
+    P : (k, 3) float
+        Surface samples.
+    N : (k, 3) float
+        Their unit normals.
+    tree : scipy.spatial.cKDTree
+        Tree over ``P``.
+    direction : (3,) float
+        Unit axis direction.
+    point : (3,) float
+        A point on the axis.
 
     Returns
     -------
     (k,) bool
+
+    Example
+    -------
+    >>> from scipy.spatial import cKDTree
+    >>> t = np.linspace(0, 2 * np.pi, 720, endpoint=False)
+    >>> P = np.stack([np.cos(t), np.sin(t), np.zeros_like(t)], axis=1)  # a circle about z
+    >>> bool(rotational_samples(P, P, cKDTree(P), np.array([0, 0, 1.0]), np.zeros(3)).all())
+    True
     """
     count = np.zeros(len(P), int)
     for angle in angles:
