@@ -804,7 +804,7 @@ class MirrorRegistration:
         """Reflected samples (``rows`` of them, default all), their normals, nearest-sample distances and indices."""
         P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
         Pr = reflect_points(P, n, d)
-        Nr = N - 2.0 * (N @ n)[:, None] * n[None, :]
+        Nr = reflect_points(N, n, 0.0)  # a direction: the plane through the origin
         dist, idx = self.tree.query(Pr, workers=1)
         return Pr, Nr, dist, idx
 
@@ -1037,10 +1037,6 @@ def _body_of_revolution(registration, params):
     return out
 
 
-def _to_input_frame_point(p, center, scale):
-    return np.asarray(p, float) * scale + center
-
-
 # --------------------------------------------------------------------------
 # the detector
 
@@ -1066,11 +1062,11 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
     """Steps 1-4 on the normalised mesh: spectrum, keypoints, candidates, votes.
 
     Returns the reason (str) when no candidate can be voted, else a
-    namespace with the proxy mesh ``Vp, Fp``, the keypoint indices ``kp``,
+    namespace with the proxy's vertices ``Vp``, the keypoint indices ``kp``,
     the candidates ``normals, offsets, pairs`` (the first ``n_keypoint`` from
-    keypoint pairs, the rest from sample pairs with ``pairs = (-1, -1)``), their ``weights`` and
-    ``supports``, the voting ``samples``, the hull points ``extreme`` and the
-    proxy's ``mean_curv``.
+    keypoint pairs, the rest from sample pairs with ``pairs = (-1, -1)``),
+    their ``weights`` and ``supports``, the voting ``samples`` and the hull
+    points ``extreme``.
     """
     # ---- spectrum and feature on the (proxy) mesh
     t0 = time.perf_counter()
@@ -1163,7 +1159,7 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
         return "no candidate plane received a vote"
 
     return types.SimpleNamespace(
-        Vp=Vp, Fp=Fp, kp=kp, H=H, mean_curv=mean_curv, normals=normals, offsets=offsets, pairs=pairs,
+        Vp=Vp, kp=kp, normals=normals, offsets=offsets, pairs=pairs,
         weights=weights, supports=supports, samples=samples, extreme=extreme, n_keypoint=n_keypoint,
     )
 
@@ -1230,11 +1226,10 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     if _mesh.signed_volume(Vn, Fn) < 0:
         Fn = _mesh.flip_winding(Fn)  # outward normals: convex = positive curvature
 
-    found_candidates = _voted_candidates(Vn, Fn, params, stats, timings)
-    if isinstance(found_candidates, str):
+    cand = _voted_candidates(Vn, Fn, params, stats, timings)
+    if isinstance(cand, str):
         timings.setdefault("refinement", 0.0)
-        return nothing(found_candidates)
-    cand = found_candidates
+        return nothing(cand)
     Vp, kp, pairs, samples, extreme = cand.Vp, cand.kp, cand.pairs, cand.samples, cand.extreme
     normals, offsets, weights, supports = cand.normals, cand.offsets, cand.weights, cand.supports
 
@@ -1259,7 +1254,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
             if revolution["decisive"] is not None:
                 # a body of revolution: every plane through its axis maps the
                 # rotational part onto itself, so only the other samples decide
-                stats["revolution_axis"] = {"direction": revolution["direction"].tolist(), "point": _to_input_frame_point(revolution["point"], center, scale).tolist()}
+                stats["revolution_axis"] = {"direction": revolution["direction"].tolist(), "point": (revolution["point"] * scale + center).tolist()}
                 registration.score_rows = revolution["decisive"]
         if len(pool) > params.rescore:
             screen = [registration.score(normals[c], offsets[c], params.score) for c in pool]
