@@ -94,7 +94,9 @@ def run_detect(args):
     names = args.names or sorted(ref_all)
     params = DetectorParams(
         weights=args.weights, rescore=args.rescore, pair_candidates=args.pair_candidates,
-        rescore_pool=args.rescore_pool, score=args.score, revolution=args.revolution,
+        rescore_pool=args.rescore_pool, score=args.score, revolution=args.revolution, ignore_caps=args.ignore_caps,
+        screen_refine=args.screen_refine, refine_scale_start=args.refine_scale_start, score_power=args.score_power,
+        score_inlier_distance=args.score_inlier_distance,
     )
     if args.speed_only:
         speed(meshes_dir, params)
@@ -102,7 +104,9 @@ def run_detect(args):
     rows = []
     print(
         f"detection benchmark: weights={args.weights}, rescore={args.rescore}, rescore_pool={args.rescore_pool}, "
-        f"pair_candidates={args.pair_candidates}, score={args.score}, revolution={args.revolution}, levels={args.levels}, meshes={names}",
+        f"pair_candidates={args.pair_candidates}, score={args.score}, revolution={args.revolution}, ignore_caps={args.ignore_caps}, "
+        f"screen_refine={args.screen_refine}, refine_scale_start={args.refine_scale_start}, score_power={args.score_power}, "
+        f"score_inlier_distance={args.score_inlier_distance}, levels={args.levels}, meshes={names}",
         flush=True,
     )
     for name in names:
@@ -114,7 +118,7 @@ def run_detect(args):
                 res = detect_symmetry(Vc, Fc, params=params)
                 elapsed = time.perf_counter() - t0
                 row = {"mesh": name, "level": level, "kind": kind, "time": elapsed, "timings": res.timings,
-                       "revolution_share": res.stats.get("revolution_share")}
+                       "revolution_share": res.stats.get("revolution_share"), "cap_share": res.stats.get("cap_share")}
                 if res.planes:
                     p = res.planes[0]
                     row["angle"], row["offset"] = plane_errors(p.n, p.d, ref["normal"], ref["offset"], V)
@@ -223,6 +227,11 @@ def main(argv=None):
     p.add_argument("--rescore-pool", type=int, default=DetectorParams.rescore_pool, help="keypoint candidates screened")
     p.add_argument("--score", choices=["consistency", "overlap"], default=DetectorParams.score)
     p.add_argument("--no-revolution", dest="revolution", action="store_false", help="no body-of-revolution handling")
+    p.add_argument("--screen-refine", type=int, default=DetectorParams.screen_refine, help="coarse refinement iterations before screening (0: screen the voted planes)")
+    p.add_argument("--refine-scale-start", type=float, default=DetectorParams.refine_scale_start)
+    p.add_argument("--score-power", type=float, default=DetectorParams.score_power, help="exponent of the checkable share in the consistency score")
+    p.add_argument("--score-inlier-distance", type=float, default=DetectorParams.score_inlier_distance)
+    p.add_argument("--ignore-caps", choices=["off", "score", "all", "mixed"], default=DetectorParams.ignore_caps, help="planar and spherical regions (cut caps): scored (off), not scored (score), not used at all (all), flat not used and spherical not scored (mixed)")
     p.add_argument("--no-speed", dest="speed", action="store_false", help="skip the 100k-vertex timing")
     p.add_argument("--speed-only", action="store_true", help="only time detection on a 100k-vertex mesh")
     p.add_argument("--out", help="write all rows as JSON here")

@@ -216,6 +216,176 @@ def ring_adjacency(F, n, rings):
     return reach
 
 
+def face_adjacency(F):
+    """Pairs of faces sharing an edge, ``(p, 2) int`` (each pair once)."""
+    F = np.asarray(F)
+    E = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    face = np.repeat(np.arange(len(F)), 3)
+    order = np.lexsort((E[:, 1], E[:, 0]))
+    E, face = E[order], face[order]
+    same = np.all(E[1:] == E[:-1], axis=1)
+    return np.c_[face[:-1][same], face[1:][same]]
+
+
+def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4):
+    """Faces on large planar regions (a saw cut, a boolean cut's cap, a flat base).
+
+    A region is a set of edge-connected faces whose neighbours' normals differ
+    by less than ``max_angle_deg``; it counts when its area is at least
+    ``min_share`` of the surface and all its vertices lie within ``tolerance``
+    (the mesh's units) of its mean plane, so a finely tessellated curved
+    surface, whose neighbouring faces also differ by little, does not.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    min_share : float
+    max_angle_deg : float
+    tolerance : float
+
+    Returns
+    -------
+    flat : (m,) bool
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box()
+    >>> bool(flat_regions(box.vertices, box.faces).all())
+    True
+    >>> ball = trimesh.creation.icosphere(subdivisions=4)
+    >>> bool(flat_regions(ball.vertices, ball.faces).any())
+    False
+    """
+    from scipy.sparse.csgraph import connected_components
+
+    V = np.asarray(V, float)
+    F = np.asarray(F)
+    Nf, A = face_normals_and_areas(V, F)
+    pairs = face_adjacency(F)
+    smooth = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) > np.cos(np.radians(max_angle_deg))
+    pairs = pairs[smooth]
+    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(F), len(F)))
+    count, label = connected_components(graph, directed=False)
+    area = np.bincount(label, A, count)
+    flat = np.zeros(len(F), bool)
+    for region in np.flatnonzero(area >= min_share * A.sum()):
+        faces = np.flatnonzero(label == region)
+        normal = (Nf[faces] * A[faces, None]).sum(axis=0)
+        normal /= np.linalg.norm(normal)
+        height = V[np.unique(F[faces])] @ normal
+        if np.abs(height - height.mean()).max() <= tolerance:
+            flat[faces] = True
+    return flat
+
+
+def _vertex_spheres(V, F, rings):
+    """Least-squares sphere through each vertex's ``rings``-neighbourhood: centres, radii, RMS distance."""
+    n = len(V)
+    X = V - V.mean(axis=0)
+    # the vertex, its neighbours and theirs (as ring_adjacency plus the
+    # diagonal, built directly: this is the expensive step on large meshes)
+    F = np.asarray(F)
+    A = sp.csr_matrix((np.ones(6 * len(F)), (F[:, [0, 1, 2, 1, 2, 0]].ravel(), F[:, [1, 2, 0, 0, 1, 2]].ravel())), shape=(n, n))
+    A = A + sp.identity(n, format="csr")
+    A.data[:] = 1.0
+    R = A
+    for _ in range(rings - 1):
+        R = R @ A
+        R.data[:] = 1.0
+    # algebraic fit |x|^2 = 2 c.x + k, with rows a = (2x, 2y, 2z, 1): its normal
+    # equations summed over every neighbourhood at once by sparse products
+    a = np.c_[2.0 * X, np.ones(n)]
+    b = np.einsum("ij,ij->i", X, X)
+    iu = np.triu_indices(4)
+    S_aa = R @ (a[:, :, None] * a[:, None, :])[:, iu[0], iu[1]]
+    S_ab = R @ (a * b[:, None])
+    S_bb = R @ (b * b)
+    count = np.asarray(R.sum(axis=1)).ravel()
+    M = np.zeros((n, 4, 4))
+    M[:, iu[0], iu[1]] = S_aa
+    M[:, iu[1], iu[0]] = S_aa
+    M += 1e-12 * np.eye(4)
+    p = np.linalg.solve(M, S_ab[:, :, None])[:, :, 0]
+    residual = np.maximum(S_bb - 2.0 * np.einsum("ij,ij->i", p, S_ab) + np.einsum("ij,ijk,ik->i", p, M, p), 0.0)
+    center = p[:, :3]
+    radius = np.sqrt(np.maximum(p[:, 3] + np.einsum("ij,ij->i", center, center), 0.0))
+    # the algebraic residual is about 2 r times the geometric distance
+    rms = np.sqrt(residual / count) / np.maximum(2.0 * radius, 1e-300)
+    return center + V.mean(axis=0), radius, rms
+
+
+def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None):
+    """Faces on large spherical regions (the cap of a ball-shaped cut, a dome).
+
+    A sphere is fitted to every vertex's 2-ring; faces whose vertices fit the
+    same sphere (centre and radius within 5 % of the radius, RMS distance
+    below ``tolerance`` x radius) are grown into edge-connected regions, and
+    a region counts when its area is at least ``min_share`` of the surface and
+    one sphere fitted to all its vertices passes within ``2 tolerance`` x
+    radius of each.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    min_share : float
+    tolerance : float
+        Relative to the radius.
+    max_radius : float, optional
+        Larger spheres are not looked for (default: the bounding-box
+        diagonal; flatter regions are :func:`flat_regions`).
+
+    Returns
+    -------
+    spherical : (m,) bool
+
+    Example
+    -------
+    >>> import trimesh
+    >>> ball = trimesh.creation.icosphere(subdivisions=4)
+    >>> bool(spherical_regions(ball.vertices, ball.faces).all())
+    True
+    >>> box = trimesh.creation.box().subdivide().subdivide()
+    >>> bool(spherical_regions(box.vertices, box.faces).any())
+    False
+    """
+    from scipy.sparse.csgraph import connected_components
+
+    V = np.asarray(V, float)
+    F = np.asarray(F)
+    if max_radius is None:
+        max_radius = bbox_diagonal(V)
+    center, radius, rms = _vertex_spheres(V, F, rings=2)
+    good = (rms < tolerance * radius) & (radius < max_radius)
+
+    def agree(i, j):
+        tol = 0.05 * radius[i]
+        return (np.linalg.norm(center[i] - center[j], axis=-1) < tol) & (np.abs(radius[i] - radius[j]) < tol)
+
+    on_sphere = good[F].all(axis=1) & agree(F[:, 0], F[:, 1]) & agree(F[:, 0], F[:, 2])
+    pairs = face_adjacency(F)
+    pairs = pairs[on_sphere[pairs[:, 0]] & on_sphere[pairs[:, 1]]]
+    pairs = pairs[agree(F[pairs[:, 0], 0], F[pairs[:, 1], 0])]
+    _, A = face_normals_and_areas(V, F)
+    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(F), len(F)))
+    count, label = connected_components(graph, directed=False)
+    area = np.bincount(label, A, count)
+    spherical = np.zeros(len(F), bool)
+    for region in np.flatnonzero(area >= min_share * A.sum()):
+        faces = np.flatnonzero(label == region)
+        if not on_sphere[faces].all():
+            continue
+        X = V[np.unique(F[faces])]
+        origin = X.mean(axis=0)
+        q = np.linalg.lstsq(np.c_[2.0 * (X - origin), np.ones(len(X))], np.einsum("ij,ij->i", X - origin, X - origin), rcond=None)[0]
+        r = np.sqrt(q[3] + q[:3] @ q[:3])
+        if np.abs(np.linalg.norm(X - origin - q[:3], axis=1) - r).max() <= 2.0 * tolerance * r:
+            spherical[faces] = True
+    return spherical
+
+
 def sample_surface(V, F, count, seed=0):
     """Area-weighted random points on the surface, with their face normals.
 

@@ -104,9 +104,26 @@ class DetectorParams:
         planes' score.  0: the paper's rule on the votes, then refine.
     rescore_pool : int
         Keypoint candidates in the screened pool.
+    multistart : int
+        Beyond the paper, with ``rescore``: this many planes through the
+        samples' centroid, with directions spread over a hemisphere, are
+        coarsely registered (as ``screen_refine``, on an eighth of the
+        samples) and join the screened pool, so a symmetry that no voted
+        candidate comes near can still be found.  0: off.
+    screen_refine : int
+        When positive, each pooled plane is first refined coarsely (this many
+        iterations on a quarter of the samples) and screened by the score of
+        that coarse plane, from which the full refinement then starts.
     score : {"consistency", "overlap"}
         The mirror score used by ``rescore`` (see
         :meth:`MirrorRegistration.score`).
+    score_inlier_distance : float
+        A sample counts as mapped onto the surface by the score when its
+        reflection lands within this distance (normalised units) of a sample
+        with agreeing normal.
+    score_power : float
+        Exponent of the checkable share in the consistency score
+        (``overlap / checkable**score_power``; 0.5 the geometric mean).
     pair_candidates : int
         Beyond the paper: this many extra candidates voted by pairs of
         samples whose normals mirror each other (a Hough grid, see
@@ -125,10 +142,25 @@ class DetectorParams:
         Share of the surface samples that rotations about the fitted axis
         must map onto the surface for the object to count as a body of
         revolution.
+    ignore_caps : bool
+        Beyond the paper, with ``rescore``: samples on large planar or
+        spherical regions (:func:`chrepair.mesh.flat_regions`,
+        :func:`chrepair.mesh.spherical_regions`: the cap of a cut, a sawn
+        face, a flat base, a dome) are not scored.  A flat face is mapped
+        onto itself by every plane perpendicular to it, a sphere by every
+        plane through its centre, and a cut's cap is not original surface: such
+        regions neither confirm nor refute a plane.
+    cap_max_share : float
+        Caps are ignored only while they hold at most this share of the
+        samples (a box or a machined part is mostly flat: its faces are the
+        evidence).
     refine_samples : int
         Surface samples used by the refinement.
     refine_iterations : int
         Gauss-Newton iterations of the refinement.
+    refine_scale_start : float
+        Tukey scale of the refinement's first iteration (normalised units);
+        it shrinks geometrically to 0.004, so a wider start widens the basin.
     max_refine_angle : float
         A refinement that turns the plane by more than this (degrees) or
         moves it by more than ``max_refine_offset`` diagonals is rejected
@@ -158,13 +190,21 @@ class DetectorParams:
     refine: bool = True
     rescore: int = 8
     rescore_pool: int = 16
+    screen_refine: int = 20
+    multistart: int = 30
+    multistart_iterations: int = 12
     score: str = "consistency"
+    score_power: float = 0.5
+    score_inlier_distance: float = 0.01
     pair_candidates: int = 16
     pair_normal_angle: float = 20.0
     revolution: bool = True
     revolution_share: float = 0.4
+    ignore_caps: str = "mixed"
+    cap_max_share: float = 0.5
     refine_samples: int = 8000
     refine_iterations: int = 30
+    refine_scale_start: float = 0.1
     max_refine_angle: float = 15.0
     max_refine_offset: float = 0.05
 
@@ -173,16 +213,21 @@ class DetectorParams:
             raise ValueError("weights must be 'mirror' or 'paper'")
         if self.orientation_test not in ("angle", "paper"):
             raise ValueError("orientation_test must be 'angle' or 'paper'")
+        if self.ignore_caps not in ("off", "score", "all", "mixed"):
+            raise ValueError("ignore_caps must be 'off', 'score', 'all' or 'mixed'")
         if self.score not in ("consistency", "overlap"):
             raise ValueError("score must be 'consistency' or 'overlap'")
+        if not self.score_inlier_distance > 0:
+            raise ValueError("score_inlier_distance must be positive")
         for name in ("n_eigen", "proxy_vertices", "refine_samples"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be positive")
-        for name in ("rescore", "rescore_pool", "pair_candidates"):
+        for name in ("rescore", "rescore_pool", "pair_candidates", "screen_refine", "multistart", "multistart_iterations"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must not be negative")
-        if not 0.0 <= self.revolution_share <= 1.0:
-            raise ValueError("revolution_share must be between 0 and 1")
+        for name in ("revolution_share", "cap_max_share"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"{name} must be between 0 and 1")
 
 
 @dataclasses.dataclass
@@ -221,9 +266,11 @@ class SymmetryPlane:
     score : float
         The mirror score (``DetectorParams.score``) the selection used, when
         ``rescore`` is on.
-    source : {"keypoints", "sample-pairs"}
-        Which generator proposed the candidate: a keypoint pair (the paper)
-        or the Hough vote of sample pairs (``keypoints`` is then empty).
+    source : {"keypoints", "sample-pairs", "multi-start"}
+        Which generator proposed the candidate: a keypoint pair (the paper),
+        the Hough vote of sample pairs, or a mirror registration started from
+        a fixed direction (``keypoints`` is then empty; for ``multi-start``
+        the voted plane is that registration's result).
     """
 
     normal: list
@@ -743,7 +790,7 @@ def _refine(registration, n0, d0, params):
     """Refined plane, or the voted one when refinement is off, diverges or does not help."""
     n1, d1, refined = n0, d0, False
     if params.refine:
-        n_r, d_r = registration.refine(n0, d0, params.refine_iterations)
+        n_r, d_r = registration.refine(n0, d0, params.refine_iterations, scale_start=params.refine_scale_start)
         moved = plane_offset_error(n_r, d_r, n0, d0, np.zeros(3))
         if plane_angle_deg(n_r, n0) <= params.max_refine_angle and moved <= params.max_refine_offset:
             # accept when it maps at least as much surface onto the surface
@@ -824,7 +871,7 @@ class MirrorRegistration:
         Pr, Nr, dist, idx = self.residuals(n, d, rows)
         return Pr, dist, (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
 
-    def score(self, n, d, kind="consistency", inlier_distance=0.01):
+    def score(self, n, d, kind="consistency", inlier_distance=0.01, power=0.5):
         """Mirror score of a plane, higher is better.
 
         ``"overlap"``: the inlier share of :meth:`mirror_error`.
@@ -848,9 +895,9 @@ class MirrorRegistration:
         inside = inlier.copy()
         inside[~inlier] = self.hull.find_simplex(Pr[~inlier]) >= 0
         checkable = float(inside.mean())
-        # the geometric mean of the overlap and of the share of checkable
-        # samples that are confirmed
-        return overlap / math.sqrt(checkable) if checkable > 0 else 0.0
+        # power 0.5: the geometric mean of the overlap and of the share of
+        # checkable samples that are confirmed
+        return overlap / checkable**power if checkable > 0 else 0.0
 
     def refine(self, n, d, iterations=30, scale_start=0.05, scale_end=0.004):
         """Refined ``(n, d)``; lengths are in the samples' units."""
@@ -1235,8 +1282,28 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
 
     # ---- selection, refinement on the full mesh
     t0 = time.perf_counter()
-    P, Np, _ = _mesh.sample_surface(Vn, Fn, params.refine_samples, seed=0)
+    P, Np, sample_face = _mesh.sample_surface(Vn, Fn, params.refine_samples, seed=0)
+    registered = np.ones(len(P), bool)  # samples the registration uses
+    source = np.ones(len(P), bool)  # samples the score reflects
+    if params.rescore > 0 and params.ignore_caps != "off":
+        flat = _mesh.flat_regions(Vn, Fn)[sample_face]
+        dome = _mesh.spherical_regions(Vn, Fn)[sample_face]
+        cap = flat | dome
+        stats["cap_share"] = float(cap.mean())
+        if 0 < cap.mean() <= params.cap_max_share:
+            # a cut's cap, a flat face, a dome: mapped onto itself by a whole
+            # family of planes (and a cap is not original surface), it neither
+            # confirms nor refutes a plane
+            if params.ignore_caps == "all":
+                registered = ~cap
+            elif params.ignore_caps == "mixed":
+                registered, source = ~flat, ~dome
+            else:
+                source = ~cap
+    full_samples = (P, Np)
+    P, Np, source = P[registered], Np[registered], source[registered]
     registration = MirrorRegistration(P, Np, hull_points=extreme)
+    starts = {}
     if params.rescore > 0:
         # Improvement beyond the paper: a pool of the heaviest distinct
         # keypoint candidates and the sample-pair candidates is screened by
@@ -1248,17 +1315,54 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
         kp_voted = np.flatnonzero(weights[:n_kp] > 0)
         keep, _ = merge_planes(normals[kp_voted], offsets[kp_voted], weights[kp_voted], params.merge_angle, params.merge_offset)
         pool = np.concatenate([kp_voted[keep][: params.rescore_pool], np.arange(n_kp, len(normals))]).astype(int)
-        revolution = _body_of_revolution(registration, params) if params.revolution else None
+        revolution = None
+        if params.revolution:
+            # the axis is fitted to all samples, caps included (a pot's base is rotational)
+            revolution = _body_of_revolution(registration if registered.all() else MirrorRegistration(*full_samples), params)
         if revolution is not None:
             stats["revolution_share"] = revolution["share"]
             if revolution["decisive"] is not None:
                 # a body of revolution: every plane through its axis maps the
                 # rotational part onto itself, so only the other samples decide
                 stats["revolution_axis"] = {"direction": revolution["direction"].tolist(), "point": (revolution["point"] * scale + center).tolist()}
-                registration.score_rows = revolution["decisive"]
+                decisive = np.zeros(len(registered), bool)
+                decisive[revolution["decisive"]] = True
+                registration.score_rows = np.flatnonzero(decisive[registered])
+        if not source.all():
+            rows = np.arange(len(P)) if registration.score_rows is None else registration.score_rows
+            registration.score_rows = rows[source[rows]]
+        if params.multistart > 0:
+            coarse = MirrorRegistration(P[::8], Np[::8])
+            centroid = P.mean(axis=0)
+            found_n, found_d = [], []
+            for n0 in _hemisphere_directions(params.multistart):
+                n1, d1 = coarse.refine(n0, -float(n0 @ centroid), params.multistart_iterations, scale_start=params.refine_scale_start)
+                found_n.append(n1)
+                found_d.append(d1)
+            first = len(normals)
+            normals = np.concatenate([normals, found_n])
+            offsets = np.concatenate([offsets, found_d])
+            weights = np.concatenate([weights, np.zeros(len(found_n))])
+            supports = np.concatenate([supports, [plane_support(extreme, n, d) for n, d in zip(found_n, found_d)]])
+            pairs = np.concatenate([pairs, np.full((len(found_n), 2), -2, dtype=pairs.dtype)])
+            for c in range(first, len(normals)):
+                starts[c] = (normals[c], offsets[c])
+            pool = np.concatenate([pool, np.arange(first, len(normals))])
         if len(pool) > params.rescore:
-            screen = [registration.score(normals[c], offsets[c], params.score) for c in pool]
-            pool = pool[np.argsort(-np.asarray(screen), kind="stable")[: params.rescore]]
+            if params.screen_refine > 0:
+                coarse = MirrorRegistration(P[::4], Np[::4])
+                for c in pool:
+                    if c in starts:
+                        continue
+                    starts[c] = coarse.refine(normals[c], offsets[c], params.screen_refine, scale_start=params.refine_scale_start)
+            planes = [starts.get(c, (normals[c], offsets[c])) for c in pool]
+            screen = np.array([registration.score(n, d, params.score, params.score_inlier_distance, params.score_power) for n, d in planes])
+            if starts:
+                # coarse registration makes candidates converge onto one
+                # another: keep the best of each group, so the refined ones differ
+                distinct, _ = merge_planes(np.array([n for n, _ in planes]), np.array([d for _, d in planes]), screen, params.merge_angle, params.merge_offset)
+                pool, screen = pool[distinct], screen[distinct]
+            pool = pool[np.argsort(-screen, kind="stable")[: params.rescore]]
     else:
         wmax = weights.max()
         pool = np.flatnonzero(weights >= params.all_ratio * wmax) if rule == "all" else np.array([np.argmax(weights)])
@@ -1266,10 +1370,10 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
         pool = pool[keep]
     found = []
     for c in pool:
-        n1, d1, refined = _refine(registration, normals[c], offsets[c], params)
+        n1, d1, refined = _refine(registration, *starts.get(c, (normals[c], offsets[c])), params)
         err, overlap = registration.mirror_error(n1, d1)
         final_weight = vote(samples, extreme, n1, d1, params)[0] if params.rescore > 0 else weights[c]
-        score = registration.score(n1, d1, params.score) if params.rescore > 0 else final_weight
+        score = registration.score(n1, d1, params.score, params.score_inlier_distance, params.score_power) if params.rescore > 0 else final_weight
         found.append({"c": int(c), "n": n1, "d": d1, "refined": refined, "weight": float(final_weight), "score": float(score), "error": err, "overlap": overlap})
     # refined planes may converge onto one another: merge, then apply the rule
     fw = np.array([f["score"] for f in found])
@@ -1310,7 +1414,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
                 inlier_fraction=f["overlap"],
                 merged=int(f["merged"]),
                 score=f["score"] if params.rescore > 0 else float("nan"),
-                source="keypoints" if from_keypoints else "sample-pairs",
+                source="keypoints" if from_keypoints else ("sample-pairs" if i == -1 else "multi-start"),
             )
         )
     planes.sort(key=lambda p: -p.weight)

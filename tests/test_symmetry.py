@@ -248,7 +248,8 @@ def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
 
 @pytest.mark.parametrize(
     "bad",
-    [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"n_eigen": 0}, {"revolution_share": 1.5}],
+    [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"n_eigen": 0}, {"revolution_share": 1.5},
+     {"ignore_caps": "yes"}, {"cap_max_share": -0.1}, {"multistart": -1}],
 )
 def test_bad_detector_parameters_raise_value_error(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
@@ -292,4 +293,60 @@ def test_teapot_with_forty_percent_of_one_side_gone(mesh_path, reference_planes)
     assert abs(res.stats["revolution_axis"]["direction"][1]) > 0.99  # the teapot stands on y
     # without it a plane through the axis at another angle wins
     without = detect_symmetry(Vc, Fc, params=DetectorParams(revolution=False))
+    assert plane_errors(without.planes[0], ref, V)[0] > 30.0
+
+
+def _damaged(mesh_path, reference_planes, name, level, kind):
+    from chrepair.bench import damage_cases
+
+    V, F = load_mesh(mesh_path(name))
+    ref = reference_planes[name]
+    Vc, Fc = next((Vc, Fc) for k, Vc, Fc in damage_cases(V, F, ref, level) if k == kind)
+    return V, ref, Vc, Fc
+
+
+def test_cut_caps_are_found_flat_and_spherical(mesh_path, reference_planes):
+    from chrepair import mesh as M
+
+    # a half-space cut leaves one flat cap, in the cutting plane
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "cheburashka.obj", 40, "broken-half-15")
+    flat = M.flat_regions(Vc, Fc)
+    _, A = M.face_normals_and_areas(Vc, Fc)
+    assert 0.1 < A[flat].sum() / A.sum() < 0.3
+    Nf, _ = M.face_normals_and_areas(Vc, Fc)
+    assert np.all(np.abs(Nf[flat] @ Nf[flat][0]) > 0.9999)
+    assert not M.flat_regions(V, load_mesh(mesh_path("cheburashka.obj"))[1]).any()
+    # a ball cut leaves a spherical cap: its vertices lie on one sphere
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "cow.obj", 40, "sphere-a")
+    cap = M.spherical_regions(Vc, Fc)
+    _, A = M.face_normals_and_areas(Vc, Fc)
+    assert 0.03 < A[cap].sum() / A.sum() < 0.2
+    assert not M.spherical_regions(V, load_mesh(mesh_path("cow.obj"))[1]).any()
+    X = Vc[np.unique(Fc[cap])]
+    q = np.linalg.lstsq(np.c_[2 * X, np.ones(len(X))], (X**2).sum(axis=1), rcond=None)[0]
+    r = np.sqrt(q[3] + q[:3] @ q[:3])
+    assert np.abs(np.linalg.norm(X - q[:3], axis=1) - r).max() < 0.01 * r
+
+
+def test_cow_broken_half_ignores_the_flat_cap(mesh_path, reference_planes):
+    # the planar cap maps onto itself under every plane perpendicular to it:
+    # used, it turns the refinement toward one of those
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "cow.obj", 40, "broken-half-15")
+    res = detect_symmetry(Vc, Fc)
+    assert res.stats["cap_share"] > 0.05
+    angle, offset = plane_errors(res.planes[0], ref, V)
+    assert angle < 3.0 and offset < 0.01
+    off = detect_symmetry(Vc, Fc, params=DetectorParams(ignore_caps="off"))
+    assert plane_errors(off.planes[0], ref, V)[0] > 30.0
+
+
+def test_horse_broken_half_found_by_multistart(mesh_path, reference_planes):
+    # no voted candidate comes near the true plane; a registration started
+    # from a fixed direction does
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "horse.ply", 40, "broken-half-30")
+    res = detect_symmetry(Vc, Fc)
+    angle, offset = plane_errors(res.planes[0], ref, V)
+    assert angle < 5.0 and offset < 0.02  # the horse is only approximately symmetric
+    assert res.planes[0].source == "multi-start"
+    without = detect_symmetry(Vc, Fc, params=DetectorParams(multistart=0))
     assert plane_errors(without.planes[0], ref, V)[0] > 30.0
