@@ -4,7 +4,9 @@ On small machines OpenMP/OpenBLAS worker threads busy-wait between calls and
 made ARPACK and Poisson 5-10x slower (measured on 2 cores).  Importing this
 module before numpy sets a passive wait policy and one BLAS thread unless the
 user has already chosen otherwise; :func:`single_blas_thread` limits BLAS for a
-block of code even when numpy was imported first.
+block of code even when numpy was imported first.  k-d tree queries (plain
+threads, no busy-waiting) use every core unless ``CHREPAIR_QUERY_WORKERS``
+says otherwise; batch worker processes set it to 1, one core each.
 """
 import contextlib
 import os
@@ -26,3 +28,22 @@ def single_blas_thread():
 
     with threadpool_limits(limits=1):
         yield
+
+
+def query_workers():
+    """Threads for a k-d tree query: ``CHREPAIR_QUERY_WORKERS``, default every core."""
+    value = os.environ.get("CHREPAIR_QUERY_WORKERS")
+    if value is None:
+        return os.cpu_count() or 1
+    try:
+        workers = int(value)
+    except ValueError:
+        raise ValueError(f"CHREPAIR_QUERY_WORKERS must be an integer, got {value!r}") from None
+    if workers < 1:
+        raise ValueError(f"CHREPAIR_QUERY_WORKERS must be at least 1, got {workers}")
+    return workers
+
+
+def one_query_worker():
+    """Process-pool initializer: one k-d tree query thread per worker process."""
+    os.environ["CHREPAIR_QUERY_WORKERS"] = "1"

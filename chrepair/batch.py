@@ -13,6 +13,7 @@ import time
 import traceback
 from pathlib import Path
 
+from ._threads import one_query_worker
 from .io import MESH_FORMATS, write_text_atomic
 
 
@@ -74,7 +75,8 @@ def run_batch(objects, outroot, options_dict=None, workers=2, scheduler=None):
             results = client.gather(futures)
     else:
         ctx = multiprocessing.get_context("spawn")  # fresh interpreters: no inherited library state
-        with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        # each process gets one core for its k-d tree queries (chrepair._threads)
+        with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=one_query_worker) as pool:
             results = list(pool.map(repair_one, *zip(*jobs)))
     write_text_atomic(outroot / "batch.json", json.dumps(results, indent=1) + "\n")
     return results

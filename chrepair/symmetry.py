@@ -31,6 +31,7 @@ from . import curvature as _curvature
 from . import mesh as _mesh
 from . import spectral as _spectral
 from ._json import jsonable
+from ._threads import query_workers
 
 
 @dataclasses.dataclass
@@ -847,12 +848,18 @@ class MirrorRegistration:
             except Exception:  # flat or degenerate: no hull test
                 self.hull = None
 
-    def residuals(self, n, d, rows=None):
-        """Reflected samples (``rows`` of them, default all), their normals, nearest-sample distances and indices."""
+    def residuals(self, n, d, rows=None, bound=np.inf):
+        """Reflected samples (``rows`` of them, default all), their normals, nearest-sample distances and indices.
+
+        With a finite ``bound``, samples with no sample nearer than it get
+        distance ``inf`` and index 0 (the k-d tree then prunes: faster).
+        """
         P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
         Pr = reflect_points(P, n, d)
         Nr = reflect_points(N, n, 0.0)  # a direction: the plane through the origin
-        dist, idx = self.tree.query(Pr, workers=1)
+        dist, idx = self.tree.query(Pr, workers=query_workers(), distance_upper_bound=bound)
+        if np.isfinite(bound):
+            idx = np.where(idx < len(self.P), idx, 0)
         return Pr, Nr, dist, idx
 
     def mirror_error(self, n, d, inlier_distance=0.01):
@@ -866,16 +873,17 @@ class MirrorRegistration:
         _, dist, inlier = self._inliers(n, d, inlier_distance)
         return float(dist.mean()), float(inlier.mean())
 
-    def _inliers(self, n, d, inlier_distance, rows=None):
-        """Reflected samples, their nearest-sample distances, and the inlier mask."""
-        Pr, Nr, dist, idx = self.residuals(n, d, rows)
+    def _inliers(self, n, d, inlier_distance, rows=None, bound=np.inf):
+        """Reflected samples, their nearest-sample distances (``inf`` beyond ``bound``), and the inlier mask."""
+        Pr, Nr, dist, idx = self.residuals(n, d, rows, bound)
         return Pr, dist, (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
 
     def score(self, n, d, kind="consistency", inlier_distance=0.01, power=0.5):
         """Mirror score of a plane, higher is better.
 
         ``"overlap"``: the inlier share of :meth:`mirror_error`.
-        ``"consistency"``: ``overlap / sqrt(checkable)``, where a
+        ``"consistency"``: ``overlap / checkable**power`` (``power`` 0.5: the
+        square root), where a
         sample is *checkable* when it is an inlier or its reflection lies
         inside the convex hull of ``hull_points`` (shrunk by ``hull_margin``):
         a reflection that leaves the hull lands where the surface may be
@@ -888,7 +896,7 @@ class MirrorRegistration:
         """
         if kind not in ("overlap", "consistency"):
             raise ValueError(f"unknown mirror score {kind!r}: use 'overlap' or 'consistency'")
-        Pr, _, inlier = self._inliers(n, d, inlier_distance, self.score_rows)
+        Pr, _, inlier = self._inliers(n, d, inlier_distance, self.score_rows, bound=inlier_distance)
         overlap = float(inlier.mean())
         if kind == "overlap" or self.hull is None:
             return overlap
@@ -905,7 +913,8 @@ class MirrorRegistration:
         d = float(d)
         for k in range(iterations):
             c = scale_start * (scale_end / scale_start) ** (k / max(iterations - 1, 1))
-            Pr, Nr, dist, idx = self.residuals(n, d)
+            # matches at 3 c or beyond get zero weight: the query need not find them
+            Pr, Nr, dist, idx = self.residuals(n, d, bound=3 * c)
             Ny = self.N[idx]
             res = np.einsum("ij,ij->i", Pr - self.P[idx], Ny)
             normal_ok = np.einsum("ij,ij->i", Nr, Ny) > 0.5

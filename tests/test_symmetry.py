@@ -48,7 +48,9 @@ def test_reflection_is_an_involution_with_det_minus_one():
 
 def test_box_with_three_side_lengths_has_exactly_three_planes():
     V, F = _box(offset=(3.0, -2.0, 7.0))
-    res = detect_symmetry(V, F, rule="all", params=DetectorParams(all_ratio=0.7))
+    # the paper's ratio 0.8; below about 0.76, planes parallel to a mid-plane
+    # that map the four side walls onto themselves join (docs/algorithm.md §5)
+    res = detect_symmetry(V, F, rule="all")
     assert len(res.planes) == 3
     axes = sorted(int(np.argmax(np.abs(p.n))) for p in res.planes)
     assert axes == [0, 1, 2]
