@@ -321,7 +321,8 @@ class SymmetryResult:
         Counts (vertices, proxy vertices, keypoints, candidates, samples);
         with ``rescore``, ``revolution_share`` (share of rotational samples)
         and, for a body of revolution, ``revolution_axis`` (``direction``
-        and ``point`` in the input's coordinates).
+        and ``point`` in the input's coordinates); with ``ignore_caps``,
+        ``cap_share`` (share of the samples on flat or spherical regions).
     params : dict
         The parameters used.
     """
