@@ -1316,11 +1316,12 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     starts = {}
     if params.rescore > 0:
         # Improvement beyond the paper: a pool of the heaviest distinct
-        # keypoint candidates and the sample-pair candidates is screened by
-        # the mirror score of the unrefined planes; the best ``rescore`` are
-        # refined and the selection rule is applied to their mirror score (a
-        # local symmetry, such as the mid-plane of a thin ear or of a flat
-        # cut, can out-vote the global one on a cut mesh; docs/algorithm.md).
+        # keypoint candidates, the sample-pair candidates and the multi-start
+        # planes is screened by the mirror score of coarsely registered
+        # planes; the best ``rescore`` distinct ones are refined and the
+        # selection rule is applied to their mirror score (a local symmetry,
+        # such as the mid-plane of a thin ear or of a flat cut, can out-vote
+        # the global one on a cut mesh; docs/algorithm.md §5).
         n_kp = cand.n_keypoint
         kp_voted = np.flatnonzero(weights[:n_kp] > 0)
         keep, _ = merge_planes(normals[kp_voted], offsets[kp_voted], weights[kp_voted], params.merge_angle, params.merge_offset)
