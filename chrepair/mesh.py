@@ -205,14 +205,18 @@ def component_labels(F, n):
 
 def ring_adjacency(F, n, rings):
     """Vertices within ``rings`` edges of each vertex (no diagonal), sparse ``(n, n)``."""
-    A = adjacency(F, n).astype(np.int32)
-    reach = A.copy()
+    F = np.asarray(F)
+    # built from the faces' directed edges (both ways; duplicates sum), not
+    # from the unique edges: sorting them was most of the cost on large meshes
+    A = sp.csr_matrix((np.ones(6 * len(F)), (F[:, [0, 1, 2, 1, 2, 0]].ravel(), F[:, [1, 2, 0, 0, 1, 2]].ravel())), shape=(n, n))
+    reach = A
     for _ in range(rings - 1):
         reach = reach + reach @ A
-    reach = (reach > 0).astype(np.int8).tolil()
-    reach.setdiag(0)
-    reach = reach.tocsr()
+    reach = (reach - sp.diags(reach.diagonal())).tocsr()
     reach.eliminate_zeros()
+    reach.data[:] = 1
+    reach = reach.astype(np.int8)
+    reach.sort_indices()
     return reach
 
 
@@ -225,6 +229,17 @@ def face_adjacency(F):
     E, face = E[order], face[order]
     same = np.all(E[1:] == E[:-1], axis=1)
     return np.c_[face[:-1][same], face[1:][same]]
+
+
+def _large_face_regions(F, A, pairs, min_share):
+    """Edge-connected face regions joined by ``pairs`` with at least ``min_share`` of the area ``A``: face indices of each."""
+    from scipy.sparse.csgraph import connected_components
+
+    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(F), len(F)))
+    count, label = connected_components(graph, directed=False)
+    area = np.bincount(label, A, count)
+    for region in np.flatnonzero(area >= min_share * A.sum()):
+        yield np.flatnonzero(label == region)
 
 
 def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4):
@@ -258,20 +273,13 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4):
     >>> bool(flat_regions(ball.vertices, ball.faces).any())
     False
     """
-    from scipy.sparse.csgraph import connected_components
-
     V = np.asarray(V, float)
     F = np.asarray(F)
     Nf, A = face_normals_and_areas(V, F)
     pairs = face_adjacency(F)
     smooth = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) > np.cos(np.radians(max_angle_deg))
-    pairs = pairs[smooth]
-    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(F), len(F)))
-    count, label = connected_components(graph, directed=False)
-    area = np.bincount(label, A, count)
     flat = np.zeros(len(F), bool)
-    for region in np.flatnonzero(area >= min_share * A.sum()):
-        faces = np.flatnonzero(label == region)
+    for faces in _large_face_regions(F, A, pairs[smooth], min_share):
         normal = (Nf[faces] * A[faces, None]).sum(axis=0)
         normal /= np.linalg.norm(normal)
         height = V[np.unique(F[faces])] @ normal
@@ -284,16 +292,7 @@ def _vertex_spheres(V, F, rings):
     """Least-squares sphere through each vertex's ``rings``-neighbourhood: centres, radii, RMS distance."""
     n = len(V)
     X = V - V.mean(axis=0)
-    # the vertex, its neighbours and theirs (as ring_adjacency plus the
-    # diagonal, built directly: this is the expensive step on large meshes)
-    F = np.asarray(F)
-    A = sp.csr_matrix((np.ones(6 * len(F)), (F[:, [0, 1, 2, 1, 2, 0]].ravel(), F[:, [1, 2, 0, 0, 1, 2]].ravel())), shape=(n, n))
-    A = A + sp.identity(n, format="csr")
-    A.data[:] = 1.0
-    R = A
-    for _ in range(rings - 1):
-        R = R @ A
-        R.data[:] = 1.0
+    R = ring_adjacency(F, n, rings).astype(float) + sp.identity(n, format="csr")
     # algebraic fit |x|^2 = 2 c.x + k, with rows a = (2x, 2y, 2z, 1): its normal
     # equations summed over every neighbourhood at once by sparse products
     a = np.c_[2.0 * X, np.ones(n)]
@@ -351,8 +350,6 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None):
     >>> bool(spherical_regions(box.vertices, box.faces).any())
     False
     """
-    from scipy.sparse.csgraph import connected_components
-
     V = np.asarray(V, float)
     F = np.asarray(F)
     if max_radius is None:
@@ -369,12 +366,8 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None):
     pairs = pairs[on_sphere[pairs[:, 0]] & on_sphere[pairs[:, 1]]]
     pairs = pairs[agree(F[pairs[:, 0], 0], F[pairs[:, 1], 0])]
     _, A = face_normals_and_areas(V, F)
-    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(F), len(F)))
-    count, label = connected_components(graph, directed=False)
-    area = np.bincount(label, A, count)
     spherical = np.zeros(len(F), bool)
-    for region in np.flatnonzero(area >= min_share * A.sum()):
-        faces = np.flatnonzero(label == region)
+    for faces in _large_face_regions(F, A, pairs, min_share):
         if not on_sphere[faces].all():
             continue
         X = V[np.unique(F[faces])]
