@@ -4,9 +4,9 @@ On small machines OpenMP/OpenBLAS worker threads busy-wait between calls and
 made ARPACK and Poisson 5-10x slower (measured on 2 cores).  Importing this
 module before numpy sets a passive wait policy and one BLAS thread unless the
 user has already chosen otherwise; :func:`single_blas_thread` limits BLAS for a
-block of code even when numpy was imported first.  k-d tree queries (plain
-threads, no busy-waiting) use every core unless ``CHREPAIR_QUERY_WORKERS``
-says otherwise; batch worker processes set it to 1, one core each.
+block of code even when numpy was imported first.  k-d tree queries use one
+thread unless ``CHREPAIR_QUERY_WORKERS`` says otherwise (batch worker
+processes set it to 1 explicitly).
 """
 import contextlib
 import os
@@ -31,10 +31,16 @@ def single_blas_thread():
 
 
 def query_workers():
-    """Threads for a k-d tree query: ``CHREPAIR_QUERY_WORKERS``, default every core."""
+    """Threads for a k-d tree query: ``CHREPAIR_QUERY_WORKERS``, default 1.
+
+    The detector's queries are small (1000-8000 points): measured here,
+    starting the threads cost more than the second core gave back (2000
+    reflected samples: 0.76 ms with one worker, 1.12 ms with two; 8000:
+    3.9 ms against 5.9 ms).
+    """
     value = os.environ.get("CHREPAIR_QUERY_WORKERS")
     if value is None:
-        return os.cpu_count() or 1
+        return 1
     try:
         workers = int(value)
     except ValueError:

@@ -96,7 +96,8 @@ def run_detect(args):
         weights=args.weights, rescore=args.rescore, pair_candidates=args.pair_candidates,
         rescore_pool=args.rescore_pool, score=args.score, revolution=args.revolution, ignore_caps=args.ignore_caps,
         screen_refine=args.screen_refine, refine_scale_start=args.refine_scale_start, score_power=args.score_power,
-        score_inlier_distance=args.score_inlier_distance,
+        score_inlier_distance=args.score_inlier_distance, score_weighting=args.score_weighting,
+        polish_iterations=args.polish_iterations,
     )
     if args.speed_only:
         speed(meshes_dir, params)
@@ -106,7 +107,8 @@ def run_detect(args):
         f"detection benchmark: weights={args.weights}, rescore={args.rescore}, rescore_pool={args.rescore_pool}, "
         f"pair_candidates={args.pair_candidates}, score={args.score}, revolution={args.revolution}, ignore_caps={args.ignore_caps}, "
         f"screen_refine={args.screen_refine}, refine_scale_start={args.refine_scale_start}, score_power={args.score_power}, "
-        f"score_inlier_distance={args.score_inlier_distance}, levels={args.levels}, meshes={names}",
+        f"score_inlier_distance={args.score_inlier_distance}, score_weighting={args.score_weighting}, "
+        f"polish_iterations={args.polish_iterations}, levels={args.levels}, meshes={names}",
         flush=True,
     )
     for name in names:
@@ -232,6 +234,8 @@ def main(argv=None):
     p.add_argument("--score-power", type=float, default=DetectorParams.score_power, help="exponent of the checkable share in the consistency score")
     p.add_argument("--score-inlier-distance", type=float, default=DetectorParams.score_inlier_distance)
     p.add_argument("--ignore-caps", choices=["off", "score", "all", "mixed"], default=DetectorParams.ignore_caps, help="planar and spherical regions (cut caps): scored (off), not scored (score), not used at all (all), flat not used and spherical not scored (mixed)")
+    p.add_argument("--score-weighting", choices=["count", "tukey"], default=DetectorParams.score_weighting, help="each mapped sample counts 1 (count) or by Tukey's biweight of its distance (tukey)")
+    p.add_argument("--polish-iterations", type=int, default=DetectorParams.polish_iterations, help="full-refinement iterations of a coarsely registered plane")
     p.add_argument("--no-speed", dest="speed", action="store_false", help="skip the 100k-vertex timing")
     p.add_argument("--speed-only", action="store_true", help="only time detection on a 100k-vertex mesh")
     p.add_argument("--out", help="write all rows as JSON here")

@@ -121,7 +121,14 @@ class DetectorParams:
     score_inlier_distance : float
         A sample counts as mapped onto the surface by the score when its
         reflection lands within this distance (normalised units) of a sample
-        with agreeing normal.
+        with agreeing normal; with ``score_weighting = "tukey"`` also the
+        scale of the biweight.
+    score_weighting : {"tukey", "count"}
+        How much a mapped sample counts in the score: Tukey's biweight of
+        its reflection's distance to the matched sample's tangent plane
+        (``"tukey"``: a true symmetry maps the surface closely, a wrong
+        plane loosely), or 1 (``"count"``, the previous default, with
+        ``score_inlier_distance = 0.01``).
     score_power : float
         Exponent of the checkable share in the consistency score
         (``overlap / checkable**score_power``; 0.5 the geometric mean).
@@ -162,6 +169,10 @@ class DetectorParams:
     refine_scale_start : float
         Tukey scale of the refinement's first iteration (normalised units);
         it shrinks geometrically to 0.004, so a wider start widens the basin.
+    polish_iterations : int
+        Iterations of the full refinement (same scale schedule) of a plane
+        that a coarse registration (``screen_refine``, ``multistart``)
+        produced: it starts near its optimum.
     max_refine_angle : float
         A refinement that turns the plane by more than this (degrees) or
         moves it by more than ``max_refine_offset`` diagonals is rejected
@@ -196,7 +207,8 @@ class DetectorParams:
     multistart_iterations: int = 12
     score: str = "consistency"
     score_power: float = 0.5
-    score_inlier_distance: float = 0.01
+    score_weighting: str = "tukey"
+    score_inlier_distance: float = 0.015
     pair_candidates: int = 16
     pair_normal_angle: float = 20.0
     revolution: bool = True
@@ -206,6 +218,7 @@ class DetectorParams:
     refine_samples: int = 8000
     refine_iterations: int = 30
     refine_scale_start: float = 0.1
+    polish_iterations: int = 20
     max_refine_angle: float = 15.0
     max_refine_offset: float = 0.05
 
@@ -218,12 +231,16 @@ class DetectorParams:
             raise ValueError("ignore_caps must be 'off', 'score', 'all' or 'mixed'")
         if self.score not in ("consistency", "overlap"):
             raise ValueError("score must be 'consistency' or 'overlap'")
+        if self.score_weighting not in ("count", "tukey"):
+            raise ValueError("score_weighting must be 'count' or 'tukey'")
         if not self.score_inlier_distance > 0:
             raise ValueError("score_inlier_distance must be positive")
+        if not self.refine_scale_start > 0:
+            raise ValueError("refine_scale_start must be positive")
         for name in ("n_eigen", "proxy_vertices", "refine_samples"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be positive")
-        for name in ("rescore", "rescore_pool", "pair_candidates", "screen_refine", "multistart", "multistart_iterations"):
+        for name in ("rescore", "rescore_pool", "pair_candidates", "screen_refine", "multistart", "multistart_iterations", "polish_iterations"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must not be negative")
         for name in ("revolution_share", "cap_max_share"):
@@ -788,11 +805,16 @@ def merge_planes(normals, offsets, weights, angle_deg, offset_tol):
     return keep, sizes
 
 
-def _refine(registration, n0, d0, params):
-    """Refined plane, or the voted one when refinement is off, diverges or does not help."""
+def _refine(registration, n0, d0, params, registered=False):
+    """Refined plane, or the voted one when refinement is off, diverges or does not help.
+
+    ``registered``: ``(n0, d0)`` comes from a coarse registration already, so
+    the refinement takes ``polish_iterations`` instead of ``refine_iterations``.
+    """
     n1, d1, refined = n0, d0, False
     if params.refine:
-        n_r, d_r = registration.refine(n0, d0, params.refine_iterations, scale_start=params.refine_scale_start)
+        iterations = params.polish_iterations if registered else params.refine_iterations
+        n_r, d_r = registration.refine(n0, d0, iterations, scale_start=params.refine_scale_start)
         moved = plane_offset_error(n_r, d_r, n0, d0, np.zeros(3))
         if plane_angle_deg(n_r, n0) <= params.max_refine_angle and moved <= params.max_refine_offset:
             # accept when it maps at least as much surface onto the surface
@@ -879,7 +901,7 @@ class MirrorRegistration:
         Pr, Nr, dist, idx = self.residuals(n, d, rows, bound)
         return Pr, dist, (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
 
-    def score(self, n, d, kind="consistency", inlier_distance=0.01, power=0.5):
+    def score(self, n, d, kind="consistency", inlier_distance=0.01, power=0.5, weighting="count"):
         """Mirror score of a plane, higher is better.
 
         ``"overlap"``: the inlier share of :meth:`mirror_error`.
@@ -891,14 +913,27 @@ class MirrorRegistration:
         missing, so it neither confirms nor refutes the plane.  The ratio
         alone would favour planes that shave off a small self-similar tip;
         the geometric mean with the overlap keeps the amount of evidence.
-        Without ``hull_points`` it is the overlap.  When ``score_rows`` is
+        Without ``hull_points`` it is the overlap.  ``weighting``:
+        ``"count"``, each inlier counts 1 in the overlap; ``"tukey"``, it
+        counts ``(1 - (r / inlier_distance)**2)**2``, ``r`` the distance of
+        its reflection to the matched sample's tangent plane (0 beyond).
+        When ``score_rows`` is
         set (indices of samples), only those samples are reflected and
         counted; they are still matched against all samples.
         """
         if kind not in ("overlap", "consistency"):
             raise ValueError(f"unknown mirror score {kind!r}: use 'overlap' or 'consistency'")
-        Pr, _, inlier = self._inliers(n, d, inlier_distance, self.score_rows, bound=inlier_distance)
-        overlap = float(inlier.mean())
+        if weighting not in ("count", "tukey"):
+            raise ValueError(f"unknown score weighting {weighting!r}: use 'count' or 'tukey'")
+        Pr, Nr, dist, idx = self.residuals(n, d, self.score_rows, bound=inlier_distance)
+        inlier = (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
+        if weighting == "count":
+            overlap = float(inlier.mean())
+        else:
+            # Tukey's biweight of the distance to the matched sample's tangent
+            # plane: a close match is better evidence than a loose one
+            u = np.einsum("ij,ij->i", Pr - self.P[idx], self.N[idx]) / inlier_distance
+            overlap = float(np.where(inlier & (np.abs(u) < 1.0), (1.0 - u**2) ** 2, 0.0).mean())
         if kind == "overlap" or self.hull is None:
             return overlap
         inside = inlier.copy()
@@ -1367,7 +1402,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
                         continue
                     starts[c] = coarse.refine(normals[c], offsets[c], params.screen_refine, scale_start=params.refine_scale_start)
             planes = [starts.get(c, (normals[c], offsets[c])) for c in pool]
-            screen = np.array([registration.score(n, d, params.score, params.score_inlier_distance, params.score_power) for n, d in planes])
+            screen = np.array([registration.score(n, d, params.score, params.score_inlier_distance, params.score_power, params.score_weighting) for n, d in planes])
             if starts:
                 # coarse registration makes candidates converge onto one
                 # another: keep the best of each group, so the refined ones differ
@@ -1381,10 +1416,10 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
         pool = pool[keep]
     found = []
     for c in pool:
-        n1, d1, refined = _refine(registration, *starts.get(c, (normals[c], offsets[c])), params)
+        n1, d1, refined = _refine(registration, *starts.get(c, (normals[c], offsets[c])), params, registered=c in starts)
         err, overlap = registration.mirror_error(n1, d1)
         final_weight = vote(samples, extreme, n1, d1, params)[0] if params.rescore > 0 else weights[c]
-        score = registration.score(n1, d1, params.score, params.score_inlier_distance, params.score_power) if params.rescore > 0 else final_weight
+        score = registration.score(n1, d1, params.score, params.score_inlier_distance, params.score_power, params.score_weighting) if params.rescore > 0 else final_weight
         found.append({"c": int(c), "n": n1, "d": d1, "refined": refined, "weight": float(final_weight), "score": float(score), "error": err, "overlap": overlap})
     # refined planes may converge onto one another: merge, then apply the rule
     fw = np.array([f["score"] for f in found])

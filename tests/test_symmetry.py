@@ -9,6 +9,7 @@ from chrepair import damage
 from chrepair.io import load_mesh
 from chrepair.symmetry import (
     DetectorParams,
+    MirrorRegistration,
     VotingSamples,
     detect_symmetry,
     pair_candidate_planes,
@@ -251,7 +252,8 @@ def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
 @pytest.mark.parametrize(
     "bad",
     [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"n_eigen": 0}, {"revolution_share": 1.5},
-     {"ignore_caps": "yes"}, {"cap_max_share": -0.1}, {"multistart": -1}],
+     {"ignore_caps": "yes"}, {"cap_max_share": -0.1}, {"multistart": -1}, {"score_weighting": "soft"},
+     {"polish_iterations": -1}, {"refine_scale_start": 0.0}],
 )
 def test_bad_detector_parameters_raise_value_error(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
@@ -352,3 +354,37 @@ def test_horse_broken_half_found_by_multistart(mesh_path, reference_planes):
     assert res.planes[0].source == "multi-start"
     without = detect_symmetry(Vc, Fc, params=DetectorParams(multistart=0))
     assert plane_errors(without.planes[0], ref, V)[0] > 30.0
+
+
+def test_tukey_score_counts_close_matches_more_than_loose_ones():
+    # a point set and its exact mirror image: the true plane maps every sample
+    # onto a sample; a plane moved by 0.3 c still matches every sample within
+    # c (the count cannot tell), but each match is looser (Tukey can)
+    rng = np.random.default_rng(5)
+    n, d, c = np.array([0.0, 0.0, 1.0]), 0.0, 0.015
+    X = rng.uniform(-0.5, 0.5, (4000, 3))
+    X[:, 2] = 0.2 + 0.05 * np.sin(4 * X[:, 0])  # a wavy sheet above the plane
+    grad = np.stack([-0.2 * np.cos(4 * X[:, 0]), np.zeros(len(X)), np.ones(len(X))], axis=1)
+    N = grad / np.linalg.norm(grad, axis=1)[:, None]
+    P = np.vstack([X, reflect_points(X, n, d)])
+    Nm = np.vstack([N, N * [1.0, 1.0, -1.0]])
+    reg = MirrorRegistration(P, Nm)
+    assert reg.score(n, d, "overlap", c, weighting="tukey") == pytest.approx(1.0)
+    moved = d - 0.3 * c / 2  # the reflection moves by twice the plane's shift
+    assert reg.score(n, moved, "overlap", c, weighting="count") == pytest.approx(1.0)
+    loose = reg.score(n, moved, "overlap", c, weighting="tukey")
+    # residual 0.3 c along the normals (cos ~ 1): biweight (1 - 0.09)^2 = 0.83
+    assert 0.78 < loose < 0.84
+    with pytest.raises(ValueError, match="weighting"):
+        reg.score(n, d, weighting="soft")
+
+
+def test_rocker_arm_cut_on_both_sides_needs_the_tukey_weighting(mesh_path, reference_planes):
+    # a plane across the part maps about as many samples as the true one, but
+    # loosely; counting every match alike picks it
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "rocker-arm.obj", 40, "both-sides")
+    res = detect_symmetry(Vc, Fc)
+    angle, offset = plane_errors(res.planes[0], ref, V)
+    assert angle < 3.0 and offset < 0.01
+    counted = detect_symmetry(Vc, Fc, params=DetectorParams(score_weighting="count", score_inlier_distance=0.01))
+    assert plane_errors(counted.planes[0], ref, V)[0] > 30.0
