@@ -75,8 +75,10 @@ class AlignmentResult:
     correction : (4, 4) list
         Rigid transform applied to the reflected mesh (det of its rotation = +1).
     fitness : float
-        open3d's fitness: inliers / source points (capped by the overlap on
-        partial data).
+        open3d's fitness at the finest scale: inliers / source points
+        (capped by the overlap on partial data).
+    plain_fitness : float
+        The same for the plain reflection (no correction).
     inlier_rmse : float
         RMSE of the inlier correspondences, in input units.
     rotation_det : float
@@ -91,8 +93,9 @@ class AlignmentResult:
     plane_offset_diag : float
         Their offset at the object's centre, over the bbox diagonal.
     accepted : bool
-        False when the alignment drifted beyond the bounds (then the plain
-        reflection is used).
+        False when the alignment drifted beyond the bounds, or when it maps
+        less of the reflection onto the surface than the plain reflection
+        does (``fitness < plain_fitness``); then the plain reflection is used.
     reason : str or None
     """
 
@@ -108,6 +111,7 @@ class AlignmentResult:
     plane_offset_diag: float
     accepted: bool
     reason: object = None
+    plain_fitness: float = float("nan")
 
     def to_dict(self):
         return dataclasses.asdict(self)
@@ -160,6 +164,9 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
         estimation = reg.TransformationEstimationPointToPlane(reg.TukeyLoss(k=0.5 * dist))
         result = reg.registration_icp(source, target, dist, T, estimation, reg.ICPConvergenceCriteria(max_iteration=40))
         T = np.asarray(result.transformation)
+    # the plane comes refined by the detector's own mirror registration: a
+    # correction must map at least as much of the reflection onto the surface
+    plain = reg.evaluate_registration(source, target, scales[-1] * diag, np.eye(4))
     R, t = T[:3, :3], T[:3, 3]
     det = float(np.linalg.det(R))
     angle = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2))))
@@ -178,6 +185,8 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
             f"alignment drifted from the detected plane by {p_angle:.2f} deg and {p_off:.4f} diagonal "
             f"(bounds {max_plane_angle} deg, {max_plane_offset})"
         )
+    elif result.fitness < plain.fitness:
+        accepted, reason = False, f"ICP correction maps less of the reflection onto the surface (fitness {result.fitness:.4f} < {plain.fitness:.4f} uncorrected)"
     return AlignmentResult(
         correction=T.tolist(),
         fitness=float(result.fitness),
@@ -191,6 +200,7 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
         plane_offset_diag=p_off,
         accepted=accepted,
         reason=reason,
+        plain_fitness=float(plain.fitness),
     )
 
 

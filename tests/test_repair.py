@@ -117,6 +117,21 @@ def test_alignment_recovers_a_perturbed_plane_and_rejects_drift(mesh_path):
     assert not strict.accepted and "drifted" in strict.reason
 
 
+def test_alignment_that_maps_less_than_the_plain_reflection_is_refused(mesh_path, reference_planes):
+    # cheburashka with 10 % cut away, the cut 20 deg from the symmetry plane:
+    # started at the true plane, ICP slides the reflection ~2.7 deg away (inside
+    # the drift bounds) and maps less of it onto the surface
+    V, F = load_mesh(mesh_path("cheburashka.obj"))
+    ref = reference_planes["cheburashka.obj"]
+    n, d = np.asarray(ref["normal"]), ref["offset"]
+    Vc, Fc, _ = damage.cut_halfspace(V, F, damage.tilted(n, 20.0), 0.10)
+    al = align_reflection(Vc, Fc, n, d)
+    assert al.plane_angle_deg < 3.0 and al.fitness < al.plain_fitness
+    assert not al.accepted and "maps less" in al.reason
+    whole = align_reflection(V, F, n, d)
+    assert whole.accepted and whole.fitness >= whole.plain_fitness
+
+
 def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_path, reference_planes):
     V, F = load_mesh(mesh_path("cow.obj"))
     ref = np.asarray(reference_planes["cow.obj"]["normal"])
