@@ -234,7 +234,7 @@ def main(argv=None):
     p.add_argument("--score-power", type=float, default=DetectorParams.score_power, help="exponent of the checkable share in the consistency score")
     p.add_argument("--score-inlier-distance", type=float, default=DetectorParams.score_inlier_distance)
     p.add_argument("--ignore-caps", choices=["off", "score", "all", "mixed"], default=DetectorParams.ignore_caps, help="planar and spherical regions (cut caps): scored (off), not scored (score), not used at all (all), flat not used and spherical not scored (mixed)")
-    p.add_argument("--score-weighting", choices=["count", "tukey"], default=DetectorParams.score_weighting, help="each mapped sample counts 1 (count) or by Tukey's biweight of its distance (tukey)")
+    p.add_argument("--score-weighting", choices=["count", "tukey"], default=DetectorParams.score_weighting, help="each mapped sample counts 1 (count) or by Tukey's biweight of its point-to-plane residual (tukey)")
     p.add_argument("--polish-iterations", type=int, default=DetectorParams.polish_iterations, help="full-refinement iterations of a coarsely registered plane")
     p.add_argument("--no-speed", dest="speed", action="store_false", help="skip the 100k-vertex timing")
     p.add_argument("--speed-only", action="store_true", help="only time detection on a 100k-vertex mesh")
