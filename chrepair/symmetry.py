@@ -150,11 +150,14 @@ class DetectorParams:
         Share of the surface samples that rotations about the fitted axis
         must map onto the surface for the object to count as a body of
         revolution.
-    ignore_caps : bool
+    ignore_caps : {"mixed", "off", "score", "all"}
         Beyond the paper, with ``rescore``: samples on large planar or
         spherical regions (:func:`chrepair.mesh.flat_regions`,
         :func:`chrepair.mesh.spherical_regions`: the cap of a cut, a sawn
-        face, a flat base, a dome) are not scored.  A flat face is mapped
+        face, a flat base, a dome) are set aside: ``"mixed"`` leaves flat
+        ones out of the registration and does not score spherical ones,
+        ``"score"`` scores neither, ``"all"`` leaves both out, ``"off"`` uses
+        them like any surface.  A flat face is mapped
         onto itself by every plane perpendicular to it, a sphere by every
         plane through its centre, and a cut's cap is not original surface: such
         regions neither confirm nor refute a plane.
@@ -893,13 +896,13 @@ class MirrorRegistration:
         inlier share is the part of the surface that the plane maps onto the
         surface, a global measure of the symmetry.
         """
-        _, dist, inlier = self._inliers(n, d, inlier_distance)
+        _, dist, _, inlier = self._inliers(n, d, inlier_distance)
         return float(dist.mean()), float(inlier.mean())
 
     def _inliers(self, n, d, inlier_distance, rows=None, bound=np.inf):
-        """Reflected samples, their nearest-sample distances (``inf`` beyond ``bound``), and the inlier mask."""
+        """Reflected samples, their nearest-sample distances (``inf`` beyond ``bound``) and indices, and the inlier mask."""
         Pr, Nr, dist, idx = self.residuals(n, d, rows, bound)
-        return Pr, dist, (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
+        return Pr, dist, idx, (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
 
     def score(self, n, d, kind="consistency", inlier_distance=0.01, power=0.5, weighting="count"):
         """Mirror score of a plane, higher is better.
@@ -925,8 +928,7 @@ class MirrorRegistration:
             raise ValueError(f"unknown mirror score {kind!r}: use 'overlap' or 'consistency'")
         if weighting not in ("count", "tukey"):
             raise ValueError(f"unknown score weighting {weighting!r}: use 'count' or 'tukey'")
-        Pr, Nr, dist, idx = self.residuals(n, d, self.score_rows, bound=inlier_distance)
-        inlier = (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > 0.5)
+        Pr, _, idx, inlier = self._inliers(n, d, inlier_distance, self.score_rows, bound=inlier_distance)
         if weighting == "count":
             overlap = float(inlier.mean())
         else:
@@ -1348,6 +1350,10 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     full_samples = (P, Np)
     P, Np, source = P[registered], Np[registered], source[registered]
     registration = MirrorRegistration(P, Np, hull_points=extreme)
+
+    def mirror_score(n, d):
+        return registration.score(n, d, params.score, params.score_inlier_distance, params.score_power, params.score_weighting)
+
     starts = {}
     if params.rescore > 0:
         # Improvement beyond the paper: a pool of the heaviest distinct
@@ -1402,7 +1408,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
                         continue
                     starts[c] = coarse.refine(normals[c], offsets[c], params.screen_refine, scale_start=params.refine_scale_start)
             planes = [starts.get(c, (normals[c], offsets[c])) for c in pool]
-            screen = np.array([registration.score(n, d, params.score, params.score_inlier_distance, params.score_power, params.score_weighting) for n, d in planes])
+            screen = np.array([mirror_score(n, d) for n, d in planes])
             if starts:
                 # coarse registration makes candidates converge onto one
                 # another: keep the best of each group, so the refined ones differ
@@ -1419,7 +1425,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
         n1, d1, refined = _refine(registration, *starts.get(c, (normals[c], offsets[c])), params, registered=c in starts)
         err, overlap = registration.mirror_error(n1, d1)
         final_weight = vote(samples, extreme, n1, d1, params)[0] if params.rescore > 0 else weights[c]
-        score = registration.score(n1, d1, params.score, params.score_inlier_distance, params.score_power, params.score_weighting) if params.rescore > 0 else final_weight
+        score = mirror_score(n1, d1) if params.rescore > 0 else final_weight
         found.append({"c": int(c), "n": n1, "d": d1, "refined": refined, "weight": float(final_weight), "score": float(score), "error": err, "overlap": overlap})
     # refined planes may converge onto one another: merge, then apply the rule
     fw = np.array([f["score"] for f in found])
