@@ -232,7 +232,9 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
             frag.N = estimate_normals(frag.V)
     P, N, dropped = _oriented_points(fragments, drop_fracture, 0.005 * diag, points)
     ms = _backends.to_pymeshlab(P, None, N)
-    ms.generate_surface_reconstruction_screened_poisson(depth=int(depth), preclean=True)
+    # one thread: with two, the reconstruction differs in its last bits from run
+    # to run (and was not faster on two cores)
+    ms.generate_surface_reconstruction_screened_poisson(depth=int(depth), preclean=True, threads=1)
     V, F = _backends.from_pymeshlab(ms)
     if len(F) == 0:
         raise MergeError("Poisson reconstruction produced an empty surface")
