@@ -90,7 +90,10 @@ def from_pymeshlab(ms):
 def _raycasting_scene(V, F):
     import open3d as o3d
 
-    scene = o3d.t.geometry.RaycastingScene()
+    # built on one thread: a scene built on several can break ties between
+    # equally close faces differently from run to run (outputs would differ
+    # in their last bits); measured 0.26 s against 0.21 s at 346k faces
+    scene = o3d.t.geometry.RaycastingScene(nthreads=1)
     scene.add_triangles(
         o3d.core.Tensor(np.ascontiguousarray(V, np.float32)), o3d.core.Tensor(np.ascontiguousarray(F, np.uint32))
     )

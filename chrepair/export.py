@@ -12,6 +12,7 @@ from . import mesh as _mesh
 from .io import atomic_path
 
 GREY = np.array([0.72, 0.72, 0.72])
+ZIP_DATE = (1980, 1, 1, 0, 0, 0)  # the earliest a ZIP entry can carry
 ADDED = np.array([0.93, 0.42, 0.05])  # orange: the surface the repair added
 
 
@@ -47,9 +48,9 @@ def write_3mf(path, V, F, unit="millimeter", name="replica"):
     )
     with atomic_path(path) as tmp:
         with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("[Content_Types].xml", content_types)
-            z.writestr("_rels/.rels", rels)
-            z.writestr("3D/3dmodel.model", out.getvalue())
+            for name, text in (("[Content_Types].xml", content_types), ("_rels/.rels", rels), ("3D/3dmodel.model", out.getvalue())):
+                # a fixed time stamp: the same replica gives the same bytes
+                z.writestr(zipfile.ZipInfo(name, date_time=ZIP_DATE), text, compress_type=zipfile.ZIP_DEFLATED)
 
 
 def write_ply(path, V, F, vertex_colors=None, scalars=None):
