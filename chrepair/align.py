@@ -159,11 +159,14 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
     source = _backends.to_open3d_points(Pr, Nr)
     T = np.eye(4)
     result = None
-    for scale in scales:
-        dist = scale * diag
-        estimation = reg.TransformationEstimationPointToPlane(reg.TukeyLoss(k=0.5 * dist))
-        result = reg.registration_icp(source, target, dist, T, estimation, reg.ICPConvergenceCriteria(max_iteration=40))
-        T = np.asarray(result.transformation)
+    # one thread: the ICP's parallel sums change in their last bits from run to
+    # run, and so would every output after it (0.8-1.0 s instead of 0.65-0.75 s on the cow)
+    with _backends.open3d_single_thread():
+        for scale in scales:
+            dist = scale * diag
+            estimation = reg.TransformationEstimationPointToPlane(reg.TukeyLoss(k=0.5 * dist))
+            result = reg.registration_icp(source, target, dist, T, estimation, reg.ICPConvergenceCriteria(max_iteration=40))
+            T = np.asarray(result.transformation)
     # the plane comes refined by the detector's own mirror registration: a
     # correction must map at least as much of the reflection onto the surface
     plain = reg.evaluate_registration(source, target, scales[-1] * diag, np.eye(4))

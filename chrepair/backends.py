@@ -5,6 +5,8 @@ from arrays or back.  Library objects never leave the stage that created
 them (they do not pickle, and pymeshlab is not thread-safe); stages exchange
 arrays.  ``open3d.visualization`` is never imported (no display).
 """
+import contextlib
+
 import numpy as np
 
 from . import mesh as _mesh
@@ -55,6 +57,19 @@ def to_open3d_mesh(V, F, normals=True):
     if normals:
         m.compute_vertex_normals()
     return m
+
+
+@contextlib.contextmanager
+def open3d_single_thread():
+    """Run open3d on one thread inside the block (its parallel reductions sum in varying order)."""
+    import open3d as o3d
+
+    before = o3d.utility.get_max_threads()
+    o3d.utility.set_max_threads(1)
+    try:
+        yield
+    finally:
+        o3d.utility.set_max_threads(before)
 
 
 def to_open3d_points(P, N=None):
