@@ -1,24 +1,45 @@
-"""Thread policy for the numerical libraries.
+"""Thread policy for the numerical libraries, set explicitly by the programs that run chrepair.
 
 On small machines OpenMP/OpenBLAS worker threads busy-wait between calls and
-made ARPACK and Poisson 5-10x slower (measured on 2 cores).  Importing this
-module before numpy sets a passive wait policy and one BLAS thread unless the
-user has already chosen otherwise; :func:`single_blas_thread` limits BLAS for a
-block of code even when numpy was imported first.  k-d tree queries use one
-thread unless ``CHREPAIR_QUERY_WORKERS`` says otherwise (batch worker
-processes set it to 1 explicitly).
+made ARPACK and Poisson 5-10x slower (measured on 2 cores).  Importing
+chrepair changes nothing: the command line (:func:`chrepair.cli.main`), the
+batch worker processes, the test suite and the benchmarks call
+:func:`configure_process` first.  A program that uses chrepair as a library
+keeps its own policy; :func:`single_blas_thread` still limits BLAS where the
+spectrum needs it.  k-d tree queries use one thread unless
+``CHREPAIR_QUERY_WORKERS`` says otherwise.
 """
 import contextlib
 import os
 
-_DEFAULTS = {
+#: Environment the OpenMP and BLAS runtimes read when they are loaded.
+POLICY_ENVIRONMENT = {
     "OMP_WAIT_POLICY": "PASSIVE",
     "OPENBLAS_NUM_THREADS": "1",
     "MKL_NUM_THREADS": "1",
 }
 
-for _key, _value in _DEFAULTS.items():
-    os.environ.setdefault(_key, _value)
+
+def configure_process():
+    """Set this process's thread policy: passive OpenMP waits and one BLAS thread.
+
+    Values the user has set in the environment are kept.  The environment
+    variables take effect for runtimes loaded afterwards (and for child
+    processes); BLAS libraries already loaded are limited with threadpoolctl.
+    Call it at the start of a program or worker process.
+
+    Example
+    -------
+    >>> configure_process()
+    >>> os.environ["OMP_WAIT_POLICY"] in ("PASSIVE", "ACTIVE", "passive", "active")
+    True
+    """
+    for key, value in POLICY_ENVIRONMENT.items():
+        os.environ.setdefault(key, value)
+    from threadpoolctl import threadpool_limits
+
+    blas = os.environ["OPENBLAS_NUM_THREADS"]
+    threadpool_limits(limits=int(blas) if blas.isdigit() else 1, user_api="blas")
 
 
 @contextlib.contextmanager
@@ -48,8 +69,3 @@ def query_workers():
     if workers < 1:
         raise ValueError(f"CHREPAIR_QUERY_WORKERS must be at least 1, got {workers}")
     return workers
-
-
-def one_query_worker():
-    """Process-pool initializer: one k-d tree query thread per worker process."""
-    os.environ["CHREPAIR_QUERY_WORKERS"] = "1"

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import backends as _backends
 from . import mesh as _mesh
-from .symmetry import plane_angle_deg, plane_offset_error, reflection_matrix
+from .planes import mirror_plane_of, plane_angle_deg, plane_offset_error, reflection_matrix
 
 
 def reflect_mesh(V, F, n, d):
@@ -45,25 +45,6 @@ def reflect_mesh(V, F, n, d):
     T = reflection_matrix(n, d)
     Vr = np.asarray(V, float) @ T[:3, :3].T + T[:3, 3]
     return Vr, _mesh.flip_winding(np.asarray(F))
-
-
-def mirror_plane_of(A, b):
-    """The mirror plane of an improper isometry ``x -> A x + b`` (det A = -1).
-
-    A reflection composed with a small rotation is a rotoreflection; its
-    plane is the eigenvector of ``A`` whose eigenvalue is closest to -1, with
-    ``d = -n . b / 2``.
-
-    Returns
-    -------
-    n : (3,) float
-    d : float
-    """
-    w, vecs = np.linalg.eig(A)
-    k = int(np.argmin(np.abs(w + 1.0)))
-    n = np.real(vecs[:, k])
-    n /= np.linalg.norm(n)
-    return n, float(-0.5 * n @ b)
 
 
 @dataclasses.dataclass

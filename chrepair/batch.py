@@ -13,7 +13,7 @@ import time
 import traceback
 from pathlib import Path
 
-from ._threads import one_query_worker
+from ._threads import configure_process
 from .io import MESH_FORMATS, write_text_atomic
 
 
@@ -31,7 +31,7 @@ def discover_objects(root):
 
 def repair_one(obj, outdir, options_dict):
     """Repair one object; returns a JSON-ready status (never raises)."""
-    from . import _threads  # noqa: F401
+    configure_process()  # a Dask worker runs this in its own process
     from .repair import RepairOptions, repair
 
     t0 = time.perf_counter()
@@ -75,8 +75,7 @@ def run_batch(objects, outroot, options_dict=None, workers=2, scheduler=None):
             results = client.gather(futures)
     else:
         ctx = multiprocessing.get_context("spawn")  # fresh interpreters: no inherited library state
-        # each process gets one core for its k-d tree queries (chrepair._threads)
-        with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=one_query_worker) as pool:
+        with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=configure_process) as pool:
             results = list(pool.map(repair_one, *zip(*jobs)))
     write_text_atomic(outroot / "batch.json", json.dumps(results, indent=1) + "\n")
     return results

@@ -73,23 +73,6 @@ class CheckReport:
         return self.solid and self.self_intersecting_faces == 0
 
 
-def _edge_stats(F):
-    half = F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-    key = np.sort(half, axis=1)
-    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-    inverse = inverse.reshape(-1)
-    open_edges = int((counts == 1).sum())
-    non_manifold = int((counts > 2).sum())
-    # two faces on a manifold edge must traverse it in opposite directions
-    forward = half[:, 0] < half[:, 1]
-    fwd_count = np.bincount(inverse, weights=forward, minlength=len(counts))
-    manifold = counts == 2
-    reversed_edges = manifold & (fwd_count != 1)
-    face_of = np.repeat(np.arange(len(F)), 3)
-    bad_faces = np.unique(face_of[reversed_edges[inverse]])
-    return open_edges, non_manifold, int(len(bad_faces))
-
-
 def self_intersecting_faces(V, F):
     """Number of faces that intersect another face (pymeshlab)."""
     ms = _backends.to_pymeshlab(V, F)
@@ -143,7 +126,7 @@ def _solid_fields(V, F):
     """Welded mesh and the fields :attr:`CheckReport.solid` depends on (the cheap part of the check)."""
     Vw, inverse = np.unique(V, axis=0, return_inverse=True)
     Fw = inverse.reshape(-1)[F]
-    open_edges, non_manifold, reversed_facets = _edge_stats(Fw)
+    open_edges, non_manifold, reversed_facets = _mesh.EdgeTable(Fw).counts()
     labels = _mesh.component_labels(Fw, len(Vw))
     referenced = np.bincount(Fw.reshape(-1), minlength=len(Vw)) > 0
     try:

@@ -9,7 +9,7 @@ import argparse
 import json
 import sys
 
-from . import _threads  # noqa: F401  (thread policy before numpy loads)
+from . import _threads
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
@@ -20,11 +20,11 @@ EXIT_FAILED = 4
 def _detect(args):
     from .errors import MeshError
     from .io import load_mesh, write_text_atomic
-    from .symmetry import DetectorParams, detect_symmetry
+    from .symmetry import Ablation, DetectorParams, detect_symmetry
 
     try:
         V, F = load_mesh(args.mesh)
-        params = DetectorParams(proxy_vertices=args.proxy_vertices, weights=args.weights)
+        params = DetectorParams(proxy_vertices=args.proxy_vertices, ablation=Ablation(weights=args.weights))
         result = detect_symmetry(V, F, rule="all" if args.all else "best", params=params, source=args.mesh)
     except MeshError as exc:
         print(f"chrepair detect: error: {exc}", file=sys.stderr)
@@ -182,6 +182,8 @@ def build_parser():
 
 
 def main(argv=None):
+    """Run the command line; returns the exit code."""
+    _threads.configure_process()
     parser = build_parser()
     args = parser.parse_args(argv)
     return args.func(args)

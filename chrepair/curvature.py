@@ -17,6 +17,7 @@ length, so per vertex ``T_v = sum_{e ∋ v} beta(e) |e|/2 e e^T`` and
 area, so it does not depend on mesh resolution.
 """
 import numpy as np
+import scipy.sparse as sp
 
 from . import mesh as _mesh
 
@@ -33,17 +34,10 @@ def edge_dihedral_angles(V, F):
         of an outward-wound surface.
     """
     Nf, _ = _mesh.face_normals_and_areas(V, F)
-    half = F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)  # directed half-edges a->b
-    face = np.repeat(np.arange(len(F)), 3)
-    key = np.sort(half, axis=1)
-    order = np.lexsort((key[:, 1], key[:, 0]))
-    key, half, face = key[order], half[order], face[order]
-    same_next = np.all(key[1:] == key[:-1], axis=1)
-    # keep edges shared by exactly two half-edges
-    start = np.flatnonzero(np.r_[True, ~same_next])
-    count = np.diff(np.r_[start, len(key)])
-    pair = start[count == 2]
-    h1, h2 = pair, pair + 1
+    table = _mesh.EdgeTable(F)
+    half, face = table.half, table.face
+    h1 = table.start[table.count == 2]
+    h2 = h1 + 1
     consistent = np.all(half[h1] == half[h2][:, ::-1], axis=1)
     h1, h2 = h1[consistent], h2[consistent]
     n1, n2 = Nf[face[h1]], Nf[face[h2]]
@@ -73,8 +67,7 @@ def curvature_tensors(V, F, rings=1):
     np.add.at(T, E[:, 1], contrib)
     area = _mesh.vertex_areas(V, F)
     if rings > 0:
-        R = _mesh.ring_adjacency(F, n, rings)
-        R = R + __import__("scipy.sparse", fromlist=["identity"]).identity(n, format="csr")
+        R = _mesh.ring_adjacency(F, n, rings) + sp.identity(n, format="csr")
         T = (R @ T.reshape(n, 9)).reshape(n, 3, 3)
         area = R @ area
     return T / np.maximum(area, 1e-300)[:, None, None]

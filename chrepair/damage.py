@@ -1,8 +1,10 @@
-"""Simulated damage: remove a known share of a mesh's surface.
+"""Simulated damage: remove a known share of a mesh's surface, or break it into fragments.
 
 Used by the tests and benchmarks to make partial meshes with a known ground
 truth, as in the paper's Fig. 5: a boolean cut (manifold3d) keeps a closed
 mesh watertight; open meshes lose the faces inside the removed region.
+:func:`damage_cases` is the detection benchmark's set of cases and
+:func:`fragment_case` the completion benchmark's fragment set.
 """
 import numpy as np
 
@@ -111,3 +113,69 @@ def removed_share(V, F, regions, samples=40000, seed=2):
         else:
             inside |= np.linalg.norm(P - np.asarray(reg["center"]), axis=1) < reg["radius"]
     return float(inside.mean())
+
+
+def damage_cases(V, F, ref, level):
+    """The damaged versions of one mesh at one level (share of surface removed).
+
+    Parameters
+    ----------
+    V, F : arrays
+        The complete mesh.
+    ref : dict
+        Its reference plane, ``{"normal": [...], "offset": d}``.
+    level : int
+        Percent of the surface removed (0: the complete mesh only).
+
+    Yields ``(kind, V, F)``.  Kinds: ``broken-half-15/30`` (half-space cut with
+    its normal 15/30 deg from the symmetry normal: one side alone loses
+    geometry), ``oblique-60/90`` (half-space cuts at 60/90 deg), ``sphere-a/b``
+    (a ball around a surface point) and ``both-sides`` (two balls, one on each
+    side of the plane, at unrelated places).
+    """
+    share = level / 100.0
+    n_ref = np.asarray(ref["normal"], float)
+    if share == 0:
+        yield "complete", V, F
+        return
+    for kind, tilt, seed in (("broken-half-15", 15, 1), ("broken-half-30", 30, 2), ("oblique-60", 60, 3), ("oblique-90", 90, 4)):
+        direction = tilted(n_ref if seed % 2 else -n_ref, tilt, seed)
+        Vc, Fc, _ = cut_halfspace(V, F, direction, share)
+        yield kind, Vc, Fc
+    P, _, _ = _mesh.sample_surface(V, F, 2000, seed=7)
+    side = P @ n_ref + ref["offset"]
+    rng = np.random.default_rng(level)
+    for kind in ("sphere-a", "sphere-b"):
+        center = P[rng.integers(len(P))]
+        Vc, Fc, _ = cut_spheres(V, F, [center], [share])
+        yield kind, Vc, Fc
+    pos, neg = P[side > 0.05 * _mesh.bbox_diagonal(V)], P[side < -0.05 * _mesh.bbox_diagonal(V)]
+    centers = [pos[rng.integers(len(pos))], neg[rng.integers(len(neg))]]
+    Vc, Fc, _ = cut_spheres(V, F, centers, [share / 2, share / 2])
+    yield "both-sides", Vc, Fc
+
+
+def fragment_case(V, F, n_ref, d_ref):
+    """Four pieces from two planes (one parallel to the symmetry plane, off-centre), one dropped.
+
+    Returns
+    -------
+    kept : list of (V, F)
+        The three kept pieces (closed meshes).
+    dropped : (V, F)
+        The dropped piece: beyond the off-centre plane parallel to the
+        symmetry plane and beyond the second, perpendicular plane.
+    """
+    diag = _mesh.bbox_diagonal(V)
+    m = _backends.to_manifold(V, F)
+    c = 0.5 * (V.min(axis=0) + V.max(axis=0))
+    n1 = np.asarray(n_ref, float)
+    off1 = float(-d_ref + 0.06 * diag)
+    perp = np.cross(n1, [0.0, 1.0, 0.0] if abs(n1[1]) < 0.9 else [1.0, 0.0, 0.0])
+    perp /= np.linalg.norm(perp)
+    off2 = float(perp @ c + 0.1 * diag)
+    a, b = m.split_by_plane(n1.tolist(), off1)
+    pieces = [*a.split_by_plane(perp.tolist(), off2), *b.split_by_plane(perp.tolist(), off2)]
+    dropped = pieces[0]  # side of n1 beyond off1 and of perp beyond off2
+    kept = [_backends.from_manifold(p) for p in pieces[1:] if not p.is_empty()]
+    return kept, _backends.from_manifold(dropped)

@@ -108,8 +108,7 @@ def overlay_mesh(V, F, added):
     V, F, colors : arrays
     """
     (Vk, Fk), (Va, Fa) = split_by_face_mask(V, F, np.asarray(added, bool))
-    Vo = np.concatenate([Vk, Va])
-    Fo = np.concatenate([Fk, Fa + len(Vk)])
+    Vo, Fo = _mesh.concatenate([(Vk, Fk), (Va, Fa)])
     colors = np.concatenate([np.tile(GREY, (len(Vk), 1)), np.tile(ADDED, (len(Va), 1))])
     return Vo, Fo, colors
 

@@ -1,11 +1,15 @@
-"""Reading meshes from files and writing outputs atomically.
+"""Reading inputs from files and writing outputs atomically.
 
 One loader, :func:`load_mesh`, reads PLY (ASCII and binary, with ``face`` or
 ``tristrips`` elements), OBJ, STL, OFF and GLB/glTF and returns plain
-``(V, F)`` arrays.  Every failure raises :class:`chrepair.errors.MeshError`
-whose message names the file and the problem.
+``(V, F)`` arrays; :func:`load_points` reads PLY point clouds;
+:func:`load_inputs` turns files and folders into :class:`Fragment` s, the
+input of the pipeline.  Every failure raises
+:class:`chrepair.errors.MeshError` whose message names the file and the
+problem.
 """
 import contextlib
+import dataclasses
 import os
 import tempfile
 from pathlib import Path
@@ -118,9 +122,9 @@ def load_mesh(path, clean=True):
 
     Example
     -------
-    >>> V, F = load_mesh("../shared/data/meshes/spot.obj")  # doctest: +SKIP
-    >>> V.shape, F.shape                                      # doctest: +SKIP
-    ((2930, 3), (5856, 3))
+    >>> V, F = load_mesh("samples/spot.obj")   # from the repository root
+    >>> V.shape, F.shape, V.dtype, F.dtype
+    ((2930, 3), (5856, 3), dtype('float64'), dtype('int64'))
     """
     path, fmt = _check_file(path)
     if fmt == "ply":
@@ -178,6 +182,91 @@ def load_points(path):
         else:
             N = N / length[:, None]
     return P, N
+
+
+@dataclasses.dataclass(frozen=True)
+class Fragment:
+    """One input piece: a mesh (``F`` set) or a point cloud (``F`` None, normals ``N`` or None).
+
+    Attributes
+    ----------
+    name : str
+        The file it came from.
+    V : (n, 3) float
+    F : (m, 3) int or None
+    N : (n, 3) float or None
+        Unit normals of a point cloud.
+    """
+
+    name: str
+    V: np.ndarray
+    F: object = None
+    N: object = None
+
+    @property
+    def is_mesh(self):
+        return self.F is not None
+
+
+def _is_point_cloud_ply(path):
+    elements = ply_elements(ply_header(path))
+    return elements.get("face", 0) == 0 and elements.get("tristrips", 0) == 0
+
+
+def input_files(paths):
+    """The files named by ``paths``: files as given, folders as their mesh files sorted by name.
+
+    Raises
+    ------
+    MeshError
+        A folder with no mesh file, or no input at all.
+    """
+    files = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            found = sorted(f for f in p.iterdir() if f.suffix.lower() in MESH_FORMATS and f.is_file())
+            if not found:
+                raise MeshError(p, "folder holds no mesh files")
+            files.extend(found)
+        else:
+            files.append(p)
+    if not files:
+        raise MeshError("<inputs>", "no input given")
+    return files
+
+
+def load_inputs(paths):
+    """Load meshes, point clouds (PLY without faces) and folders of them as fragments.
+
+    Parameters
+    ----------
+    paths : list of str or Path
+        Files, or folders whose mesh files (sorted by name) are the fragments.
+
+    Returns
+    -------
+    list of Fragment
+
+    Raises
+    ------
+    MeshError
+        An unreadable or invalid input (the message names the file), or no
+        input at all.
+
+    Example
+    -------
+    >>> [(f.is_mesh, len(f.F)) for f in load_inputs(["samples/spot-fragments"])]   # from the repository root
+    [(True, 1852), (True, 2970), (True, 1658)]
+    """
+    fragments = []
+    for f in input_files(paths):
+        if f.suffix.lower() == ".ply" and f.is_file() and f.stat().st_size > 0 and _is_point_cloud_ply(f):
+            V, N = load_points(f)
+            fragments.append(Fragment(str(f), V, None, N))
+        else:
+            V, F = load_mesh(f)
+            fragments.append(Fragment(str(f), V, F))
+    return fragments
 
 
 @contextlib.contextmanager

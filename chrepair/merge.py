@@ -17,78 +17,16 @@ from the inputs.  Choices, all checked:
   otherwise the run fails with the reason.
 """
 import dataclasses
-from pathlib import Path
-
 import numpy as np
 from scipy.spatial import cKDTree
 
 from . import backends as _backends
 from . import mesh as _mesh
 from .errors import MeshError
-from .io import MESH_FORMATS, load_mesh, load_points, ply_elements, ply_header
 
 
 class MergeError(RuntimeError):
     """The inputs could not be merged into a valid watertight mesh."""
-
-
-@dataclasses.dataclass
-class Fragment:
-    """One input piece: a mesh (``F`` set) or an oriented point cloud (``F`` None)."""
-
-    name: str
-    V: np.ndarray
-    F: object = None
-    N: object = None
-
-    @property
-    def is_mesh(self):
-        return self.F is not None
-
-
-def _is_point_cloud_ply(path):
-    elements = ply_elements(ply_header(path))
-    return elements.get("face", 0) == 0 and elements.get("tristrips", 0) == 0
-
-
-def load_inputs(paths):
-    """Load meshes, point clouds (PLY) and folders of them as fragments.
-
-    Parameters
-    ----------
-    paths : list of str or Path
-        Files, or folders whose mesh files (sorted by name) are the fragments.
-
-    Returns
-    -------
-    list of Fragment
-
-    Raises
-    ------
-    MeshError
-        An unreadable or invalid input (the message names the file), or no
-        input at all.
-    """
-    files = []
-    for p in map(Path, paths):
-        if p.is_dir():
-            found = sorted(f for f in p.iterdir() if f.suffix.lower() in MESH_FORMATS and f.is_file())
-            if not found:
-                raise MeshError(p, "folder holds no mesh files")
-            files.extend(found)
-        else:
-            files.append(p)
-    if not files:
-        raise MeshError("<inputs>", "no input given")
-    fragments = []
-    for f in files:
-        if f.suffix.lower() == ".ply" and f.is_file() and f.stat().st_size > 0 and _is_point_cloud_ply(f):
-            V, N = load_points(f)
-            fragments.append(Fragment(str(f), V, None, N))
-        else:
-            V, F = load_mesh(f)
-            fragments.append(Fragment(str(f), V, F))
-    return fragments
 
 
 def is_watertight_manifold(V, F):
@@ -227,9 +165,8 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
             F = frag.F if _mesh.signed_volume(frag.V, frag.F) > 0 else _mesh.flip_winding(frag.F)
             P, _, _ = _mesh.sample_surface(frag.V, F, 100000, seed=5)
             return MergeResult(frag.V, F, P, True, {"skipped": "single watertight mesh used as is"})
-    for frag in fragments:
-        if not frag.is_mesh and frag.N is None:
-            frag.N = estimate_normals(frag.V)
+    # point clouds without normals get estimated ones, on copies: the caller's fragments stay as given
+    fragments = [dataclasses.replace(f, N=estimate_normals(f.V)) if not f.is_mesh and f.N is None else f for f in fragments]
     P, N, dropped = _oriented_points(fragments, drop_fracture, 0.005 * diag, points)
     ms = _backends.to_pymeshlab(P, None, N)
     # one thread: with two, the reconstruction differs in its last bits from run

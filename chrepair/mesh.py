@@ -167,25 +167,70 @@ def bbox_diagonal(V):
     return float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
 
 
+class EdgeTable:
+    """The faces' directed half-edges grouped by undirected edge: the one edge sort every edge query shares.
+
+    Half-edge ``k`` of face ``f`` runs from ``F[f, k]`` to ``F[f, (k + 1) % 3]``;
+    the half-edges are sorted by their undirected key (``lexsort`` on the
+    smaller, then the larger vertex; stable, so half-edges of one edge keep
+    their face order).
+
+    Attributes
+    ----------
+    key : (3m, 2) int
+        Undirected key ``(min, max)`` of each sorted half-edge.
+    half : (3m, 2) int
+        The directed half-edge ``(a, b)``.
+    face : (3m,) int
+        The face it belongs to.
+    start : (e,) int
+        Position of the first half-edge of each undirected edge.
+    count : (e,) int
+        Half-edges (faces) per undirected edge: 1 open, 2 manifold, > 2 non-manifold.
+    edge : (3m,) int
+        Index of the undirected edge of each sorted half-edge.
+
+    Example
+    -------
+    >>> t = EdgeTable(np.array([[0, 1, 2], [0, 2, 3]]))
+    >>> t.edges().tolist(), t.count.tolist()
+    ([[0, 1], [0, 2], [0, 3], [1, 2], [2, 3]], [1, 2, 1, 1, 1])
+    """
+
+    def __init__(self, F):
+        F = np.asarray(F)
+        half = F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+        face = np.repeat(np.arange(len(F)), 3)
+        key = np.sort(half, axis=1)
+        order = np.lexsort((key[:, 1], key[:, 0]))
+        self.key, self.half, self.face = key[order], half[order], face[order]
+        new_edge = np.r_[True, np.any(self.key[1:] != self.key[:-1], axis=1)] if len(self.key) else np.zeros(0, bool)
+        self.start = np.flatnonzero(new_edge)
+        self.count = np.diff(np.r_[self.start, len(self.key)])
+        self.edge = np.cumsum(new_edge) - 1
+
+    def edges(self):
+        """Unique undirected edges, ``(e, 2) int``, sorted."""
+        return self.key[self.start]
+
+    def face_pairs(self):
+        """Pairs of faces that share an edge, ``(p, 2) int`` (consecutive faces of each edge)."""
+        same = self.edge[1:] == self.edge[:-1]
+        return np.c_[self.face[:-1][same], self.face[1:][same]]
+
+    def counts(self):
+        """``(open, non_manifold, reversed_faces)``: open edges (one face), edges of more than two
+        faces, and faces touching a two-face edge that both faces traverse the same way."""
+        forward = (self.half[:, 0] < self.half[:, 1]).astype(np.int64)
+        forward_per_edge = np.add.reduceat(forward, self.start) if len(self.start) else np.zeros(0, np.int64)
+        reversed_edge = (self.count == 2) & (forward_per_edge != 1)
+        bad_faces = np.unique(self.face[reversed_edge[self.edge]])
+        return int((self.count == 1).sum()), int((self.count > 2).sum()), int(len(bad_faces))
+
+
 def edges_unique(F):
     """Unique undirected edges, ``(e, 2) int`` with ``e[:, 0] < e[:, 1]``."""
-    E = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    return np.unique(E, axis=0)
-
-
-def _edge_face_counts(F):
-    E = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    return np.unique(E, axis=0, return_counts=True)[1]
-
-
-def non_manifold_edge_count(F):
-    """Number of edges shared by more than two faces."""
-    return int((_edge_face_counts(F) > 2).sum())
-
-
-def open_edge_count(F):
-    """Number of edges with a single face (boundary edges)."""
-    return int((_edge_face_counts(F) == 1).sum())
+    return EdgeTable(F).edges()
 
 
 def adjacency(F, n):
@@ -207,7 +252,7 @@ def ring_adjacency(F, n, rings):
     """Vertices within ``rings`` edges of each vertex (no diagonal), sparse ``(n, n)``."""
     F = np.asarray(F)
     # built from the faces' directed edges (both ways; duplicates sum), not
-    # from the unique edges: sorting them was most of the cost on large meshes
+    # from the unique edges: sorting them costs more than the sums on large meshes
     A = sp.csr_matrix((np.ones(6 * len(F)), (F[:, [0, 1, 2, 1, 2, 0]].ravel(), F[:, [1, 2, 0, 0, 1, 2]].ravel())), shape=(n, n))
     reach = A
     for _ in range(rings - 1):
@@ -222,161 +267,68 @@ def ring_adjacency(F, n, rings):
 
 def face_adjacency(F):
     """Pairs of faces sharing an edge, ``(p, 2) int`` (each pair once)."""
-    F = np.asarray(F)
-    E = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    face = np.repeat(np.arange(len(F)), 3)
-    order = np.lexsort((E[:, 1], E[:, 0]))
-    E, face = E[order], face[order]
-    same = np.all(E[1:] == E[:-1], axis=1)
-    return np.c_[face[:-1][same], face[1:][same]]
+    return EdgeTable(F).face_pairs()
 
 
-def _large_face_regions(F, A, pairs, min_share):
-    """Edge-connected face regions joined by ``pairs`` with at least ``min_share`` of the area ``A``: face indices of each."""
+def face_labels(count, pairs):
+    """Connected component of each of ``count`` faces joined by ``pairs`` (``(p, 2) int``): ``(count,) int``.
+
+    Example
+    -------
+    >>> face_labels(4, np.array([[0, 1], [2, 3]])).tolist()
+    [0, 0, 1, 1]
+    """
     from scipy.sparse.csgraph import connected_components
 
-    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(F), len(F)))
-    count, label = connected_components(graph, directed=False)
-    area = np.bincount(label, A, count)
+    if count == 0:
+        return np.zeros(0, np.int64)
+    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(count, count))
+    return connected_components(graph, directed=False)[1]
+
+
+def face_components(F, mask):
+    """Edge-connected components of the faces selected by ``mask``.
+
+    Returns
+    -------
+    idx : (k,) int
+        The selected faces.
+    labels : (k,) int
+        Component of each.
+
+    Example
+    -------
+    >>> F = np.array([[0, 1, 2], [1, 3, 2], [4, 5, 6]])
+    >>> idx, labels = face_components(F, np.array([True, True, True]))
+    >>> labels.tolist()
+    [0, 0, 1]
+    """
+    idx = np.flatnonzero(mask)
+    return idx, face_labels(len(idx), face_adjacency(np.asarray(F)[idx]))
+
+
+def large_face_regions(F, A, pairs, min_share):
+    """Regions of faces joined by ``pairs`` holding at least ``min_share`` of the area ``A``: face indices of each."""
+    label = face_labels(len(F), pairs)
+    area = np.bincount(label, A, label.max() + 1 if len(label) else 0)
     for region in np.flatnonzero(area >= min_share * A.sum()):
         yield np.flatnonzero(label == region)
 
 
-def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4):
-    """Faces on large planar regions (a saw cut, a boolean cut's cap, a flat base).
-
-    A region is a set of edge-connected faces whose neighbours' normals differ
-    by less than ``max_angle_deg``; it counts when its area is at least
-    ``min_share`` of the surface and all its vertices lie within ``tolerance``
-    (the mesh's units) of its mean plane, so a finely tessellated curved
-    surface, whose neighbouring faces also differ by little, does not.
-
-    Parameters
-    ----------
-    V : (n, 3) float
-    F : (m, 3) int
-    min_share : float
-    max_angle_deg : float
-    tolerance : float
-
-    Returns
-    -------
-    flat : (m,) bool
+def concatenate(meshes):
+    """One ``(V, F)`` from several, faces renumbered.
 
     Example
     -------
-    >>> import trimesh
-    >>> box = trimesh.creation.box()
-    >>> bool(flat_regions(box.vertices, box.faces).all())
-    True
-    >>> ball = trimesh.creation.icosphere(subdivisions=4)
-    >>> bool(flat_regions(ball.vertices, ball.faces).any())
-    False
+    >>> V, F = concatenate([(np.zeros((3, 3)), np.array([[0, 1, 2]])), (np.ones((3, 3)), np.array([[0, 1, 2]]))])
+    >>> V.shape, F.tolist()
+    ((6, 3), [[0, 1, 2], [3, 4, 5]])
     """
-    V = np.asarray(V, float)
-    F = np.asarray(F)
-    Nf, A = face_normals_and_areas(V, F)
-    pairs = face_adjacency(F)
-    smooth = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) > np.cos(np.radians(max_angle_deg))
-    flat = np.zeros(len(F), bool)
-    for faces in _large_face_regions(F, A, pairs[smooth], min_share):
-        normal = (Nf[faces] * A[faces, None]).sum(axis=0)
-        normal /= np.linalg.norm(normal)
-        height = V[np.unique(F[faces])] @ normal
-        if np.abs(height - height.mean()).max() <= tolerance:
-            flat[faces] = True
-    return flat
-
-
-def _vertex_spheres(V, F, rings):
-    """Least-squares sphere through each vertex's ``rings``-neighbourhood: centres, radii, RMS distance."""
-    n = len(V)
-    X = V - V.mean(axis=0)
-    R = ring_adjacency(F, n, rings).astype(float) + sp.identity(n, format="csr")
-    # algebraic fit |x|^2 = 2 c.x + k, with rows a = (2x, 2y, 2z, 1): its normal
-    # equations summed over every neighbourhood at once by sparse products
-    a = np.c_[2.0 * X, np.ones(n)]
-    b = np.einsum("ij,ij->i", X, X)
-    iu = np.triu_indices(4)
-    S_aa = R @ (a[:, :, None] * a[:, None, :])[:, iu[0], iu[1]]
-    S_ab = R @ (a * b[:, None])
-    S_bb = R @ (b * b)
-    count = np.asarray(R.sum(axis=1)).ravel()
-    M = np.zeros((n, 4, 4))
-    M[:, iu[0], iu[1]] = S_aa
-    M[:, iu[1], iu[0]] = S_aa
-    M += 1e-12 * np.eye(4)
-    p = np.linalg.solve(M, S_ab[:, :, None])[:, :, 0]
-    residual = np.maximum(S_bb - 2.0 * np.einsum("ij,ij->i", p, S_ab) + np.einsum("ij,ijk,ik->i", p, M, p), 0.0)
-    center = p[:, :3]
-    radius = np.sqrt(np.maximum(p[:, 3] + np.einsum("ij,ij->i", center, center), 0.0))
-    # the algebraic residual is about 2 r times the geometric distance
-    rms = np.sqrt(residual / count) / np.maximum(2.0 * radius, 1e-300)
-    return center + V.mean(axis=0), radius, rms
-
-
-def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None):
-    """Faces on large spherical regions (the cap of a ball-shaped cut, a dome).
-
-    A sphere is fitted to every vertex's 2-ring; faces whose vertices fit the
-    same sphere (centre and radius within 5 % of the radius, RMS distance
-    below ``tolerance`` x radius) are grown into edge-connected regions, and
-    a region counts when its area is at least ``min_share`` of the surface and
-    one sphere fitted to all its vertices passes within ``2 tolerance`` x
-    radius of each.
-
-    Parameters
-    ----------
-    V : (n, 3) float
-    F : (m, 3) int
-    min_share : float
-    tolerance : float
-        Relative to the radius.
-    max_radius : float, optional
-        Larger spheres are not looked for (default: the bounding-box
-        diagonal; flatter regions are :func:`flat_regions`).
-
-    Returns
-    -------
-    spherical : (m,) bool
-
-    Example
-    -------
-    >>> import trimesh
-    >>> ball = trimesh.creation.icosphere(subdivisions=4)
-    >>> bool(spherical_regions(ball.vertices, ball.faces).all())
-    True
-    >>> box = trimesh.creation.box().subdivide().subdivide()
-    >>> bool(spherical_regions(box.vertices, box.faces).any())
-    False
-    """
-    V = np.asarray(V, float)
-    F = np.asarray(F)
-    if max_radius is None:
-        max_radius = bbox_diagonal(V)
-    center, radius, rms = _vertex_spheres(V, F, rings=2)
-    good = (rms < tolerance * radius) & (radius < max_radius)
-
-    def agree(i, j):
-        tol = 0.05 * radius[i]
-        return (np.linalg.norm(center[i] - center[j], axis=-1) < tol) & (np.abs(radius[i] - radius[j]) < tol)
-
-    on_sphere = good[F].all(axis=1) & agree(F[:, 0], F[:, 1]) & agree(F[:, 0], F[:, 2])
-    pairs = face_adjacency(F)
-    pairs = pairs[on_sphere[pairs[:, 0]] & on_sphere[pairs[:, 1]]]
-    pairs = pairs[agree(F[pairs[:, 0], 0], F[pairs[:, 1], 0])]
-    _, A = face_normals_and_areas(V, F)
-    spherical = np.zeros(len(F), bool)
-    for faces in _large_face_regions(F, A, pairs, min_share):
-        if not on_sphere[faces].all():
-            continue
-        X = V[np.unique(F[faces])]
-        origin = X.mean(axis=0)
-        q = np.linalg.lstsq(np.c_[2.0 * (X - origin), np.ones(len(X))], np.einsum("ij,ij->i", X - origin, X - origin), rcond=None)[0]
-        r = np.sqrt(q[3] + q[:3] @ q[:3])
-        if np.abs(np.linalg.norm(X - origin - q[:3], axis=1) - r).max() <= 2.0 * tolerance * r:
-            spherical[faces] = True
-    return spherical
+    meshes = list(meshes)
+    offsets = np.cumsum([0] + [len(V) for V, _ in meshes[:-1]])
+    V = np.concatenate([np.asarray(V, float) for V, _ in meshes])
+    F = np.concatenate([np.asarray(F, np.int64) + off for (_, F), off in zip(meshes, offsets)])
+    return V, F
 
 
 def sample_surface(V, F, count, seed=0):

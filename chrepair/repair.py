@@ -22,8 +22,10 @@ from . import mesh as _mesh
 from ._json import jsonable
 from .align import align_reflection, apply_transform, reflect_mesh
 from .check import check_mesh, is_solid
-from .merge import load_inputs, merge
-from .symmetry import DetectorParams, detect_symmetry
+from .io import load_inputs, write_text_atomic
+from .merge import merge
+from .planes import reflection_matrix
+from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry
 from .union import UnionError, compose_replica
 
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
@@ -125,8 +127,7 @@ def _versions():
 
 
 def _choose_planes(V, F, options, timings):
-    from .symmetry import SymmetryPlane
-
+    """The planes to mirror across: the one given by hand, or the detector's."""
     if options.plane is not None:
         n = np.asarray(options.plane[:3], float)
         if n.shape != (3,) or not np.all(np.isfinite(options.plane)) or np.linalg.norm(n) == 0:
@@ -187,17 +188,7 @@ def repair(inputs, outdir, options=None):
     planes = _choose_planes(O_V, O_F, options, timings)
 
     t0 = time.perf_counter()
-    reflections, alignments = [], []
-    for p in planes:
-        Rv, Rf = reflect_mesh(O_V, O_F, p.n, p.d)
-        reflection_det = float(np.linalg.det(np.eye(3) - 2 * np.outer(p.n, p.n)))
-        al = align_reflection(O_V, O_F, p.n, p.d)
-        entry = al.to_dict()
-        entry["reflection_det"] = reflection_det
-        if al.accepted:
-            Rv = apply_transform(Rv, al.correction)
-        alignments.append(entry)
-        reflections.append((Rv, Rf))
+    reflections, alignments = _aligned_reflections(O_V, O_F, planes)
     timings["align"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -210,44 +201,8 @@ def repair(inputs, outdir, options=None):
     d_real = cKDTree(merged.real_points).query(V[F].mean(axis=1))[0]
     added = d_real > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
-    # The replica must be a valid closed solid as computed (float64).
-    solid, fields = is_solid(V * scale, F)
-    if not solid:
-        raise UnionError(f"the replica is not a valid closed solid: {fields}")
-    # What is written: STL stores float32 coordinates, and rounding can make
-    # distinct vertices coincide (moved apart by 1e-6 of the diagonal first)
-    # or flip a sliver triangle.  The written geometry is checked and
-    # reported; its defects are warnings, not failures.
-    Vmm = (V * scale).astype(np.float32).astype(np.float64)
-    Vmm, F, rounded_apart = _mesh.separate_coincident_vertices(Vmm, F, 1e-6 * diag * scale)
-    Vmm = Vmm.astype(np.float32).astype(np.float64)
-    union_info["coincident_after_rounding_separated"] = int(rounded_apart)
-    check = check_mesh(Vmm, F)
+    Vmm, F, check, warnings = _checked_replica(V, F, scale, diag, union_info)
     timings["check"] = time.perf_counter() - t0
-    warnings = []
-    if not check.solid:
-        warnings.append(
-            "after rounding to float32 (as STL stores it) the replica has "
-            f"{check.open_edges} open, {check.non_manifold_edges} non-manifold and {check.reversed_facets} "
-            "inconsistently wound edges/facets (sliver triangles); the float64 replica is a valid solid"
-        )
-    if check.self_intersecting_faces:
-        warnings.append(
-            f"{check.self_intersecting_faces} of {check.faces} faces ({check.self_intersecting_faces / check.faces:.2%}) "
-            "are flagged as self-intersecting (sliver triangles along the seams between the object and its mirror image)"
-        )
-
-    volumes = {
-        # signed volumes of the mesh inputs (meaningful for closed fragments)
-        "input": float(sum(_mesh.signed_volume(f.V, f.F) for f in fragments if f.is_mesh)),
-        "merged": _mesh.signed_volume(O_V, O_F),
-        "replica": _mesh.signed_volume(V, F),
-    }
-    areas = {
-        "merged": _mesh.surface_area(O_V, O_F),
-        "replica": _mesh.surface_area(V, F),
-        "added": _export.surface_area_of(V, F, added),
-    }
 
     report = RepairReport(
         inputs=[f.name for f in fragments],
@@ -258,8 +213,13 @@ def repair(inputs, outdir, options=None):
         merge={k: v for k, v in merged.info.items()} | {"skipped": merged.skipped},
         union=union_info,
         warnings=warnings,
-        volumes=volumes,
-        areas=areas,
+        volumes={
+            # signed volumes of the mesh inputs (meaningful for closed fragments)
+            "input": float(sum(_mesh.signed_volume(f.V, f.F) for f in fragments if f.is_mesh)),
+            "merged": _mesh.signed_volume(O_V, O_F),
+            "replica": _mesh.signed_volume(V, F),
+        },
+        areas={"merged": _mesh.surface_area(O_V, O_F), "replica": _mesh.surface_area(V, F), "added": _export.surface_area_of(V, F, added)},
         check=check.to_dict(),
         timings=timings,
         parameters=jsonable(dataclasses.asdict(options)),
@@ -274,28 +234,79 @@ def repair(inputs, outdir, options=None):
         timings["total"] = time.perf_counter() - t_all
         return report
 
-    # ---- write (everything above succeeded); the picture first, report.json last
-    before = [(f.V * scale, f.F) for f in fragments if f.is_mesh] or [(O_V * scale, O_F)]
-    Vb = np.concatenate([b[0] for b in before])
-    Fb = np.concatenate([b[1] + off for b, off in zip(before, np.cumsum([0] + [len(b[0]) for b in before[:-1]]))])
     t0 = time.perf_counter()
-    out = Path(outdir)
+    before = [(f.V * scale, f.F) for f in fragments if f.is_mesh] or [(O_V * scale, O_F)]
+    _write_outputs(Path(outdir), _mesh.concatenate(before), (Vmm, F), added, deviation * scale)
+    timings["export"] = time.perf_counter() - t0
+    timings["total"] = time.perf_counter() - t_all
+    report.timings = timings
+    write_text_atomic(Path(outdir) / "report.json", json.dumps(report.to_dict(), indent=1) + "\n")
+    return report
+
+
+def _aligned_reflections(O_V, O_F, planes):
+    """The merged mesh reflected across each plane and aligned to itself, with each alignment's record.
+
+    ``reflection_det`` in the record is the determinant of the linear part of
+    the map actually applied (the accepted ICP correction after the
+    reflection): -1 for a proper mirror image.
+    """
+    reflections, alignments = [], []
+    for p in planes:
+        Rv, Rf = reflect_mesh(O_V, O_F, p.n, p.d)
+        al = align_reflection(O_V, O_F, p.n, p.d)
+        applied = np.asarray(al.correction) if al.accepted else np.eye(4)
+        if al.accepted:
+            Rv = apply_transform(Rv, al.correction)
+        entry = al.to_dict()
+        entry["reflection_det"] = float(np.linalg.det((applied @ reflection_matrix(p.n, p.d))[:3, :3]))
+        alignments.append(entry)
+        reflections.append((Rv, Rf))
+    return reflections, alignments
+
+
+def _checked_replica(V, F, scale, diag, union_info):
+    """The replica in output units as written (float32), its check and the warnings of that check.
+
+    The replica must be a valid closed solid as computed (float64), or
+    :class:`UnionError`.  STL stores float32 coordinates, and rounding can
+    make distinct vertices coincide (they are moved apart by 1e-6 of the
+    diagonal first) or flip a sliver triangle: the written geometry is
+    checked and reported, and its defects are warnings.
+    """
+    solid, fields = is_solid(V * scale, F)
+    if not solid:
+        raise UnionError(f"the replica is not a valid closed solid: {fields}")
+    Vmm = (V * scale).astype(np.float32).astype(np.float64)
+    Vmm, F, rounded_apart = _mesh.separate_coincident_vertices(Vmm, F, 1e-6 * diag * scale)
+    Vmm = Vmm.astype(np.float32).astype(np.float64)
+    union_info["coincident_after_rounding_separated"] = int(rounded_apart)
+    check = check_mesh(Vmm, F)
+    warnings = []
+    if not check.solid:
+        warnings.append(
+            "after rounding to float32 (as STL stores it) the replica has "
+            f"{check.open_edges} open, {check.non_manifold_edges} non-manifold and {check.reversed_facets} "
+            "inconsistently wound edges/facets (sliver triangles); the float64 replica is a valid solid"
+        )
+    if check.self_intersecting_faces:
+        warnings.append(
+            f"{check.self_intersecting_faces} of {check.faces} faces ({check.self_intersecting_faces / check.faces:.2%}) "
+            "are flagged as self-intersecting (sliver triangles along the seams between the object and its mirror image)"
+        )
+    return Vmm, F, check, warnings
+
+
+def _write_outputs(out, before, replica, added, deviation_mm):
+    """Every output but ``report.json``, each atomically, the picture first."""
+    Vmm, F = replica
     out.mkdir(parents=True, exist_ok=True)
-    _export.write_before_after(out / "before_after.png", (Vb, Fb), (Vmm, F), added)
+    _export.write_before_after(out / "before_after.png", before, (Vmm, F), added)
     _export.write_stl(out / "replica.stl", Vmm, F)
     _export.write_3mf(out / "replica.3mf", Vmm, F)
     _export.write_ply(out / "replica.ply", Vmm, F)
     Vo, Fo, colors = _export.overlay_mesh(Vmm, F, added)
     _export.write_ply(out / "overlay.ply", Vo, Fo, vertex_colors=colors)
     _export.write_glb(out / "overlay.glb", Vo, Fo, colors)
-    dev_mm = deviation * scale
-    limit = max(float(np.percentile(np.abs(dev_mm), 99)), 1e-9)
-    _export.write_ply(out / "deviation.ply", Vmm, F, vertex_colors=_export.deviation_colors(dev_mm, limit), scalars={"Deviation": dev_mm})
-    timings["export"] = time.perf_counter() - t0
-    timings["total"] = time.perf_counter() - t_all
-    report.timings = timings
-
-    from .io import write_text_atomic
-
-    write_text_atomic(out / "report.json", json.dumps(report.to_dict(), indent=1) + "\n")
-    return report
+    limit = max(float(np.percentile(np.abs(deviation_mm), 99)), 1e-9)
+    _export.write_ply(out / "deviation.ply", Vmm, F, vertex_colors=_export.deviation_colors(deviation_mm, limit), scalars={"Deviation": deviation_mm})

@@ -25,7 +25,6 @@ mirror image, invented caps included in ``K`` are replaced.
 import dataclasses
 
 import numpy as np
-from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from . import backends as _backends
@@ -48,25 +47,6 @@ class CompletionRegion:
 
     def to_dict(self):
         return dataclasses.asdict(self)
-
-
-def _face_adjacency_components(F, mask):
-    """Connected components (sharing an edge) of the faces selected by ``mask``."""
-    idx = np.flatnonzero(mask)
-    if len(idx) == 0:
-        return idx, np.zeros(0, int)
-    sub = F[idx]
-    half = np.sort(sub[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    owner = np.repeat(np.arange(len(sub)), 3)
-    order = np.lexsort((half[:, 1], half[:, 0]))
-    half, owner = half[order], owner[order]
-    same = np.all(half[1:] == half[:-1], axis=1)
-    a, b = owner[:-1][same], owner[1:][same]
-    import scipy.sparse as sp
-
-    A = sp.coo_matrix((np.ones(len(a)), (a, b)), shape=(len(sub), len(sub)))
-    _, labels = connected_components(A, directed=False)
-    return idx, labels
 
 
 def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, overlap=None):
@@ -101,10 +81,10 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     d_real_R = real_tree.query(R_centroids)[0]
     _, nearest_face, sd_O = _backends.closest_on_surface(O_V, O_F, R_centroids, signed=True)
     evidence = (d_real_R > tau) & ((sd_O > 0) | invented_O[nearest_face])
-    idx, labels = _face_adjacency_components(R_F, evidence)
+    idx, labels = _mesh.face_components(R_F, evidence)
     _, R_areas = _mesh.face_normals_and_areas(R_V, R_F)
     hulls, regions = [], []
-    invented_idx, invented_labels = _face_adjacency_components(O_F, invented_O)
+    invented_idx, invented_labels = _mesh.face_components(O_F, invented_O)
     for lab in np.unique(labels):
         faces = idx[labels == lab]
         area = float(R_areas[faces].sum())

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set up chrepair on a fresh Debian machine: system libraries, a virtualenv
-# in .venv, and the package with pinned dependencies.
+# in .venv, and the package with the tested versions of its dependencies
+# (constraints.txt).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SYSTEM_PACKAGES="libusb-1.0-0 libgl1 libegl1 libgomp1"
@@ -16,4 +17,4 @@ fi
 PYTHON=${PYTHON:-python3}
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e ".[test]"
+.venv/bin/python -m pip install -q -c constraints.txt -e ".[test]"

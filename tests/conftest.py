@@ -4,6 +4,11 @@ from pathlib import Path
 
 import pytest
 
+from chrepair import _threads
+
+# the test process runs with the thread policy of chrepair's own programs
+_threads.configure_process()
+
 REPO = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("CHREPAIR_SHARED", REPO.parent / "shared"))
 MESHES = SHARED / "data" / "meshes"

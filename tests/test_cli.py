@@ -57,3 +57,20 @@ def test_flat_sheet_says_no_symmetry_found(mesh_path):
     proc = _run("detect", mesh_path("woody.obj"))
     assert proc.returncode == EXIT_NO_SYMMETRY
     assert "flat" in proc.stdout
+
+
+def test_importing_chrepair_leaves_the_thread_policy_to_the_program():
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+    code = (
+        "import os, chrepair, chrepair.symmetry, chrepair.repair\n"
+        "print(os.environ.get('OMP_WAIT_POLICY'))\n"
+        "from chrepair import _threads\n"
+        "from threadpoolctl import threadpool_info\n"
+        "_threads.configure_process()\n"
+        "print(os.environ.get('OMP_WAIT_POLICY'), sorted({i['num_threads'] for i in threadpool_info() if i['user_api'] == 'blas'}))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split("\n")[:2] == ["None", "PASSIVE [1]"]

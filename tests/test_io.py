@@ -4,6 +4,7 @@ import struct
 import numpy as np
 import pytest
 import trimesh
+from scipy.spatial import cKDTree
 
 from chrepair.errors import MeshError
 from chrepair.io import atomic_path, load_mesh
@@ -28,10 +29,21 @@ def test_round_trip_formats_keep_the_geometry(spot, tmp_path, ext):
     path = tmp_path / f"spot.{ext}"
     trimesh.Trimesh(V, F, process=False).export(path)
     V2, F2 = load_mesh(path)
-    assert len(F2) == len(F)
-    # same surface: same area and same vertex set
-    assert np.isclose(trimesh.Trimesh(V2, F2).area, trimesh.Trimesh(V, F).area, rtol=1e-5)
-    assert np.allclose(np.sort(V2, axis=0), np.sort(V, axis=0), atol=1e-5)
+    # the same vertices (each within float32 rounding of one of the other set)
+    # and the same triangles with the same winding
+    assert len(V2) == len(V) and len(F2) == len(F)
+    assert cKDTree(V2).query(V)[0].max() < 1e-5
+    gap, index = cKDTree(V).query(V2)
+    assert gap.max() < 1e-5
+    assert _canonical(index[F2]) == _canonical(F)
+
+
+def _canonical(F):
+    """Faces as a sorted list of index triples, each rotated to start at its smallest index (winding kept)."""
+    F = np.asarray(F)
+    shift = np.argmin(F, axis=1)
+    rolled = np.take_along_axis(F, (shift[:, None] + np.arange(3)) % 3, axis=1)
+    return sorted(map(tuple, rolled.tolist()))
 
 
 def test_ascii_ply(spot, tmp_path):
@@ -66,12 +78,15 @@ def test_ply_tristrips_are_decoded(tmp_path, fmt):
     else:
         body = GRID.astype("<f4").tobytes() + struct.pack("<i", len(STRIP)) + np.array(STRIP, "<i4").tobytes()
         path.write_bytes(header + body)
-    # trimesh alone cannot read this file as a mesh
-    assert not isinstance(trimesh.load(path, process=False), trimesh.Trimesh)
     V, F = load_mesh(path)
     assert V.shape == (6, 3)
-    assert F.shape == (4, 3)
-    assert np.isclose(trimesh.Trimesh(V, F).area, 2.0)  # the 2 x 1 rectangle
+    # the two strips 0 3 1 4 and 1 4 2 5 are four triangles of the 2 x 1 grid
+    index = {tuple(p): k for k, p in enumerate(GRID.tolist())}
+    corners = {tuple(sorted(index[tuple(p)] for p in V[f].tolist())) for f in F}
+    assert corners == {(0, 1, 3), (1, 3, 4), (1, 2, 4), (2, 4, 5)}
+    # a strip alternates its winding: decoded, every triangle faces the same way
+    N = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    assert np.all(N[:, 2] * N[0, 2] > 0) and np.isclose(np.abs(N[:, 2]).sum() / 2, 2.0)
 
 
 def _expect(path, fragment):
@@ -125,12 +140,12 @@ def test_garbage_ply(tmp_path):
     _expect(p, "not a PLY file")
 
 
-def test_unreadable_file(tmp_path):
-    if os.geteuid() == 0:
-        pytest.skip("root reads files regardless of permissions")
+def test_unreadable_file(tmp_path, monkeypatch):
+    # root reads any file, so the permission check is given a file it may not read
     p = tmp_path / "locked.obj"
     p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
-    p.chmod(0)
+    real_access = os.access
+    monkeypatch.setattr(os, "access", lambda path, mode: False if os.fspath(path) == os.fspath(p) and mode == os.R_OK else real_access(path, mode))
     _expect(p, "not readable")
 
 

@@ -1,3 +1,4 @@
+import dataclasses
 import json
 import subprocess
 import sys
@@ -14,7 +15,8 @@ from chrepair.align import align_reflection, reflect_mesh
 from chrepair.check import check_mesh
 from chrepair.errors import MeshError
 from chrepair.io import load_mesh, ply_header
-from chrepair.merge import Fragment, MergeError, merge
+from chrepair.io import Fragment
+from chrepair.merge import MergeError, merge
 from chrepair.repair import OUTPUT_FILES, RepairError, RepairOptions, repair
 
 REPO = Path(__file__).resolve().parents[1]
@@ -55,8 +57,7 @@ def test_sample_replica_restores_the_missing_piece(sample_run, mesh_path):
     diag = M.bbox_diagonal(Vc)
     Vr, Fr = load_mesh(out / "replica.ply")
     fragments = [load_mesh(p) for p in sorted(SAMPLE.glob("*.ply"))]
-    Vi = np.concatenate([f[0] for f in fragments])
-    Fi = np.concatenate([f[1] + off for f, off in zip(fragments, np.cumsum([0] + [len(f[0]) for f in fragments[:-1]]))])
+    Vi, Fi = M.concatenate(fragments)
     replica_share, replica_mean = _surface_share_within(Vc, Fc, Vr, Fr, 0.01 * diag)
     input_share, input_mean = _surface_share_within(Vc, Fc, Vi, Fi, 0.01 * diag)
     assert replica_share > 0.97 and input_share < 0.93
@@ -91,19 +92,32 @@ def test_sample_outputs_exist_and_reload(sample_run):
     assert data["versions"]["manifold3d"] and data["merge"]["fracture_faces_dropped"] > 0
 
 
-def test_reflection_det_minus_one_and_icp_correction_det_plus_one(sample_run):
+def test_applied_mirror_map_is_an_improper_isometry_with_the_reported_plane(sample_run):
+    # correction (a rotation) after the reflection across the detected plane:
+    # an isometry with det -1 whose mirror plane is the one reported
+    from chrepair.planes import reflection_matrix
+
     _, report = sample_run
-    for al in report.alignments:
-        assert al["reflection_det"] == pytest.approx(-1.0)
-        assert al["rotation_det"] == pytest.approx(1.0, abs=1e-9)
-        R = np.asarray(al["correction"])[:3, :3]
-        assert np.linalg.det(R) == pytest.approx(1.0, abs=1e-9)
+    for plane, al in zip(report.planes, report.alignments):
+        T = np.asarray(al["correction"])
+        R = T[:3, :3]
+        assert np.allclose(R.T @ R, np.eye(3), atol=1e-9) and np.linalg.det(R) == pytest.approx(1.0, abs=1e-9)
+        A = (T @ reflection_matrix(plane["normal"], plane["offset"]))[:3, :3] if al["accepted"] else reflection_matrix(plane["normal"], plane["offset"])[:3, :3]
+        assert np.allclose(A.T @ A, np.eye(3), atol=1e-9)
+        assert al["reflection_det"] == pytest.approx(np.linalg.det(A), abs=1e-9) and al["reflection_det"] == pytest.approx(-1.0, abs=1e-9)
+        # the map's axis (sent to its opposite) is the mirror plane applied: the
+        # aligned plane reported when the correction was accepted, else the detected one
+        n = np.asarray(al["plane_normal"] if al["accepted"] else plane["normal"])
+        assert np.allclose(A @ n, -n, atol=1e-9)
 
 
-def test_reflected_mesh_stays_outward(mesh_path):
+def test_reflected_mesh_is_the_mirror_image_and_stays_outward(mesh_path):
     V, F = load_mesh(mesh_path("cow.obj"))
     Vr, Fr = reflect_mesh(V, F, np.array([0.0, 0.0, 1.0]), 0.1)
-    assert np.isclose(M.signed_volume(Vr, Fr), M.signed_volume(V, F))
+    # z -> -z - 0.2, x and y unchanged, and each face re-wound
+    assert np.allclose(Vr[:, :2], V[:, :2]) and np.allclose(Vr[:, 2], -V[:, 2] - 0.2)
+    assert np.array_equal(Fr, F[:, ::-1])
+    assert np.isclose(M.signed_volume(Vr, Fr), M.signed_volume(V, F)) and M.signed_volume(V, F) > 0
 
 
 def test_alignment_recovers_a_perturbed_plane_and_rejects_drift(mesh_path):
@@ -155,6 +169,15 @@ def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_pat
     assert (d <= 0.0025 * diag).mean() > 0.97
 
 
+def test_the_same_input_gives_byte_identical_outputs(sample_run, tmp_path):
+    # Poisson, the ICP and the ray-casting scene run on one thread; the 3MF's zip has fixed time stamps
+    out, _ = sample_run
+    repair([SAMPLE], tmp_path / "again")
+    for name in OUTPUT_FILES:
+        if name != "report.json":  # it holds the timings
+            assert (tmp_path / "again" / name).read_bytes() == (out / name).read_bytes(), name
+
+
 def test_no_symmetry_found_writes_no_replica(tmp_path):
     src = tmp_path / "sphere.stl"
     trimesh.creation.icosphere(subdivisions=4).export(src)
@@ -195,12 +218,11 @@ def test_point_cloud_with_normals_is_merged_watertight(tmp_path, mesh_path):
     src = tmp_path / "spot-points.ply"
     pc = trimesh.PointCloud(P)
     src.write_bytes(trimesh.exchange.ply.export_ply(pc))
-    from chrepair.merge import load_inputs
+    from chrepair.io import load_inputs
 
     frags = load_inputs([src])
-    assert not frags[0].is_mesh
-    frags[0].N = N
-    result = merge(frags, depth=7)
+    assert not frags[0].is_mesh and frags[0].N is None
+    result = merge([dataclasses.replace(frags[0], N=N)], depth=7)
     assert not result.skipped
     backends.to_manifold(result.V, result.F)
     assert abs(M.signed_volume(result.V, result.F) - trimesh.Trimesh(V, F).volume) < 0.03 * trimesh.Trimesh(V, F).volume

@@ -6,22 +6,15 @@ import pytest
 import trimesh
 
 from chrepair import damage
+from chrepair.damage import damage_cases
 from chrepair.io import load_mesh
-from chrepair.symmetry import (
-    DetectorParams,
-    MirrorRegistration,
-    VotingSamples,
-    detect_symmetry,
-    pair_candidate_planes,
-    plane_angle_deg,
-    plane_errors as _plane_errors,
-    reflect_points,
-    reflection_matrix,
-    revolution_axis,
-    rotational_samples,
-    vote,
-    vote_brute_force,
-)
+from chrepair.planes import plane_angle_deg, plane_errors as _plane_errors, reflect_points, reflection_matrix, to_normalized_frame
+from chrepair.symmetry import Ablation, DetectorParams, detect_symmetry
+from chrepair.symmetry.candidates import pair_candidate_planes
+from chrepair.symmetry.features import VotingSamples
+from chrepair.symmetry.registration import MirrorRegistration
+from chrepair.symmetry.revolution import revolution_axis, rotational_samples
+from chrepair.symmetry.voting import plane_support, vote, vote_brute_force
 
 
 def plane_errors(plane, ref, V):
@@ -78,31 +71,48 @@ def test_mirrored_mesh_has_zero_mirror_error(mesh_path):
 
 
 @pytest.mark.parametrize("weights", ["mirror", "paper"])
-def test_fast_vote_equals_brute_force_all_pairs(mesh_path, weights):
+def test_fast_vote_equals_brute_force_all_pairs(mesh_path, reference_planes, weights):
     V, F = load_mesh(mesh_path("suzanne.obj"))
     from chrepair import mesh as M
 
-    Vn = (V - 0.5 * (V.max(0) + V.min(0))) / M.bbox_diagonal(V)
+    center, scale = 0.5 * (V.max(0) + V.min(0)), M.bbox_diagonal(V)
+    Vn = (V - center) / scale
     N = M.vertex_normals(Vn, F)
     H = np.random.default_rng(1).uniform(0.3, 1.0, len(Vn))
     E = M.edges_unique(F)
     spacing = float(np.linalg.norm(Vn[E[:, 0]] - Vn[E[:, 1]], axis=1).mean())
     samples = VotingSamples(Vn, N, H, spacing)
-    params = DetectorParams(weights=weights)
+    params = DetectorParams(ablation=Ablation(weights=weights))
+    ref = reference_planes["suzanne.obj"]
+    true_plane = to_normalized_frame(np.asarray(ref["normal"]), ref["offset"], center, scale)
     rng = np.random.default_rng(2)
-    planes = [(np.array([1.0, 0, 0]), float(2.493886 / M.bbox_diagonal(V) * 0))]
+    planes = [true_plane]
     for _ in range(12):
         n = rng.normal(size=3)
         n /= np.linalg.norm(n)
         planes.append((n, float(rng.uniform(-0.1, 0.1))))
-    nonzero = 0
+    votes = []
     for n, d in planes:
-        fast, s1 = vote(samples, Vn, n, d, params)
-        slow, s2 = vote_brute_force(samples, Vn, n, d, params)
-        assert s1 == s2
+        fast, _ = vote(samples, Vn, n, d, params)
+        slow, _ = vote_brute_force(samples, Vn, n, d, params)
         assert math.isclose(fast, slow, rel_tol=1e-9, abs_tol=1e-9)
-        nonzero += fast > 0
-    assert nonzero >= 5  # the comparison is not between zeros
+        votes.append(fast)
+    # the comparison is not between zeros, and the exact mirror plane of the
+    # mesh gathers the most votes
+    assert sum(v > 0 for v in votes) >= 5
+    assert votes[0] == max(votes) > 0
+
+
+def test_plane_support_of_a_box_is_the_smaller_extent_on_either_side():
+    corners = np.array([[x, y, z] for x in (-1.0, 3.0) for y in (0.0, 2.0) for z in (-5.0, 5.0)])
+    # x = 0.5: 1.5 to the left, 2.5 to the right
+    assert plane_support(corners, np.array([1.0, 0, 0]), -0.5) == pytest.approx(1.5)
+    assert plane_support(corners, np.array([-1.0, 0, 0]), 0.5) == pytest.approx(1.5)
+    # a plane outside the box supports nothing on one side: the smaller distance is to its near face
+    assert plane_support(corners, np.array([0, 0, 1.0]), -7.0) == pytest.approx(2.0)
+    # diagonal plane through the centre: the farthest corners on both sides
+    n = np.array([1.0, 1.0, 0.0]) / math.sqrt(2.0)
+    assert plane_support(corners, n, -float(n @ [1.0, 1.0, 0.0])) == pytest.approx(3.0 / math.sqrt(2.0))
 
 
 def test_suzanne_within_half_a_degree(mesh_path, reference_planes):
@@ -160,17 +170,32 @@ def test_same_planes_after_scaling_and_moving_far(mesh_path):
         assert np.isclose(p.weight, base.weight, rtol=1e-3)  # float rounding far from the origin
 
 
-def test_large_mesh_runs_on_a_proxy_and_maps_keypoints_back(mesh_path, reference_planes):
+def test_large_mesh_runs_on_a_proxy(mesh_path, reference_planes):
     V, F = load_mesh(mesh_path("horse.ply"))
     res = detect_symmetry(V, F)
     assert res.stats["proxy_vertices"] <= 4100 < res.stats["vertices"]
-    p = res.planes[0]
-    # keypoints are vertices of the full mesh
-    assert len(p.keypoints) == (2 if p.source == "keypoints" else 0)
-    for kpt in p.keypoints:
-        assert np.min(np.linalg.norm(V - np.asarray(kpt), axis=1)) == 0.0
-    angle, offset = plane_errors(p, reference_planes["horse.ply"], V)
+    angle, offset = plane_errors(res.planes[0], reference_planes["horse.ply"], V)
     assert angle < 3.0 and offset < 0.01
+
+
+def test_keypoint_plane_bisects_its_keypoints_mapped_back_to_the_full_mesh(mesh_path):
+    # the paper's order (select by votes among keypoint candidates only): the
+    # winner is a keypoint plane, voted as the bisector of its two keypoints
+    V, F = load_mesh(mesh_path("horse.ply"))
+    from chrepair import mesh as M
+
+    res = detect_symmetry(V, F, params=DetectorParams(ablation=Ablation(rescore=0, pair_candidates=0)))
+    p = res.planes[0]
+    assert p.source == "keypoints" and len(p.keypoints) == 2
+    K = np.asarray(p.keypoints)
+    for kpt in K:  # vertices of the full mesh, not of the 4000-vertex proxy
+        assert np.min(np.linalg.norm(V - kpt, axis=1)) == 0.0
+    # the voted plane reflects one keypoint onto the other, up to the proxy's
+    # spacing (keypoints are moved to the nearest full-mesh vertex)
+    n, d = np.asarray(p.voted_normal), p.voted_offset
+    gap = np.linalg.norm(reflect_points(K[:1], n, d)[0] - K[1]) / M.bbox_diagonal(V)
+    assert gap < 0.02
+    assert abs(np.dot(K[0] - K[1], n)) / np.linalg.norm(K[0] - K[1]) > 0.99
 
 
 def test_result_serialises_to_json(mesh_path):
@@ -235,8 +260,6 @@ def test_sample_pairs_vote_for_the_mirror_plane_of_a_mirrored_point_set():
 def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
     # the broken half at 40 %: both keypoints of the symmetric pairs rarely survive,
     # the sample-pair candidates and the consistency score find the plane
-    from chrepair.bench import damage_cases
-
     V, F = load_mesh(mesh_path("suzanne.obj"))
     ref = reference_planes["suzanne.obj"]
     cases = {kind: (Vc, Fc) for kind, Vc, Fc in damage_cases(V, F, ref, 40)}
@@ -251,12 +274,18 @@ def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
 
 @pytest.mark.parametrize(
     "bad",
-    [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"n_eigen": 0}, {"revolution_share": 1.5},
+    [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"revolution_share": 1.5},
      {"ignore_caps": "yes"}, {"cap_max_share": -0.1}, {"multistart": -1}, {"score_weighting": "soft"},
-     {"polish_iterations": -1}, {"refine_scale_start": 0.0}],
+     {"polish_iterations": -1}, {"refine_scale_start": 0.0}, {"screen_stride": 0}],
 )
-def test_bad_detector_parameters_raise_value_error(bad):
-    with pytest.raises(ValueError, match=next(iter(bad))):
+def test_bad_ablation_raises_value_error_naming_the_field(bad):
+    with pytest.raises(ValueError, match=f"Ablation: {next(iter(bad))}"):
+        Ablation(**bad)
+
+
+@pytest.mark.parametrize("bad", [{"n_eigen": 0}, {"proxy_vertices": 0}, {"beta": 0.0}, {"all_ratio": 1.5}, {"ablation": {"rescore": 1}}])
+def test_bad_detector_parameters_raise_value_error_naming_the_field(bad):
+    with pytest.raises(ValueError, match=f"DetectorParams: {next(iter(bad))}"):
         DetectorParams(**bad)
 
 
@@ -285,24 +314,23 @@ def test_vase_with_a_handle_axis_and_rotational_samples():
 def test_teapot_with_forty_percent_of_one_side_gone(mesh_path, reference_planes):
     # a body of revolution: every plane through the axis maps most of what is
     # left onto itself; only spout and handle decide
-    from chrepair.bench import damage_cases
-
-    V, F = load_mesh(mesh_path("teapot.obj"))
-    ref = reference_planes["teapot.obj"]
-    Vc, Fc = next((Vc, Fc) for kind, Vc, Fc in damage_cases(V, F, ref, 40) if kind == "broken-half-15")
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "teapot.obj", 40, "broken-half-15")
     res = detect_symmetry(Vc, Fc)
     angle, offset = plane_errors(res.planes[0], ref, V)
     assert angle < 3.0 and offset < 0.01
     assert res.stats["revolution_share"] > 0.4
     assert abs(res.stats["revolution_axis"]["direction"][1]) > 0.99  # the teapot stands on y
-    # without it a plane through the axis at another angle wins
-    without = detect_symmetry(Vc, Fc, params=DetectorParams(revolution=False))
+
+
+@pytest.mark.regression
+def test_regression_teapot_broken_half_without_the_revolution_handling(mesh_path, reference_planes):
+    # a plane through the axis at another angle wins (docs/algorithm.md §5)
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "teapot.obj", 40, "broken-half-15")
+    without = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(revolution=False)))
     assert plane_errors(without.planes[0], ref, V)[0] > 30.0
 
 
 def _damaged(mesh_path, reference_planes, name, level, kind):
-    from chrepair.bench import damage_cases
-
     V, F = load_mesh(mesh_path(name))
     ref = reference_planes[name]
     Vc, Fc = next((Vc, Fc) for k, Vc, Fc in damage_cases(V, F, ref, level) if k == kind)
@@ -311,21 +339,22 @@ def _damaged(mesh_path, reference_planes, name, level, kind):
 
 def test_cut_caps_are_found_flat_and_spherical(mesh_path, reference_planes):
     from chrepair import mesh as M
+    from chrepair.symmetry.caps import flat_regions, spherical_regions
 
     # a half-space cut leaves one flat cap, in the cutting plane
     V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "cheburashka.obj", 40, "broken-half-15")
-    flat = M.flat_regions(Vc, Fc)
+    flat = flat_regions(Vc, Fc)
     _, A = M.face_normals_and_areas(Vc, Fc)
     assert 0.1 < A[flat].sum() / A.sum() < 0.3
     Nf, _ = M.face_normals_and_areas(Vc, Fc)
     assert np.all(np.abs(Nf[flat] @ Nf[flat][0]) > 0.9999)
-    assert not M.flat_regions(V, load_mesh(mesh_path("cheburashka.obj"))[1]).any()
+    assert not flat_regions(V, load_mesh(mesh_path("cheburashka.obj"))[1]).any()
     # a ball cut leaves a spherical cap: its vertices lie on one sphere
     V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "cow.obj", 40, "sphere-a")
-    cap = M.spherical_regions(Vc, Fc)
+    cap = spherical_regions(Vc, Fc)
     _, A = M.face_normals_and_areas(Vc, Fc)
     assert 0.03 < A[cap].sum() / A.sum() < 0.2
-    assert not M.spherical_regions(V, load_mesh(mesh_path("cow.obj"))[1]).any()
+    assert not spherical_regions(V, load_mesh(mesh_path("cow.obj"))[1]).any()
     X = Vc[np.unique(Fc[cap])]
     q = np.linalg.lstsq(np.c_[2 * X, np.ones(len(X))], (X**2).sum(axis=1), rcond=None)[0]
     r = np.sqrt(q[3] + q[:3] @ q[:3])
@@ -340,7 +369,13 @@ def test_cow_broken_half_ignores_the_flat_cap(mesh_path, reference_planes):
     assert res.stats["cap_share"] > 0.05
     angle, offset = plane_errors(res.planes[0], ref, V)
     assert angle < 3.0 and offset < 0.01
-    off = detect_symmetry(Vc, Fc, params=DetectorParams(ignore_caps="off"))
+
+
+@pytest.mark.regression
+def test_regression_cow_broken_half_with_the_cap_used(mesh_path, reference_planes):
+    # used, the cap turns the refinement toward a plane perpendicular to it
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "cow.obj", 40, "broken-half-15")
+    off = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(ignore_caps="off")))
     assert plane_errors(off.planes[0], ref, V)[0] > 30.0
 
 
@@ -352,7 +387,12 @@ def test_horse_broken_half_found_by_multistart(mesh_path, reference_planes):
     angle, offset = plane_errors(res.planes[0], ref, V)
     assert angle < 5.0 and offset < 0.02  # the horse is only approximately symmetric
     assert res.planes[0].source == "multi-start"
-    without = detect_symmetry(Vc, Fc, params=DetectorParams(multistart=0))
+
+
+@pytest.mark.regression
+def test_regression_horse_broken_half_without_multistart(mesh_path, reference_planes):
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "horse.ply", 40, "broken-half-30")
+    without = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(multistart=0)))
     assert plane_errors(without.planes[0], ref, V)[0] > 30.0
 
 
@@ -386,5 +426,10 @@ def test_rocker_arm_cut_on_both_sides_needs_the_tukey_weighting(mesh_path, refer
     res = detect_symmetry(Vc, Fc)
     angle, offset = plane_errors(res.planes[0], ref, V)
     assert angle < 3.0 and offset < 0.01
-    counted = detect_symmetry(Vc, Fc, params=DetectorParams(score_weighting="count", score_inlier_distance=0.01))
+
+
+@pytest.mark.regression
+def test_regression_rocker_arm_cut_on_both_sides_with_counted_matches(mesh_path, reference_planes):
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "rocker-arm.obj", 40, "both-sides")
+    counted = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(score_weighting="count", score_inlier_distance=0.01)))
     assert plane_errors(counted.planes[0], ref, V)[0] > 30.0

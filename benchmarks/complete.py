@@ -1,4 +1,4 @@
-"""Completion benchmark: ``python -m chrepair.bench complete``.
+"""Completion benchmark: ``python -m benchmarks.complete`` (``--speed-only``: the repair's speed).
 
 For each bilateral shared mesh: cut 10, 25 and 40 % of the surface on one
 side (a half-space cut whose normal is 20 deg from the symmetry normal), and
@@ -24,20 +24,25 @@ samples of the complete mesh:
 - Chamfer (mean of the two mean distances) and Hausdorff distance between the
   result and the complete mesh, over the diagonal; time.
 """
+import argparse
 import json
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
+import trimesh
 from scipy.spatial import cKDTree
 
-from . import backends as _backends
-from . import damage
-from . import mesh as _mesh
-from .io import load_mesh
-from .merge import Fragment, merge
-from .repair import RepairOptions, repair
-from .symmetry import reflect_points
+from chrepair import backends as _backends
+from chrepair import damage
+from chrepair import mesh as _mesh
+from chrepair.io import Fragment, load_mesh
+from chrepair.merge import merge
+from chrepair.planes import reflect_points
+from chrepair.repair import RepairOptions, repair
+
+from . import common
 
 BILATERAL = ["cow.obj", "spot.obj", "homer.obj", "cheburashka.obj"]
 
@@ -49,23 +54,6 @@ def _remove_cap(V, F, normal, offset, tol):
     Nf, _ = _mesh.face_normals_and_areas(V, F)
     facing = Nf @ normal > 0.99
     return _mesh.clean(V, F[~(on_plane & facing)])
-
-
-def fragment_case(V, F, n_ref, d_ref):
-    """Four pieces from two planes (one parallel to the symmetry plane, off-centre), one dropped."""
-    diag = _mesh.bbox_diagonal(V)
-    m = _backends.to_manifold(V, F)
-    c = 0.5 * (V.min(axis=0) + V.max(axis=0))
-    n1 = np.asarray(n_ref, float)
-    off1 = float(-d_ref + 0.06 * diag)
-    perp = np.cross(n1, [0.0, 1.0, 0.0] if abs(n1[1]) < 0.9 else [1.0, 0.0, 0.0])
-    perp /= np.linalg.norm(perp)
-    off2 = float(perp @ c + 0.1 * diag)
-    a, b = m.split_by_plane(n1.tolist(), off1)
-    pieces = [*a.split_by_plane(perp.tolist(), off2), *b.split_by_plane(perp.tolist(), off2)]
-    dropped = pieces[0]  # side of n1 beyond off1 and of perp beyond off2
-    kept = [_backends.from_manifold(p) for p in pieces[1:] if not p.is_empty()]
-    return kept, _backends.from_manifold(dropped)
 
 
 def evaluate(result, V, F, removed_mask, P, n_ref, d_ref, kept_tree, diag):
@@ -92,7 +80,7 @@ def evaluate(result, V, F, removed_mask, P, n_ref, d_ref, kept_tree, diag):
 
 def whole_union(V, F, plane):
     """The naive completion: the object united with its whole aligned mirror image."""
-    from .align import align_reflection, apply_transform, reflect_mesh
+    from chrepair.align import align_reflection, apply_transform, reflect_mesh
 
     n, d = np.asarray(plane["normal"], float), float(plane["offset"])
     Vr, Fr = reflect_mesh(V, F, n, d)
@@ -120,83 +108,85 @@ def _try(fn, name, case, method):
 
 
 def run_speed(args):
-    meshes_dir = Path(args.meshes)
-    refs = json.loads((meshes_dir / "planes.json").read_text())["planes"]
     Path(args.work).mkdir(parents=True, exist_ok=True)
-    speed(meshes_dir, refs, args)
+    speed(Path(args.meshes), common.reference_planes(args.meshes), args)
     return 0
+
+
+def _cut_case(V, F, name, case, level, n_ref, P, dense, work, depth):
+    """A half-space cut 20 deg from the symmetry plane: the input file, the ground truth and the baselines' inputs."""
+    diag = _mesh.bbox_diagonal(V)
+    Vc, Fc, region = damage.cut_halfspace(V, F, damage.tilted(n_ref, 20.0), level / 100.0)
+    nrm, off = np.asarray(region["normal"]), region["offset"]
+    src = work / f"{Path(name).stem}-{case}.ply"
+    trimesh.Trimesh(Vc, Fc, process=False).export(src)
+    open_mesh = _remove_cap(Vc, Fc, nrm, off, 1e-4 * diag)
+    t0 = time.perf_counter()
+    poisson = _try(lambda: merge([Fragment("open", *open_mesh)], depth=depth, force=True), name, case, "poisson")
+    return {"inputs": [src], "removed": P @ nrm > off, "kept_tree": cKDTree(dense[dense @ nrm <= off]), "open_mesh": open_mesh,
+            "poisson": poisson, "poisson_time": time.perf_counter() - t0, "cut": (Vc, Fc)}
+
+
+def _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, depth):
+    """Four pieces, one dropped (:func:`chrepair.damage.fragment_case`): the input folder, the ground truth, Poisson's merge."""
+    diag = _mesh.bbox_diagonal(V)
+    pieces, (Vd, Fd) = damage.fragment_case(V, F, n_ref, d_ref)
+    folder = work / f"{Path(name).stem}-fragments"
+    folder.mkdir(exist_ok=True)
+    for k, (Vp, Fp) in enumerate(pieces):
+        trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
+    _, _, sd = _backends.closest_on_surface(Vd, Fd, P, signed=True)
+    _, _, sdd = _backends.closest_on_surface(Vd, Fd, dense, signed=True)
+    t0 = time.perf_counter()
+    poisson = _try(lambda: merge([Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)], depth=depth), name, "fragments", "poisson")
+    return {"inputs": [folder], "removed": sd < 0.002 * diag, "kept_tree": cKDTree(dense[sdd >= 0.002 * diag]),  # on or inside the dropped piece
+            "open_mesh": _mesh.concatenate(pieces), "poisson": poisson, "poisson_time": time.perf_counter() - t0, "cut": None}
+
+
+def _methods(data, name, case, depth):
+    """``(method, (V, F) or None, seconds)`` for chrepair and the baselines on one case."""
+    t0 = time.perf_counter()
+    try:
+        report = repair(data["inputs"], None, RepairOptions(depth=depth))
+        ours, ours_time = report.replica, time.perf_counter() - t0
+    except Exception as exc:  # a failed case is a result, not a crash
+        ours, ours_time = None, time.perf_counter() - t0
+        print(f"  {name} {case}: repair failed: {exc}", flush=True)
+    naive, naive_time = None, 0.0
+    if ours is not None and data["cut"] is not None:
+        t0 = time.perf_counter()
+        naive = _try(lambda: whole_union(*data["cut"], report.planes[0]), name, case, "whole-union")
+        naive_time = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    fixed = _try(lambda: _pymeshfix(*data["open_mesh"]), name, case, "pymeshfix") if data["cut"] is not None else None
+    fix_time = time.perf_counter() - t0
+    poisson = data["poisson"]
+    return [("chrepair", ours, ours_time), ("poisson", None if poisson is None else (poisson.V, poisson.F), data["poisson_time"]),
+            ("pymeshfix", fixed, fix_time), ("whole-union", naive, naive_time)]
 
 
 def run_complete(args):
     meshes_dir = Path(args.meshes)
-    refs = json.loads((meshes_dir / "planes.json").read_text())["planes"]
+    refs = common.reference_planes(meshes_dir)
     rows = []
     work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
     for name in args.names or BILATERAL:
         V, F = load_mesh(meshes_dir / name)
-        ref = refs[name]
-        n_ref, d_ref = np.asarray(ref["normal"], float), float(ref["offset"])
+        n_ref, d_ref = np.asarray(refs[name]["normal"], float), float(refs[name]["offset"])
         diag = _mesh.bbox_diagonal(V)
         P, _, _ = _mesh.sample_surface(V, F, 40000, seed=9)
         dense, _, _ = _mesh.sample_surface(V, F, 200000, seed=10)
         cases = [(f"cut-{lv}", lv) for lv in args.levels] + ([("fragments", None)] if args.fragments else [])
         for case, level in cases:
             if level is not None:
-                direction = damage.tilted(n_ref, 20.0)
-                Vc, Fc, region = damage.cut_halfspace(V, F, direction, level / 100.0)
-                nrm, off = np.asarray(region["normal"]), region["offset"]
-                removed = P @ nrm > off
-                kept_tree = cKDTree(dense[dense @ nrm <= off])
-                src = work / f"{Path(name).stem}-{case}.ply"
-                import trimesh
-
-                trimesh.Trimesh(Vc, Fc, process=False).export(src)
-                inputs = [src]
-                Vo, Fo = _remove_cap(Vc, Fc, nrm, off, 1e-4 * diag)
-                t0 = time.perf_counter()
-                poisson = _try(lambda: merge([Fragment("open", Vo, Fo)], depth=args.depth, force=True), name, case, "poisson")
-                poisson_time = time.perf_counter() - t0
-                open_mesh = (Vo, Fo)
+                data = _cut_case(V, F, name, case, level, n_ref, P, dense, work, args.depth)
             else:
-                pieces, (Vd, Fd) = fragment_case(V, F, n_ref, d_ref)
-                folder = work / f"{Path(name).stem}-fragments"
-                folder.mkdir(exist_ok=True)
-                import trimesh
-
-                for k, (Vp, Fp) in enumerate(pieces):
-                    trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
-                inputs = [folder]
-                _, _, sd = _backends.closest_on_surface(Vd, Fd, P, signed=True)
-                removed = sd < 0.002 * diag  # on or inside the dropped piece
-                _, _, sdd = _backends.closest_on_surface(Vd, Fd, dense, signed=True)
-                kept_tree = cKDTree(dense[sdd >= 0.002 * diag])
-                t0 = time.perf_counter()
-                poisson = _try(lambda: merge([Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)], depth=args.depth), name, case, "poisson")
-                poisson_time = time.perf_counter() - t0
-                Vall = np.concatenate([p[0] for p in pieces])
-                Fall = np.concatenate([p[1] + o for p, o in zip(pieces, np.cumsum([0] + [len(p[0]) for p in pieces[:-1]]))])
-                open_mesh = (Vall, Fall)
-            t0 = time.perf_counter()
-            try:
-                report = repair(inputs, None, RepairOptions(depth=args.depth))
-                ours = report.replica
-                ours_time = time.perf_counter() - t0
-            except Exception as exc:  # a failed case is a result, not a crash
-                ours, ours_time = None, time.perf_counter() - t0
-                print(f"  {name} {case}: repair failed: {exc}", flush=True)
-            naive, naive_time = None, 0.0
-            if ours is not None and level is not None:
-                t0 = time.perf_counter()
-                naive = _try(lambda: whole_union(Vc, Fc, report.planes[0]), name, case, "whole-union")
-                naive_time = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            fixed = _try(lambda: _pymeshfix(*open_mesh), name, case, "pymeshfix") if level is not None else None
-            fix_time = time.perf_counter() - t0
-            for method, result, elapsed in (("chrepair", ours, ours_time), ("poisson", None if poisson is None else (poisson.V, poisson.F), poisson_time), ("pymeshfix", fixed, fix_time), ("whole-union", naive, naive_time)):
+                data = _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, args.depth)
+            for method, result, elapsed in _methods(data, name, case, args.depth):
                 if result is None:
                     continue
-                metrics = evaluate(result, V, F, removed, P, n_ref, d_ref, kept_tree, diag)
+                metrics = evaluate(result, V, F, data["removed"], P, n_ref, d_ref, data["kept_tree"], diag)
                 row = {"mesh": name, "case": case, "method": method, "time": elapsed, **metrics}
                 rows.append(row)
                 print(
@@ -231,8 +221,6 @@ def print_table(rows):
 
 
 def speed(meshes_dir, refs, args):
-    import trimesh
-
     V, F = load_mesh(Path(meshes_dir) / "cheburashka.obj")
     m = trimesh.Trimesh(V, F, process=False).subdivide().subdivide()
     V, F = np.asarray(m.vertices), np.asarray(m.faces)
@@ -247,3 +235,23 @@ def speed(meshes_dir, refs, args):
         r = repair([src], Path(args.work) / "speed-out", RepairOptions(depth=args.depth))
         t = r.timings
         print(f"| {run + 1} | {t['load']:.2f} | {t['merge']:.2f} | {t['detect']:.2f} | {t['align']:.2f} | {t['union']:.2f} | {t['check']:.2f} | {t['export']:.2f} | {t['total']:.2f} |", flush=True)
+
+
+def main(argv=None):
+    common.start()
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.complete", description="Completion of cut and fragmented meshes against baselines.")
+    parser.add_argument("--meshes", default=str(common.default_meshes()))
+    parser.add_argument("--names", nargs="+", help="only these meshes (default: the bilateral ones)")
+    parser.add_argument("--levels", type=int, nargs="+", default=[10, 25, 40])
+    parser.add_argument("--no-fragments", dest="fragments", action="store_false")
+    parser.add_argument("--depth", type=int, default=7)
+    parser.add_argument("--work", default="bench-out", help="folder for the damaged inputs")
+    parser.add_argument("--no-speed", dest="speed", action="store_false")
+    parser.add_argument("--out", help="write all rows as JSON here")
+    parser.add_argument("--speed-only", action="store_true", help="only time the repair of a 100k-vertex input")
+    args = parser.parse_args(argv)
+    return run_speed(args) if args.speed_only else run_complete(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

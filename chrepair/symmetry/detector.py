@@ -1,0 +1,191 @@
+"""``detect_symmetry``: the detector's steps in order, in a normalised frame.
+
+1. heat accumulation ``H`` on the Laplace-Beltrami spectrum (:mod:`.features`);
+2. keypoints, the local maxima of ``H`` (:mod:`.candidates`);
+3. candidate planes, bisectors of keypoint pairs with similar ``H``, and
+   beyond the paper sample-pair and multi-start candidates (:mod:`.candidates`);
+4. partiality-aware voting (:mod:`.voting`);
+5. selection by the ``best`` or ``all`` rule, re-scored by the mirror score
+   beyond the paper (:mod:`.selection`);
+6. refinement by robust mirror registration (:mod:`.registration`).
+
+All work happens in a frame with the bounding-box centre at the origin and
+the diagonal 1, so results depend neither on scale nor on placement; planes
+are returned in the input's coordinates.
+"""
+import dataclasses
+import math
+import time
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .. import mesh as _mesh
+from ..planes import to_input_frame
+from . import features
+from .candidates import Candidates, SAMPLE_PAIR, candidate_planes, keypoints, pair_candidate_planes
+from .params import DetectorParams
+from .result import NoSymmetry, SymmetryPlane, SymmetryResult
+from .selection import build_scorer, select_planes
+from .voting import plane_support, vote, vote_candidates
+
+#: A mesh whose smallest principal extent is below this share of its largest is flat (a sheet).
+FLAT_THICKNESS = 1e-6
+
+
+def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
+    """Detect approximate reflective symmetry planes.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+        Vertices.
+    F : (m, 3) int
+        Triangles.
+    rule : {"best", "all"}
+        ``best``: the best plane; ``all``: every plane scoring
+        ``>= params.all_ratio x`` the best.
+    params : DetectorParams, optional
+    source : str
+        Name used in error messages.
+
+    Returns
+    -------
+    SymmetryResult
+        ``planes`` in the input's coordinates, heaviest first; when none is
+        found, ``planes`` is empty and ``reason`` says why.
+
+    Raises
+    ------
+    MeshError
+        Invalid arrays.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(1.0, 1.6, 2.3)).subdivide().subdivide().subdivide()
+    >>> planes = detect_symmetry(box.vertices, box.faces, rule="all").planes
+    >>> sorted(np.round(np.abs(p.normal), 3).tolist() for p in planes), [round(abs(p.offset), 3) for p in planes]
+    ([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]], [0.0, 0.0, 0.0])
+    """
+    if rule not in ("best", "all"):
+        raise ValueError("rule must be 'best' or 'all'")
+    params = params or DetectorParams()
+    V, F = _mesh.validate(V, F, source)
+    timings, stats = {}, {"vertices": int(len(V)), "faces": int(len(F))}
+    param_dict = dataclasses.asdict(params) | {"rule": rule}
+    t_start = time.perf_counter()
+    try:
+        center, scale, Vn, Fn = _normalized(V, F)
+        cand, samples = _voted_candidates(Vn, Fn, params, stats, timings)
+        t0 = time.perf_counter()
+        try:
+            scorer = build_scorer(Vn, Fn, cand.extreme_points, params, stats, (center, scale))
+            found = select_planes(cand, samples, scorer, rule, params)
+        finally:
+            timings["refinement"] = time.perf_counter() - t0
+    except NoSymmetry as exc:
+        timings["total"] = time.perf_counter() - t_start
+        return SymmetryResult([], str(exc), timings, stats, param_dict)
+    planes = _reported_planes(found, cand, samples, V, Vn, center, scale, params)
+    timings["total"] = time.perf_counter() - t_start
+    return SymmetryResult(planes, None, timings, stats, param_dict)
+
+
+def _normalized(V, F):
+    """Centre, scale and the mesh in the normalised frame, wound outward (convex = positive curvature)."""
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    center = 0.5 * (lo + hi)
+    scale = float(np.linalg.norm(hi - lo))
+    if scale <= 0:
+        raise NoSymmetry("degenerate mesh: all vertices coincide")
+    Vn = (V - center) / scale
+    centered = Vn - Vn.mean(axis=0)
+    sv = np.linalg.svd(centered, compute_uv=False, full_matrices=False)
+    flat = float(sv[-1] / max(sv[0], 1e-300))
+    if flat < FLAT_THICKNESS:
+        raise NoSymmetry(f"flat mesh: it has no thickness (relative thickness {flat:.1e}), so it has no 3D features to match")
+    Fn = F if _mesh.signed_volume(Vn, F) >= 0 else _mesh.flip_winding(F)
+    return center, scale, Vn, Fn
+
+
+def _voted_candidates(Vn, Fn, params, stats, timings):
+    """Steps 1-4 on the normalised mesh: the candidates with their votes, and the voting samples."""
+    t0 = time.perf_counter()
+    Vp, Fp = features.proxy_mesh(Vn, Fn, params.proxy_vertices)
+    stats["proxy_vertices"] = int(len(Vp))
+    H, stats["eigenpairs"] = features.heat_feature(Vp, Fp, params)
+    timings["spectrum"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    mean_curv = features.mean_curvature(Vp, Fp, params.ablation.curvature_rings)
+    kp = keypoints(H, Fp, params.keypoint_rings)
+    stats["keypoints"] = int(len(kp))
+    if len(kp) < 2:
+        raise NoSymmetry(f"featureless surface: {len(kp)} keypoint(s) (local maxima of H), at least 2 are needed")
+    normals, offsets, pairs = candidate_planes(Vp[kp], H[kp], params.beta)
+    stats["candidates"] = int(len(normals))
+    if len(normals) == 0:
+        raise NoSymmetry(f"no keypoint pair has similar features (|dH| <= beta = {params.beta})")
+    stats["voting_samples"] = int((mean_curv > params.delta).sum())
+    samples = features.voting_samples(Vp, Fp, H, mean_curv, params.delta)
+    extreme = features.hull_points(Vn)
+    timings["keypoints"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    weights, supports = vote_candidates(samples, extreme, normals, offsets, params, stats)
+    cand = Candidates(normals, offsets, weights, supports, pairs, Vp[kp], len(normals), extreme)
+    ab = params.ablation
+    if ab.pair_candidates > 0:
+        pn, pd, _ = pair_candidate_planes(samples, params.beta, math.cos(math.radians(ab.pair_normal_angle)), ab.pair_candidates)
+        pw, ps = np.zeros(len(pn)), np.zeros(len(pn))
+        for c in range(len(pn)):
+            if ab.rescore > 0:
+                # re-scoring ranks them by mirror score: the vote of a reported one is taken later
+                ps[c] = plane_support(extreme, pn[c], pd[c])
+            else:
+                pw[c], ps[c] = vote(samples, extreme, pn[c], pd[c], params)
+        cand.extend(pn, pd, pw, ps, SAMPLE_PAIR)
+        stats["pair_candidates"] = len(pn)
+    timings["voting"] = time.perf_counter() - t0
+    if cand.weights.max() <= 0:
+        raise NoSymmetry("no candidate plane received a vote")
+    return cand, samples
+
+
+def _reported_planes(found, cand, samples, V, Vn, center, scale, params):
+    """The selected planes in the input's frame, keypoints mapped to vertices of the full mesh, heaviest first."""
+    full_tree = cKDTree(Vn)
+    rescore = params.ablation.rescore > 0
+    planes = []
+    for f in found:
+        c = f["c"]
+        source = cand.source(c)
+        keypoint_vertices = []
+        if source == "keypoints":
+            _, vid = full_tree.query(cand.keypoint_points[cand.pairs[c]])
+            keypoint_vertices = V[vid].tolist()
+        elif rescore:
+            cand.weights[c] = vote(samples, cand.extreme_points, cand.normals[c], cand.offsets[c], params)[0]
+        n_in, d_in = to_input_frame(f["n"], f["d"], center, scale)
+        nv, dv = to_input_frame(cand.normals[c], cand.offsets[c], center, scale)
+        planes.append(
+            SymmetryPlane(
+                normal=n_in.tolist(),
+                offset=d_in,
+                weight=f["weight"],
+                support=float(cand.supports[c] * scale),
+                keypoints=keypoint_vertices,
+                voted_normal=nv.tolist(),
+                voted_offset=dv,
+                voted_weight=float(cand.weights[c]),
+                refined=bool(f["refined"]),
+                mirror_error=f["error"],
+                inlier_fraction=f["overlap"],
+                merged=int(f["merged"]),
+                score=f["score"] if rescore else float("nan"),
+                source=source,
+            )
+        )
+    planes.sort(key=lambda p: -p.weight)
+    return planes

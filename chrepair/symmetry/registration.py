@@ -1,0 +1,192 @@
+"""Robust mirror registration: the score and the refinement of a plane (beyond the paper).
+
+The paper votes; it does not refine.  A voted plane has the granularity of
+its keypoints, and on a partial mesh a local symmetry can out-vote the global
+one, so the detector scores and refines planes by how well they map the
+surface onto itself (``docs/algorithm.md`` §5, §6).
+"""
+import numpy as np
+from scipy.spatial import Delaunay, cKDTree
+
+from .._threads import query_workers
+from ..planes import reflect_points
+
+#: A reflected sample matches a sample whose normal agrees this well (cosine):
+#: a reflection that lands on the other side of a thin part does not count.
+NORMAL_AGREEMENT_COS = 0.5
+#: The overlap of a plane, ``inlier_fraction`` in the results: the share of
+#: reflected samples within this distance (diagonals) of a matching sample.
+OVERLAP_DISTANCE = 0.01
+#: The refinement's last Tukey scale (diagonals), about the sampling floor of 8000 samples.
+REFINE_SCALE_END = 0.004
+#: The refinement stops when fewer matches than this carry weight (3 unknowns).
+MIN_WEIGHTED_MATCHES = 12
+#: The consistency score's hull is shrunk by this much (diagonals).
+HULL_MARGIN = 0.01
+
+
+class MirrorRegistration:
+    """Robust mirror registration: refine a plane so the surface maps onto itself.
+
+    Minimises the Tukey-weighted point-to-plane distance between reflected
+    surface samples and their nearest samples on the surface over the plane's
+    three degrees of freedom (Gauss-Newton, coarse to fine).  Reflected
+    samples that land where the surface is missing get zero weight, so partial
+    meshes are handled.
+
+    Parameters
+    ----------
+    P : (k, 3) float
+        Surface samples.
+    N : (k, 3) float
+        Their unit outward normals.
+    hull_points : (h, 3) float, optional
+        Points whose convex hull bounds the object (for the consistency
+        score of :meth:`score`).
+    hull_margin : float
+        The hull is shrunk by about this much (the points' units).
+
+    Example
+    -------
+    >>> t = np.linspace(0.0, 2.0 * np.pi, 400, endpoint=False)
+    >>> P = np.stack([2.0 * np.cos(t), np.sin(t), np.zeros_like(t)], axis=1)   # an ellipse
+    >>> N = np.stack([np.cos(t), 2.0 * np.sin(t), np.zeros_like(t)], axis=1)
+    >>> N /= np.linalg.norm(N, axis=1)[:, None]
+    >>> n, d = MirrorRegistration(P, N).refine(np.array([0.995, 0.0998, 0.0]), 0.02)
+    >>> bool(abs(n[0]) > 0.99999 and abs(d) < 1e-4)
+    True
+    """
+
+    def __init__(self, P, N, hull_points=None, hull_margin=HULL_MARGIN):
+        self.P = np.asarray(P, float)
+        self.N = np.asarray(N, float)
+        self.tree = cKDTree(self.P)
+        self.hull = None
+        if hull_points is not None:
+            # the hull shrunk by about hull_margin: its points moved toward the centroid
+            X = np.asarray(hull_points, float)
+            c = X.mean(axis=0)
+            r = np.linalg.norm(X - c, axis=1)
+            shrunk = c + (X - c) * np.clip(1.0 - hull_margin / np.maximum(r, 1e-300), 0.0, 1.0)[:, None]
+            try:
+                self.hull = Delaunay(shrunk)
+            except Exception:  # qhull's own errors on flat or degenerate input: no hull test
+                self.hull = None
+
+    def residuals(self, n, d, rows=None, bound=np.inf):
+        """Reflected samples (``rows`` of them, default all), their normals, nearest-sample distances and indices.
+
+        With a finite ``bound``, samples with no sample nearer than it get
+        distance ``inf`` and index 0 (the k-d tree then prunes: faster).
+        """
+        P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
+        Pr = reflect_points(P, n, d)
+        Nr = reflect_points(N, n, 0.0)  # a direction: the plane through the origin
+        dist, idx = self.tree.query(Pr, workers=query_workers(), distance_upper_bound=bound)
+        if np.isfinite(bound):
+            idx = np.where(idx < len(self.P), idx, 0)
+        return Pr, Nr, dist, idx
+
+    def mirror_error(self, n, d, inlier_distance=OVERLAP_DISTANCE):
+        """Mean distance of reflected samples to the samples, and the inlier share.
+
+        A sample is an inlier when its reflection lies within
+        ``inlier_distance`` of a sample whose normal agrees (cos > 0.5): the
+        inlier share is the part of the surface that the plane maps onto the
+        surface, a global measure of the symmetry.
+        """
+        _, dist, _, inlier = self._inliers(n, d, inlier_distance)
+        return float(dist.mean()), float(inlier.mean())
+
+    def _inliers(self, n, d, inlier_distance, rows=None, bound=np.inf):
+        """Reflected samples, their nearest-sample distances (``inf`` beyond ``bound``) and indices, and the inlier mask."""
+        Pr, Nr, dist, idx = self.residuals(n, d, rows, bound)
+        return Pr, dist, idx, (dist < inlier_distance) & (np.einsum("ij,ij->i", Nr, self.N[idx]) > NORMAL_AGREEMENT_COS)
+
+    def score(self, n, d, kind="consistency", inlier_distance=OVERLAP_DISTANCE, power=0.5, weighting="count", rows=None):
+        """Mirror score of a plane, higher is better.
+
+        ``"overlap"``: the inlier share of :meth:`mirror_error`.
+        ``"consistency"``: ``overlap / checkable**power`` (``power`` 0.5: the
+        square root), where a
+        sample is *checkable* when it is an inlier or its reflection lies
+        inside the convex hull of ``hull_points`` (shrunk by ``hull_margin``):
+        a reflection that leaves the hull lands where the surface may be
+        missing, so it neither confirms nor refutes the plane.  The ratio
+        alone would favour planes that shave off a small self-similar tip;
+        the geometric mean with the overlap keeps the amount of evidence.
+        Without ``hull_points`` it is the overlap.  ``weighting``:
+        ``"count"``, each inlier counts 1 in the overlap; ``"tukey"``, it
+        counts ``(1 - (r / inlier_distance)**2)**2``, ``r`` the distance of
+        its reflection to the matched sample's tangent plane (0 beyond).
+        With ``rows`` (indices of samples), only those samples are reflected
+        and counted; they are still matched against all samples (the
+        detector passes the non-rotational samples of a body of revolution
+        and leaves out caps).
+        """
+        if kind not in ("overlap", "consistency"):
+            raise ValueError(f"unknown mirror score {kind!r}: use 'overlap' or 'consistency'")
+        if weighting not in ("count", "tukey"):
+            raise ValueError(f"unknown score weighting {weighting!r}: use 'count' or 'tukey'")
+        Pr, _, idx, inlier = self._inliers(n, d, inlier_distance, rows, bound=inlier_distance)
+        if weighting == "count":
+            overlap = float(inlier.mean())
+        else:
+            # Tukey's biweight of the distance to the matched sample's tangent
+            # plane: a close match is better evidence than a loose one
+            u = np.einsum("ij,ij->i", Pr - self.P[idx], self.N[idx]) / inlier_distance
+            overlap = float(np.where(inlier & (np.abs(u) < 1.0), (1.0 - u**2) ** 2, 0.0).mean())
+        if kind == "overlap" or self.hull is None:
+            return overlap
+        inside = inlier.copy()
+        inside[~inlier] = self.hull.find_simplex(Pr[~inlier]) >= 0
+        checkable = float(inside.mean())
+        # power 0.5: the geometric mean of the overlap and of the share of
+        # checkable samples that are confirmed
+        return overlap / checkable**power if checkable > 0 else 0.0
+
+    def refine(self, n, d, iterations=30, scale_start=0.05, scale_end=REFINE_SCALE_END):
+        """Refined ``(n, d)``; lengths are in the samples' units.
+
+        Gauss-Newton on the Tukey-weighted point-to-plane residuals of the
+        reflected samples against their nearest samples, over the plane's
+        three degrees of freedom (two tangent rotations of ``n`` and ``d``),
+        with the Tukey scale shrinking geometrically from ``scale_start`` to
+        ``scale_end``.  Stops early when fewer than
+        :data:`MIN_WEIGHTED_MATCHES` matches carry weight or the step
+        vanishes.
+        """
+        n = np.asarray(n, float) / np.linalg.norm(n)
+        d = float(d)
+        for k in range(iterations):
+            c = scale_start * (scale_end / scale_start) ** (k / max(iterations - 1, 1))
+            # matches at 3 c or beyond get zero weight: the query need not find them
+            Pr, Nr, dist, idx = self.residuals(n, d, bound=3 * c)
+            Ny = self.N[idx]
+            res = np.einsum("ij,ij->i", Pr - self.P[idx], Ny)
+            normal_ok = np.einsum("ij,ij->i", Nr, Ny) > NORMAL_AGREEMENT_COS
+            u = res / c
+            w = np.where((np.abs(u) < 1) & normal_ok & (dist < 3 * c), (1 - u**2) ** 2, 0.0)
+            if np.count_nonzero(w) < MIN_WEIGHTED_MATCHES:
+                break
+            t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
+            t1 /= np.linalg.norm(t1)
+            t2 = np.cross(n, t1)
+            s = self.P @ n + d
+            J = np.empty((len(res), 3))
+            for col, t in enumerate((t1, t2)):
+                dP = -2.0 * (self.P @ t)[:, None] * n[None, :] - 2.0 * s[:, None] * t[None, :]
+                J[:, col] = np.einsum("ij,ij->i", dP, Ny)
+            J[:, 2] = -2.0 * (Ny @ n)
+            A = J.T @ (w[:, None] * J)
+            g = J.T @ (w * res)
+            try:
+                step = -np.linalg.solve(A + 1e-9 * np.trace(A) * np.eye(3), g)
+            except np.linalg.LinAlgError:
+                break
+            n = n + step[0] * t1 + step[1] * t2
+            n /= np.linalg.norm(n)
+            d = d + step[2]
+            if np.linalg.norm(step) < 1e-7:
+                break
+        return n, d

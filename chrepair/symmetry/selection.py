@@ -1,0 +1,211 @@
+"""Steps 5-6 of the detector: which candidates are refined, their refinement, and the selection rule.
+
+Two orders are implemented (``Ablation.rescore``):
+
+- the paper's: the rule (``best``, or ``all`` >= ``all_ratio`` x max) on the
+  votes, then each selected plane refined;
+- re-scored (default): a pool of keypoint, sample-pair and multi-start
+  candidates is screened by the mirror score of coarsely registered planes,
+  the best ``rescore`` distinct ones are refined, and the rule is applied to
+  their mirror score (``docs/algorithm.md`` §5).
+"""
+import dataclasses
+
+import numpy as np
+
+from .. import mesh as _mesh
+from ..planes import merge_planes, plane_angle_deg, plane_offset_error
+from .candidates import MULTI_START, multistart_planes
+from .caps import cap_masks
+from .registration import MirrorRegistration
+from .result import NoSymmetry
+from .revolution import body_of_revolution
+from .voting import plane_support, vote
+
+#: The multi-start planes are registered on every 8th sample, the coarse
+#: screening on every 4th: both only need to reach a basin, the polish follows.
+MULTISTART_SAMPLE_STRIDE = 8
+SCREEN_SAMPLE_STRIDE = 4
+
+
+@dataclasses.dataclass
+class Scorer:
+    """The mirror registration of the surface samples and the score the selection ranks by.
+
+    Attributes
+    ----------
+    registration : MirrorRegistration
+        Over the samples the registration uses (flat caps left out).
+    rows : (r,) int or None
+        The samples the score reflects (``None``: all of them).
+    """
+
+    registration: MirrorRegistration
+    rows: object
+    ablation: object
+
+    def __call__(self, n, d):
+        ab = self.ablation
+        return self.registration.score(n, d, ab.score, ab.score_inlier_distance, ab.score_power, ab.score_weighting, rows=self.rows)
+
+
+def build_scorer(Vn, Fn, extreme, params, stats, frame):
+    """Sample the surface, set caps and the rotational part aside, and build the :class:`Scorer`.
+
+    Parameters
+    ----------
+    Vn, Fn : arrays
+        The normalised mesh.
+    extreme : (h, 3) float
+        Its hull vertices (for the consistency score).
+    frame : ((3,) float, float)
+        Centre and scale of the normalised frame (for the reported axis).
+    """
+    ab = params.ablation
+    P, Np, sample_face = _mesh.sample_surface(Vn, Fn, params.refine_samples, seed=0)
+    if ab.rescore > 0:
+        registered, scored = cap_masks(Vn, Fn, sample_face, ab, stats)
+    else:
+        registered, scored = np.ones(len(P), bool), np.ones(len(P), bool)
+    registration = MirrorRegistration(P[registered], Np[registered], hull_points=extreme)
+    rows = None
+    if ab.rescore > 0 and ab.revolution:
+        # the axis is fitted to all samples, caps included (a pot's base is rotational)
+        revolution = body_of_revolution(registration if registered.all() else MirrorRegistration(P, Np), ab.revolution_share)
+        stats["revolution_share"] = revolution["share"]
+        if revolution["decisive"] is not None:
+            center, scale = frame
+            stats["revolution_axis"] = {"direction": revolution["direction"].tolist(), "point": (revolution["point"] * scale + center).tolist()}
+            decisive = np.zeros(len(registered), bool)
+            decisive[revolution["decisive"]] = True
+            rows = np.flatnonzero(decisive[registered])
+    scored = scored[registered]
+    if ab.rescore > 0 and not scored.all():
+        base = np.arange(len(registration.P)) if rows is None else rows
+        rows = base[scored[base]]
+    return Scorer(registration, rows, ab)
+
+
+def rescored_pool(cand, scorer, params):
+    """The candidates to refine, re-scored order, and the coarse planes each starts from.
+
+    The pool is the ``rescore_pool`` heaviest distinct keypoint candidates,
+    the sample-pair candidates and (appended to ``cand``) the multi-start
+    planes.  When it holds more than ``rescore``, each is registered coarsely
+    and screened by the score of its coarse plane; near-duplicates are
+    merged, and the ``rescore`` best remain.
+
+    Returns
+    -------
+    pool : (p,) int
+        Indices into ``cand``.
+    starts : dict
+        Candidate index -> ``(n, d)`` its refinement starts from (a coarse
+        registration's result); the others start from their voted plane.
+    """
+    ab = params.ablation
+    registration = scorer.registration
+    n_kp = cand.n_keypoint
+    kp_voted = np.flatnonzero(cand.weights[:n_kp] > 0)
+    keep, _ = merge_planes(cand.normals[kp_voted], cand.offsets[kp_voted], cand.weights[kp_voted], params.merge_angle, params.merge_offset)
+    pool = np.concatenate([kp_voted[keep][: ab.rescore_pool], np.arange(n_kp, len(cand.normals))]).astype(int)
+    starts = {}
+    if ab.multistart > 0:
+        P, Np = registration.P, registration.N
+        coarse = MirrorRegistration(P[::MULTISTART_SAMPLE_STRIDE], Np[::MULTISTART_SAMPLE_STRIDE])
+        found_n, found_d = multistart_planes(coarse, P.mean(axis=0), ab.multistart, ab.multistart_iterations, ab.refine_scale_start)
+        supports = [plane_support(cand.extreme_points, n, d) for n, d in zip(found_n, found_d)]
+        added = cand.extend(found_n, found_d, np.zeros(len(found_n)), supports, MULTI_START)
+        for c in added:
+            starts[c] = (cand.normals[c], cand.offsets[c])
+        pool = np.concatenate([pool, added])
+    if len(pool) <= ab.rescore:
+        return pool, starts
+    if ab.screen_refine > 0:
+        coarse = MirrorRegistration(registration.P[::SCREEN_SAMPLE_STRIDE], registration.N[::SCREEN_SAMPLE_STRIDE])
+        for c in pool:
+            if c not in starts:
+                starts[c] = coarse.refine(cand.normals[c], cand.offsets[c], ab.screen_refine, scale_start=ab.refine_scale_start)
+    planes = [starts.get(c, (cand.normals[c], cand.offsets[c])) for c in pool]
+    screen = np.array([scorer(n, d) for n, d in planes])
+    if starts:
+        # coarse registration makes candidates converge onto one another:
+        # keep the best of each group, so the refined ones differ
+        distinct, _ = merge_planes(np.array([n for n, _ in planes]), np.array([d for _, d in planes]), screen, params.merge_angle, params.merge_offset)
+        pool, screen = pool[distinct], screen[distinct]
+    return pool[np.argsort(-screen, kind="stable")[: ab.rescore]], starts
+
+
+def paper_pool(cand, rule, params):
+    """The paper's order: the rule applied to the votes, near-duplicates merged."""
+    weights = cand.weights
+    wmax = weights.max()
+    pool = np.flatnonzero(weights >= params.all_ratio * wmax) if rule == "all" else np.array([np.argmax(weights)])
+    keep, _ = merge_planes(cand.normals[pool], cand.offsets[pool], weights[pool], params.merge_angle, params.merge_offset)
+    return pool[keep]
+
+
+def refine_plane(registration, n0, d0, params, registered=False):
+    """Refined plane, or the starting one when refinement is off, diverges or does not help.
+
+    ``registered``: ``(n0, d0)`` comes from a coarse registration already, so
+    the refinement takes ``polish_iterations`` instead of ``refine_iterations``.
+    A refinement is accepted when it stays within ``max_refine_angle`` and
+    ``max_refine_offset`` of the start and maps at least as much surface onto
+    the surface (the mean error alone grows on partial meshes).
+
+    Returns
+    -------
+    n, d : (3,) float, float
+        Oriented like the start.
+    refined : bool
+    """
+    ab = params.ablation
+    n1, d1, refined = n0, d0, False
+    if ab.refine:
+        iterations = ab.polish_iterations if registered else ab.refine_iterations
+        n_r, d_r = registration.refine(n0, d0, iterations, scale_start=ab.refine_scale_start)
+        moved = plane_offset_error(n_r, d_r, n0, d0, np.zeros(3))
+        if plane_angle_deg(n_r, n0) <= params.max_refine_angle and moved <= params.max_refine_offset:
+            if registration.mirror_error(n_r, d_r)[1] >= registration.mirror_error(n0, d0)[1]:
+                n1, d1, refined = n_r, d_r, True
+    if np.dot(n1, n0) < 0:
+        n1, d1 = -n1, -d1  # keep the voted orientation (i < j)
+    return n1, d1, refined
+
+
+def select_planes(cand, samples, scorer, rule, params):
+    """Refine the pooled candidates and apply the selection rule.
+
+    Returns
+    -------
+    list of dict
+        Per selected plane (best score first): candidate index ``c``, refined
+        ``n``, ``d``, ``refined``, ``weight`` (vote), ``score``, ``error``
+        and ``overlap`` (mirror error and inlier share), ``merged``.
+
+    Raises
+    ------
+    NoSymmetry
+        When no refined plane scores above zero.
+    """
+    rescore = params.ablation.rescore > 0
+    pool, starts = rescored_pool(cand, scorer, params) if rescore else (paper_pool(cand, rule, params), {})
+    registration = scorer.registration
+    found = []
+    for c in pool:
+        n1, d1, refined = refine_plane(registration, *starts.get(c, (cand.normals[c], cand.offsets[c])), params, registered=c in starts)
+        err, overlap = registration.mirror_error(n1, d1)
+        weight = vote(samples, cand.extreme_points, n1, d1, params)[0] if rescore else cand.weights[c]
+        score = scorer(n1, d1) if rescore else weight
+        found.append({"c": int(c), "n": n1, "d": d1, "refined": refined, "weight": float(weight), "score": float(score), "error": err, "overlap": overlap})
+    # refined planes may converge onto one another: merge, then apply the rule
+    scores = np.array([f["score"] for f in found])
+    keep, sizes = merge_planes(np.array([f["n"] for f in found]), np.array([f["d"] for f in found]), scores, params.merge_angle, params.merge_offset)
+    found = [dict(found[k], merged=s) for k, s in zip(keep, sizes)]
+    top = max(f["score"] for f in found)
+    found = [f for f in found if f["score"] >= params.all_ratio * top] if rule == "all" else [max(found, key=lambda f: f["score"])]
+    found.sort(key=lambda f: -f["score"])
+    if top <= 0:
+        raise NoSymmetry("no refined plane received a vote")
+    return found

@@ -1,0 +1,212 @@
+"""Step 4 of the detector: partiality-aware voting (Section 5, Eq. 8-9).
+
+:func:`vote` sums the weights of all pairs of samples that pass the paper's
+rejection tests without enumerating the pairs (a ball query around each
+reflected sample); :func:`vote_brute_force` enumerates them and is the
+reference it is tested against.  :func:`vote_candidates` votes a set of
+candidates, screening them on thinned samples first.
+"""
+import math
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+#: Candidates per block of the screening's matrix product (bounds its memory).
+SCREEN_BLOCK = 256
+#: Samples within this many spacings beyond the plane support count as inside it:
+#: the support's bounding planes pass through extreme vertices, and on shapes
+#: whose curvature sits on the extremes (a box's edges) a strict bound would
+#: drop exactly the samples that carry the evidence.
+SUPPORT_MARGIN = 0.5
+
+
+def plane_support(extreme_points, n, d):
+    """Plane support of Eq. 8: ``min(|max dist|, |min dist|)`` over the mesh.
+
+    ``extreme_points`` may be the convex-hull vertices of the mesh: a linear
+    function reaches its extremes there.
+    """
+    dist = extreme_points @ n + d
+    return float(min(abs(dist.max()), abs(dist.min())))
+
+
+def _orientation_cos_min(params):
+    if params.ablation.orientation_test == "angle":
+        return math.cos(params.alpha)
+    return 1.0 - params.alpha
+
+
+def _pair_weights(samples, n, q, r, dist, lateral_sq, params, cos_min):
+    """Apply the rejection tests to pairs (q, r) and return their weights (0 if rejected).
+
+    ``lateral_sq`` is the squared offset of ``r`` from ``q`` across the plane
+    normal (equal to that of ``r`` from the reflection of ``q``).
+    """
+    a = dist[q]
+    b = dist[r]
+    # 1. both sides of the plane, strictly: a sample on the plane is its own
+    # mirror image and has no partner (the fast vote never pairs it)
+    ok = np.sign(a) * np.sign(b) < 0
+    # 2. coherence on plane distance
+    dd = np.abs(a) - np.abs(b)
+    ok &= np.abs(dd) <= params.theta
+    # 3. orientation to plane: |<n, (q - r)/|q - r|>| from the components
+    along = a - b
+    c = np.abs(along) / np.maximum(np.sqrt(along**2 + lateral_sq), 1e-300)
+    ok &= c >= cos_min
+    # 4. consistency of normals: reject if both normals point the same way along n
+    ok &= np.sign(samples.N[q] @ n) != np.sign(samples.N[r] @ n)
+    # 5. geometric similarity
+    dH = samples.H[q] - samples.H[r]
+    ok &= np.abs(dH) <= params.rho
+    w_s = np.exp(-(dH**2))
+    if params.ablation.weights == "paper":
+        w_d = np.exp(-(dd**2))
+        w_n = np.exp(-((c - 1.0) ** 2))
+    else:
+        # "mirror": the Gaussians measure how far r is from the reflection of
+        # q, in units of the sample spacing, along and across the normal.
+        sigma = samples.spacing
+        ok &= dd**2 + lateral_sq <= (params.ablation.mirror_radius * sigma) ** 2
+        w_d = np.exp(-((dd / sigma) ** 2))
+        w_n = np.exp(-lateral_sq / sigma**2)
+    return np.where(ok, w_d * w_n * w_s, 0.0)
+
+
+def _lateral_sq(samples, n, q, r, dist):
+    """Squared offset of ``r`` from ``q`` across the plane normal.
+
+    Taken from the component of ``q - r`` across ``n``, not as
+    ``|q - r|^2 - along^2``: for a mirror pair far apart the lateral offset
+    is tiny and that difference cancels to nothing.
+    """
+    seg = samples.X[q] - samples.X[r]
+    perp = seg - (dist[q] - dist[r])[:, None] * n[None, :]
+    return np.einsum("ij,ij->i", perp, perp)
+
+
+def _query_radius(a, params, samples, cos_min, support):
+    """Radius around the reflection of q that contains every r passing the tests."""
+    if params.ablation.weights == "mirror":
+        return np.full(len(a), params.ablation.mirror_radius * samples.spacing)
+    if cos_min <= 0:
+        return np.full(len(a), 2.0 * support + params.theta)
+    tan_max = math.sqrt(max(0.0, 1.0 - cos_min**2)) / cos_min
+    return np.sqrt(params.theta**2 + ((2 * a + params.theta) * tan_max) ** 2)
+
+
+def vote(samples, extreme_points, n, d, params):
+    """Accumulated weight of one candidate plane (Eq. 9), without enumerating all pairs.
+
+    A pair can pass the tests only if ``r`` lies near the reflection ``q'`` of
+    ``q``: its distance to the plane differs by at most ``theta`` and its
+    lateral offset is at most ``(2|a| + theta) tan(phi_max)`` where ``a`` is
+    ``q``'s distance to the plane and ``phi_max`` the largest angle the
+    orientation test allows.  A ball query around ``q'`` with that radius on
+    a k-d tree of the samples therefore finds every pair that passes, and the
+    tests are then applied exactly: the sum equals :func:`vote_brute_force`.
+
+    Parameters
+    ----------
+    samples : VotingSamples
+    extreme_points : (h, 3) float
+        Points whose extremes along ``n`` equal the mesh's (hull vertices).
+    n : (3,) float
+        Unit plane normal.
+    d : float
+    params : DetectorParams
+
+    Returns
+    -------
+    weight : float
+    support : float
+    """
+    support = plane_support(extreme_points, n, d)
+    return _vote_core(samples, n, samples.X @ n + d, support, params), support
+
+
+def _vote_core(samples, n, dist, support, params):
+    inside = np.abs(dist) < support + SUPPORT_MARGIN * samples.spacing
+    pos = np.flatnonzero(inside & (dist > 0))
+    if len(pos) == 0:
+        return 0.0
+    cos_min = _orientation_cos_min(params)
+    a = dist[pos]
+    radius = _query_radius(a, params, samples, cos_min, support) * (1 + 1e-9) + 1e-12
+    reflected = samples.X[pos] - 2.0 * a[:, None] * n[None, :]
+    if params.ablation.weights == "mirror":
+        # one radius for all: a tree-to-tree query runs entirely in C
+        found = cKDTree(reflected).sparse_distance_matrix(samples.tree, radius[0], output_type="ndarray")
+        q, r, gap = pos[found["i"]], found["j"].astype(np.int64), found["v"]
+    else:
+        hits = samples.tree.query_ball_point(reflected, radius, return_sorted=False)
+        counts = np.fromiter((len(h) for h in hits), dtype=np.int64, count=len(hits))
+        if counts.sum() == 0:
+            return 0.0
+        r = np.concatenate([np.asarray(h, dtype=np.int64) for h in hits if len(h)])
+        q = np.repeat(pos, counts)
+        gap = None
+    keep = inside[r] & (dist[r] < 0)
+    q, r = q[keep], r[keep]
+    if len(q) == 0:
+        return 0.0
+    if gap is None:
+        lateral_sq = _lateral_sq(samples, n, q, r, dist)
+    else:
+        # |r - q'|^2 = dd^2 + lateral^2, and dd = (r - q') . n
+        dd = dist[q] + dist[r]
+        lateral_sq = np.maximum(gap[keep] ** 2 - dd**2, 0.0)
+    return float(_pair_weights(samples, n, q, r, dist, lateral_sq, params, cos_min).sum())
+
+
+def vote_brute_force(samples, extreme_points, n, d, params):
+    """The paper's vote: every unordered pair of samples inside the support is tested.
+
+    Quadratic in the number of samples; kept as the reference that
+    :func:`vote` is tested against.
+    """
+    support = plane_support(extreme_points, n, d)
+    dist = samples.X @ n + d
+    idx = np.flatnonzero(np.abs(dist) < support + SUPPORT_MARGIN * samples.spacing)
+    q, r = np.triu_indices(len(idx), k=1)
+    q, r = idx[q], idx[r]
+    if len(q) == 0:
+        return 0.0, support
+    cos_min = _orientation_cos_min(params)
+    lateral_sq = _lateral_sq(samples, n, q, r, dist)
+    return float(_pair_weights(samples, n, q, r, dist, lateral_sq, params, cos_min).sum()), support
+
+
+def vote_candidates(samples, extreme_points, normals, offsets, params, stats):
+    """Votes and supports of every candidate plane.
+
+    With ``Ablation.screen_stride > 1`` and more than ``screen_keep``
+    candidates, every vote is first estimated on samples thinned to one per
+    grid cell ``screen_stride`` spacings wide; only the ``screen_keep`` best
+    and those within ``screen_ratio`` of the best are then voted exactly.  The
+    others keep their estimate (they are never reported).
+
+    Returns
+    -------
+    weights, supports : (c,) float
+    """
+    ab = params.ablation
+    weights = np.zeros(len(normals))
+    supports = np.zeros(len(normals))
+    exact = np.arange(len(normals))
+    if ab.screen_stride > 1 and len(normals) > ab.screen_keep:
+        coarse = samples.thinned(ab.screen_stride)
+        for lo in range(0, len(normals), SCREEN_BLOCK):
+            block = slice(lo, lo + SCREEN_BLOCK)
+            dist_block = coarse.X @ normals[block].T + offsets[block]
+            ext = extreme_points @ normals[block].T + offsets[block]
+            supports[block] = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))
+            for k, c in enumerate(range(lo, min(lo + SCREEN_BLOCK, len(normals)))):
+                weights[c] = _vote_core(coarse, normals[c], dist_block[:, k], supports[c], params)
+        order = np.argsort(-weights)
+        near_top = np.flatnonzero(weights >= ab.screen_ratio * weights.max())
+        exact = np.union1d(order[: ab.screen_keep], near_top)
+        stats["screened_candidates"] = int(len(exact))
+    for c in exact:
+        weights[c], supports[c] = vote(samples, extreme_points, normals[c], offsets[c], params)
+    return weights, supports
