@@ -40,7 +40,7 @@ from chrepair import mesh as _mesh
 from chrepair.io import Fragment, load_mesh
 from chrepair.merge import merge
 from chrepair.planes import reflect_points
-from chrepair.repair import RepairOptions, repair
+from chrepair.repair import RepairOptions, RepairRefused, repair
 
 from . import common
 
@@ -149,6 +149,9 @@ def _methods(data, name, case, depth):
     try:
         report = repair(data["inputs"], None, RepairOptions(depth=depth))
         ours, ours_time = report.replica, time.perf_counter() - t0
+    except RepairRefused as exc:  # a refusal is a result: no replica to measure
+        ours, ours_time = None, time.perf_counter() - t0
+        print(f"  {name} {case}: repair refused: {exc}", flush=True)
     except Exception as exc:  # a failed case is a result, not a crash
         ours, ours_time = None, time.perf_counter() - t0
         print(f"  {name} {case}: repair failed: {exc}", flush=True)

@@ -30,18 +30,27 @@ def discover_objects(root):
 
 
 def repair_one(obj, outdir, options_dict):
-    """Repair one object; returns a JSON-ready status (never raises)."""
+    """Repair one object; returns a JSON-ready status (never raises).
+
+    ``status`` is ``"ok"`` (repaired and printable), ``"refused"`` (the
+    evidence does not support a replica; ``error`` gives the reasons) or
+    ``"failed"`` (bad input, a failed stage, or a replica that is not printable).
+    """
     configure_process()  # a Dask worker runs this in its own process
-    from .repair import RepairOptions, repair
+    from .repair import RepairOptions, RepairRefused, repair
 
     t0 = time.perf_counter()
     try:
         report = repair([obj], outdir, RepairOptions(**options_dict))
-        return {"object": str(obj), "status": "ok", "outdir": str(outdir), "seconds": time.perf_counter() - t0,
-                "volume": report.volumes["replica"], "added_area": report.areas["added"], "warnings": report.warnings}
+    except RepairRefused as exc:
+        return {"object": str(obj), "status": "refused", "error": str(exc), "reasons": exc.report.verdict["reasons"], "seconds": time.perf_counter() - t0}
     except Exception as exc:  # recorded, not raised: one bad object never stops the batch
         return {"object": str(obj), "status": "failed", "error": f"{type(exc).__name__}: {exc}", "seconds": time.perf_counter() - t0,
                 "traceback": traceback.format_exc(limit=3)}
+    verdict = report.verdict
+    return {"object": str(obj), "status": "ok" if verdict["printable"] else "failed", "verdict": verdict["verdict"], "printable": verdict["printable"],
+            "error": "" if verdict["printable"] else "; ".join(r["message"] for r in verdict["reasons"]), "outdir": str(outdir),
+            "seconds": time.perf_counter() - t0, "volume": report.volumes["replica"], "added_area": report.areas["added"], "warnings": report.warnings}
 
 
 def run_batch(objects, outroot, options_dict=None, workers=2, scheduler=None):

@@ -1,9 +1,11 @@
 """The ``chrepair`` command line.
 
-Exit codes: 0 success; 2 bad input (unreadable or invalid mesh, bad
-arguments); 3 no symmetry found (``detect`` still prints and writes the
-result with its reason; ``repair`` writes nothing); 4 the repair failed
-(Poisson, union) or ``check`` found the mesh not printable.
+Exit codes: 0 success (``repair``: repaired and the replica printable); 2 bad
+input (unreadable or invalid mesh, bad arguments); 3 no symmetry found or the
+repair refused (``detect`` still prints and writes the result with its
+reason; ``repair`` writes only ``report.json``, with the reasons, and no
+replica; see :mod:`chrepair.verdict`); 4 the repair failed (Poisson, union),
+its replica is not printable, or ``check`` found the mesh not printable.
 """
 import argparse
 import json
@@ -26,7 +28,7 @@ def _detect(args):
         V, F = load_mesh(args.mesh)
         params = DetectorParams(proxy_vertices=args.proxy_vertices, ablation=Ablation(weights=args.weights))
         result = detect_symmetry(V, F, rule="all" if args.all else "best", params=params, source=args.mesh)
-    except MeshError as exc:
+    except (MeshError, ValueError) as exc:
         print(f"chrepair detect: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     out = result.to_dict()
@@ -73,7 +75,7 @@ def _planes_arg(text):
 def _repair(args):
     from .errors import MeshError
     from .merge import MergeError
-    from .repair import RepairError, RepairOptions, repair
+    from .repair import RepairError, RepairOptions, RepairRefused, repair
     from .union import UnionError
 
     options = RepairOptions(
@@ -84,6 +86,7 @@ def _repair(args):
         drop_fracture=not args.keep_fracture,
         units=args.units,
         scale=args.scale,
+        force=args.force,
     )
     try:
         options.scale_to_mm()
@@ -91,18 +94,26 @@ def _repair(args):
     except MeshError as exc:
         print(f"chrepair repair: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except RepairRefused as exc:
+        print(f"chrepair repair: refused, no replica written (report in {args.output}/report.json):", file=sys.stderr)
+        for reason in exc.report.verdict["reasons"]:
+            print(f"  {reason['rule']}: {reason['message']}", file=sys.stderr)
+        return EXIT_NO_SYMMETRY
     except (RepairError, MergeError, UnionError, ValueError) as exc:
         print(f"chrepair repair: failed: {exc}", file=sys.stderr)
-        return EXIT_NO_SYMMETRY if "no symmetry found" in str(exc) else EXIT_FAILED
-    c = report.check
+        return EXIT_FAILED
+    c, verdict = report.check, report.verdict
     print(
+        f"{verdict['verdict']}{' (forced)' if verdict['forced'] else ''}, {'printable' if verdict['printable'] else 'NOT printable'}: "
         f"replica written to {args.output}: volume {report.volumes['replica']:.6g} (merged {report.volumes['merged']:.6g}), "
         f"added area {report.areas['added']:.4g}, {c['parts']} part(s), open edges {c['open_edges']}, "
         f"{report.timings['total']:.1f} s"
     )
+    for reason in verdict["reasons"]:
+        print(f"  {reason['rule']}: {reason['message']}")
     for warning in report.warnings:
         print(f"warning: {warning}")
-    return EXIT_OK
+    return 0 if verdict["printable"] else EXIT_FAILED
 
 
 def _check(args):
@@ -134,10 +145,10 @@ def _batch(args):
         return EXIT_BAD_INPUT
     results = run_batch(objects, args.output, {"planes": args.planes, "depth": args.depth, "units": args.units}, args.workers, args.scheduler)
     for r in results:
-        print(f"{r['status']:6s} {r['object']}  {r.get('error', '')}")
-    failed = sum(r["status"] != "ok" for r in results)
-    print(f"{len(results) - failed} repaired, {failed} failed; summary in {args.output}/batch.json")
-    return EXIT_OK if failed == 0 else EXIT_FAILED
+        print(f"{r['status']:8s} {r['object']}  {r.get('error', '')}")
+    counts = {status: sum(r["status"] == status for r in results) for status in ("ok", "refused", "failed")}
+    print(f"{counts['ok']} repaired, {counts['refused']} refused, {counts['failed']} failed; summary in {args.output}/batch.json")
+    return EXIT_OK if counts["ok"] == len(results) else EXIT_FAILED
 
 
 def build_parser():
@@ -162,6 +173,7 @@ def build_parser():
     r.add_argument("--keep-fracture", action="store_true", help="keep fracture faces of fragments for Poisson")
     r.add_argument("--units", default="mm", choices=["mm", "cm", "m", "in"], help="units of the input (outputs are mm)")
     r.add_argument("--scale", type=float, help="factor from input units to mm (overrides --units)")
+    r.add_argument("--force", action="store_true", help="make the replica even when the evidence does not support it (recorded in the report)")
     r.set_defaults(func=_repair)
 
     b = sub.add_parser("batch", help="repair every object (mesh file or fragment folder) in a folder")

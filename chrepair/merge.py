@@ -81,6 +81,10 @@ class MergeResult:
     real_points : (k, 3) float
         Samples of the real input surface (fracture faces excluded): where
         data exists.  Later stages use it to tell real from invented surface.
+    real_surface : (V, F) or None
+        The real input surface itself, the mesh fragments without their
+        fracture faces (None when every input is a point cloud): exact
+        distances to it tell what a replica added.
     skipped : bool
         The input was one watertight mesh and was used as is.
     info : dict
@@ -92,12 +96,14 @@ class MergeResult:
     real_points: np.ndarray
     skipped: bool
     info: dict
+    real_surface: object = None
 
 
 def _oriented_points(fragments, drop_fracture, tolerance, budget):
+    """Oriented samples of the real input surface, that surface as meshes, and the fracture faces dropped."""
     masks = fracture_faces(fragments, tolerance) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)
     total_area = sum(_mesh.surface_area(f.V, f.F) for f in fragments if f.is_mesh) or 1.0
-    Ps, Ns, dropped = [], [], 0
+    Ps, Ns, surfaces, dropped = [], [], [], 0
     for frag, mask in zip(fragments, masks):
         if frag.is_mesh:
             F = frag.F
@@ -110,11 +116,12 @@ def _oriented_points(fragments, drop_fracture, tolerance, budget):
                     continue
             count = max(500, int(budget * _mesh.surface_area(frag.V, F) / total_area))
             P, N, _ = _mesh.sample_surface(frag.V, F, count, seed=5)
+            surfaces.append((frag.V, F))
         else:
             P, N = frag.V, frag.N
         Ps.append(P)
         Ns.append(N)
-    return np.concatenate(Ps), np.concatenate(Ns), dropped
+    return np.concatenate(Ps), np.concatenate(Ns), surfaces, dropped
 
 
 def estimate_normals(P, k=16):
@@ -164,10 +171,10 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         if is_watertight_manifold(frag.V, frag.F):
             F = frag.F if _mesh.signed_volume(frag.V, frag.F) > 0 else _mesh.flip_winding(frag.F)
             P, _, _ = _mesh.sample_surface(frag.V, F, 100000, seed=5)
-            return MergeResult(frag.V, F, P, True, {"skipped": "single watertight mesh used as is"})
+            return MergeResult(frag.V, F, P, True, {"skipped": "single watertight mesh used as is"}, (frag.V, F))
     # point clouds without normals get estimated ones, on copies: the caller's fragments stay as given
     fragments = [dataclasses.replace(f, N=estimate_normals(f.V)) if not f.is_mesh and f.N is None else f for f in fragments]
-    P, N, dropped = _oriented_points(fragments, drop_fracture, 0.005 * diag, points)
+    P, N, surfaces, dropped = _oriented_points(fragments, drop_fracture, 0.005 * diag, points)
     ms = _backends.to_pymeshlab(P, None, N)
     # one thread: with two, the reconstruction differs in its last bits from run
     # to run (and was not faster on two cores)
@@ -205,5 +212,6 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         "components": int(len(keep_comp)),
         "repaired_to_manifold": repaired,
     }
-    return MergeResult(V, F, P, False, info)
+    every_mesh = all(f.is_mesh for f in fragments)
+    return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None)
 

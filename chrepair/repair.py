@@ -25,8 +25,9 @@ from .check import check_mesh, is_solid
 from .io import load_inputs, write_text_atomic
 from .merge import merge
 from .planes import reflection_matrix
-from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry
+from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence
 from .union import UnionError, compose_replica
+from .verdict import REFUSED, REPAIRED, Reason, Thresholds, Verdict, addition_reasons, alignment_reasons, plane_reasons, print_reasons, separate_objects
 
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
 OUTPUT_FILES = ("replica.stl", "replica.3mf", "replica.ply", "overlay.ply", "overlay.glb", "deviation.ply", "before_after.png", "report.json")
@@ -34,6 +35,18 @@ OUTPUT_FILES = ("replica.stl", "replica.3mf", "replica.ply", "overlay.ply", "ove
 
 class RepairError(RuntimeError):
     """The repair cannot produce a replica (the message says why); nothing was written."""
+
+
+class RepairRefused(RepairError):
+    """The repair was refused: the evidence does not support a replica (``report.verdict`` has the reasons).
+
+    No replica was written; with an output folder, ``report.json`` was, with
+    ``verdict: "refused"`` and the reasons.
+    """
+
+    def __init__(self, report):
+        self.report = report
+        super().__init__("; ".join(r["message"] for r in report.verdict["reasons"]))
 
 
 @dataclasses.dataclass
@@ -64,6 +77,11 @@ class RepairOptions:
         Minimum area of a completion region, as a share of the surface.
     added_distance : float
         Replica faces farther than this (diagonals) from the input are "added".
+    force : bool
+        Make the replica even when the refusal rules say the evidence does
+        not support it (the report records it).
+    thresholds : chrepair.verdict.Thresholds
+        Limits of the refusal rules.
     """
 
     planes: object = "best"
@@ -77,6 +95,8 @@ class RepairOptions:
     min_height: float = 0.03
     min_area: float = 0.002
     added_distance: float = 0.005
+    force: bool = False
+    thresholds: Thresholds = dataclasses.field(default_factory=Thresholds)
 
     def scale_to_mm(self):
         if self.scale is not None:
@@ -88,24 +108,30 @@ class RepairOptions:
 
 @dataclasses.dataclass
 class RepairReport:
-    """What the repair did; ``to_dict()`` is ``report.json``."""
+    """What the repair did; ``to_dict()`` is ``report.json``.
+
+    ``verdict`` is :class:`chrepair.verdict.Verdict` as a dict: ``verdict``
+    (``"repaired"`` or ``"refused"``), ``reasons``, ``forced``, ``printable``.
+    A refused report holds what was computed up to the refusal.
+    """
 
     inputs: list
     outdir: str
-    planes: list
-    alignments: list
-    regions: list
-    merge: dict
-    union: dict
-    warnings: list
-    volumes: dict
-    areas: dict
-    check: dict
-    timings: dict
-    parameters: dict
-    versions: dict
-    scale_to_output: float
-    files: list
+    verdict: dict = dataclasses.field(default_factory=dict)
+    planes: list = dataclasses.field(default_factory=list)
+    alignments: list = dataclasses.field(default_factory=list)
+    regions: list = dataclasses.field(default_factory=list)
+    merge: dict = dataclasses.field(default_factory=dict)
+    union: dict = dataclasses.field(default_factory=dict)
+    warnings: list = dataclasses.field(default_factory=list)
+    volumes: dict = dataclasses.field(default_factory=dict)
+    areas: dict = dataclasses.field(default_factory=dict)
+    check: dict = dataclasses.field(default_factory=dict)
+    timings: dict = dataclasses.field(default_factory=dict)
+    parameters: dict = dataclasses.field(default_factory=dict)
+    versions: dict = dataclasses.field(default_factory=dict)
+    scale_to_output: float = 1.0
+    files: list = dataclasses.field(default_factory=list)
     #: the replica ``(V, F)`` in output units (not serialised)
     replica: object = dataclasses.field(default=None, repr=False)
 
@@ -126,25 +152,40 @@ def _versions():
     return out
 
 
-def _choose_planes(V, F, options, timings):
-    """The planes to mirror across: the one given by hand, or the detector's."""
+def _choose_planes(V, F, options, timings, invented=None):
+    """The planes to mirror across, and the refusal reasons their evidence gives.
+
+    A plane given by hand is measured like a detected one (its mirror score
+    and overlap on the data), so the same rules decide whether the data
+    supports it.  ``invented`` marks the merged mesh's faces that are not
+    data (Poisson's bridges over missing parts): they neither confirm nor
+    refute a plane.
+    """
     if options.plane is not None:
         n = np.asarray(options.plane[:3], float)
         if n.shape != (3,) or not np.all(np.isfinite(options.plane)) or np.linalg.norm(n) == 0:
             raise RepairError(f"--plane needs four finite numbers nx,ny,nz,d with a non-zero normal, got {options.plane}")
         length = float(np.linalg.norm(n))
-        p = SymmetryPlane((n / length).tolist(), float(options.plane[3]) / length, float("nan"), float("nan"), [], (n / length).tolist(), float(options.plane[3]) / length)
-        return [p]
+        t0 = time.perf_counter()
+        evidence = plane_evidence(V, F, n, float(options.plane[3]), invented=invented)
+        timings["detect"] = time.perf_counter() - t0
+        p = SymmetryPlane((n / length).tolist(), float(options.plane[3]) / length, float("nan"), float("nan"), [], (n / length).tolist(),
+                          float(options.plane[3]) / length, mirror_error=evidence["mirror_error"], inlier_fraction=evidence["inlier_fraction"],
+                          score=evidence["score"], source="given")
+        return [p], plane_reasons(evidence, options.thresholds, hand_given=True)
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
     t0 = time.perf_counter()
-    result = detect_symmetry(V, F, rule=rule, params=DetectorParams())
+    result = detect_symmetry(V, F, rule=rule, params=DetectorParams(), invented=invented)
     timings["detect"] = time.perf_counter() - t0
     if not result.planes:
-        raise RepairError(f"no symmetry found: {result.reason}")
+        return [], [Reason("no-symmetry", f"no symmetry found: {result.reason}")]
     planes = result.planes
     if isinstance(options.planes, int):
         planes = planes[: max(1, options.planes)]
-    return planes
+    reasons = []
+    for p in planes:
+        reasons += plane_reasons({"score": p.score, "inlier_fraction": p.inlier_fraction}, options.thresholds)
+    return planes, reasons
 
 
 def repair(inputs, outdir, options=None):
@@ -163,85 +204,130 @@ def repair(inputs, outdir, options=None):
     Returns
     -------
     RepairReport
+        ``verdict["verdict"] == "repaired"``; ``verdict["printable"]`` says
+        whether the written replica passes the print check.
 
     Raises
     ------
     chrepair.errors.MeshError
         An unreadable or invalid input (named in the message).
+    RepairRefused
+        The evidence does not support a replica (``chrepair.verdict``): no
+        replica is written, only ``report.json`` with the reasons.
     RepairError, chrepair.merge.MergeError, chrepair.union.UnionError
-        No plane found, Poisson failure, invalid union.  Nothing is written.
+        Poisson failure, invalid union.  Nothing is written.
     """
     options = options or RepairOptions()
     scale = options.scale_to_mm()
-    timings = {}
-    t_all = time.perf_counter()
+    run = _Run(options, outdir)
     t0 = time.perf_counter()
     fragments = load_inputs(inputs)
-    timings["load"] = time.perf_counter() - t0
+    run.timings["load"] = time.perf_counter() - t0
+    run.report.inputs = [f.name for f in fragments]
 
     t0 = time.perf_counter()
     merged = merge(fragments, depth=options.depth, force=options.force_merge, drop_fracture=options.drop_fracture)
     O_V, O_F = merged.V, merged.F
-    timings["merge"] = time.perf_counter() - t0
+    run.timings["merge"] = time.perf_counter() - t0
+    run.report.merge = {k: v for k, v in merged.info.items()} | {"skipped": merged.skipped}
     diag = _mesh.bbox_diagonal(O_V)
+    run.judge(separate_objects(O_V, O_F, options.thresholds))
 
-    planes = _choose_planes(O_V, O_F, options, timings)
+    # Poisson's bridges over missing parts are not data: the detector leaves them out
+    invented = None if merged.skipped else cKDTree(merged.real_points).query(O_V[O_F].mean(axis=1))[0] > options.tau * diag
+    planes, reasons = _choose_planes(O_V, O_F, options, run.timings, invented)
+    run.report.planes = [p.to_dict() for p in planes]
+    run.judge(reasons, final=not planes)
 
     t0 = time.perf_counter()
     reflections, alignments = _aligned_reflections(O_V, O_F, planes)
-    timings["align"] = time.perf_counter() - t0
+    run.timings["align"] = time.perf_counter() - t0
+    run.report.alignments = alignments
+    run.judge([r for al in alignments for r in alignment_reasons(al, options.thresholds)])
 
     t0 = time.perf_counter()
     V, F, regions, union_info = compose_replica(
         O_V, O_F, reflections, merged.real_points, options.tau * diag, options.min_height * diag, options.min_area * _mesh.surface_area(O_V, O_F)
     )
-    timings["union"] = time.perf_counter() - t0
+    run.timings["union"] = time.perf_counter() - t0
+    run.report.regions = [[r.to_dict() for r in rs] for rs in regions]
+    run.report.union = union_info
+    run.judge(addition_reasons(_parts(O_V, O_F), _parts(V, F)))
 
     t0 = time.perf_counter()
-    d_real = cKDTree(merged.real_points).query(V[F].mean(axis=1))[0]
-    added = d_real > options.added_distance * diag
+    added = _distance_to_real(merged, V[F].mean(axis=1)) > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
-    Vmm, F, check, warnings = _checked_replica(V, F, scale, diag, union_info)
-    timings["check"] = time.perf_counter() - t0
-
-    report = RepairReport(
-        inputs=[f.name for f in fragments],
-        outdir=None if outdir is None else str(Path(outdir)),
-        planes=[p.to_dict() for p in planes],
-        alignments=alignments,
-        regions=[[r.to_dict() for r in rs] for rs in regions],
-        merge={k: v for k, v in merged.info.items()} | {"skipped": merged.skipped},
-        union=union_info,
-        warnings=warnings,
-        volumes={
-            # signed volumes of the mesh inputs (meaningful for closed fragments)
-            "input": float(sum(_mesh.signed_volume(f.V, f.F) for f in fragments if f.is_mesh)),
-            "merged": _mesh.signed_volume(O_V, O_F),
-            "replica": _mesh.signed_volume(V, F),
-        },
-        areas={"merged": _mesh.surface_area(O_V, O_F), "replica": _mesh.surface_area(V, F), "added": _export.surface_area_of(V, F, added)},
-        check=check.to_dict(),
-        timings=timings,
-        parameters=jsonable(dataclasses.asdict(options)),
-        versions=_versions(),
-        scale_to_output=scale,
-        files=list(OUTPUT_FILES),
-    )
+    Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info)
+    run.timings["check"] = time.perf_counter() - t0
+    run.report.volumes = {
+        # signed volumes of the mesh inputs (meaningful for closed fragments)
+        "input": float(sum(_mesh.signed_volume(f.V, f.F) for f in fragments if f.is_mesh)),
+        "merged": _mesh.signed_volume(O_V, O_F),
+        "replica": _mesh.signed_volume(V, F),
+    }
+    run.report.areas = {"merged": _mesh.surface_area(O_V, O_F), "replica": _mesh.surface_area(V, F), "added": _export.surface_area_of(V, F, added)}
+    run.report.check = check.to_dict()
+    run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in print_reasons(check)], bool(run.overridden), check.printable).to_dict()
+    run.report.files = list(OUTPUT_FILES)
+    report = run.report
     json.dumps(report.to_dict())  # fails here, before any file is written, if not serialisable
     report.replica = (Vmm, F)
     if outdir is None:
         report.files = []
-        timings["total"] = time.perf_counter() - t_all
+        run.timings["total"] = time.perf_counter() - run.t_start
         return report
 
     t0 = time.perf_counter()
     before = [(f.V * scale, f.F) for f in fragments if f.is_mesh] or [(O_V * scale, O_F)]
     _write_outputs(Path(outdir), _mesh.concatenate(before), (Vmm, F), added, deviation * scale)
-    timings["export"] = time.perf_counter() - t0
-    timings["total"] = time.perf_counter() - t_all
-    report.timings = timings
+    run.timings["export"] = time.perf_counter() - t0
+    run.timings["total"] = time.perf_counter() - run.t_start
     write_text_atomic(Path(outdir) / "report.json", json.dumps(report.to_dict(), indent=1) + "\n")
     return report
+
+
+class _Run:
+    """The report of one repair as it is built, and the refusal rule's decision after each stage."""
+
+    def __init__(self, options, outdir):
+        self.options, self.outdir = options, outdir
+        self.t_start = time.perf_counter()
+        self.timings = {}
+        self.overridden = []
+        self.report = RepairReport(inputs=[], outdir=None if outdir is None else str(Path(outdir)), timings=self.timings,
+                                   parameters=jsonable(dataclasses.asdict(options)), versions=_versions(), scale_to_output=options.scale_to_mm())
+
+    def judge(self, reasons, final=False):
+        """Refuse (write report.json, raise :class:`RepairRefused`) when ``reasons`` is not empty, unless forced.
+
+        ``final``: nothing can be made whatever ``force`` says (no plane).
+        """
+        if not reasons:
+            return
+        if self.options.force and not final:
+            self.overridden += [r.to_dict() for r in reasons]
+            return
+        self.report.verdict = Verdict(REFUSED, self.overridden + [r.to_dict() for r in reasons]).to_dict()
+        self.timings["total"] = time.perf_counter() - self.t_start
+        if self.outdir is not None:
+            for name in OUTPUT_FILES:  # a replica left by an earlier run would contradict this report
+                (Path(self.outdir) / name).unlink(missing_ok=True)
+            write_text_atomic(Path(self.outdir) / "report.json", json.dumps(self.report.to_dict(), indent=1) + "\n")
+            self.report.files = ["report.json"]
+        raise RepairRefused(self.report)
+
+
+def _distance_to_real(merged, Q):
+    """Distance of each point to the real input surface: exact to the input meshes, else to the input points."""
+    if merged.real_surface is not None:
+        return _backends.closest_on_surface(*merged.real_surface, Q, signed=False)[2]
+    return cKDTree(merged.real_points).query(Q)[0]
+
+
+def _parts(V, F):
+    """Number of connected components of a mesh."""
+    labels = _mesh.component_labels(F, len(V))
+    return int(len(np.unique(labels[np.unique(F)])))
 
 
 def _aligned_reflections(O_V, O_F, planes):

@@ -184,7 +184,8 @@ def test_no_symmetry_found_writes_no_replica(tmp_path):
     out = tmp_path / "out"
     with pytest.raises(RepairError, match="no symmetry found"):
         repair([src], out)
-    assert not out.exists() or not any(out.iterdir())
+    assert [p.name for p in out.iterdir()] == ["report.json"]  # the refusal and its reason, no replica
+    assert json.loads((out / "report.json").read_text())["verdict"]["verdict"] == "refused"
     proc = subprocess.run([sys.executable, "-m", "chrepair", "repair", str(src), "-o", str(out)], capture_output=True, text=True)
     assert proc.returncode == 3 and "no symmetry found" in proc.stderr and "Traceback" not in proc.stderr
     assert not (out / "replica.stl").exists()

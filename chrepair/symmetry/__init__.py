@@ -15,8 +15,8 @@ it, is written down in ``docs/algorithm.md``.
 - :mod:`.selection` -- which planes are refined and kept;
 - :mod:`.result` -- :class:`SymmetryPlane`, :class:`SymmetryResult`.
 """
-from .detector import detect_symmetry
+from .detector import detect_symmetry, plane_evidence
 from .params import Ablation, DetectorParams
 from .result import SymmetryPlane, SymmetryResult
 
-__all__ = ["detect_symmetry", "Ablation", "DetectorParams", "SymmetryPlane", "SymmetryResult"]
+__all__ = ["detect_symmetry", "plane_evidence", "Ablation", "DetectorParams", "SymmetryPlane", "SymmetryResult"]

@@ -21,7 +21,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .. import mesh as _mesh
-from ..planes import to_input_frame
+from ..planes import to_input_frame, to_normalized_frame
 from . import features
 from .candidates import Candidates, SAMPLE_PAIR, candidate_planes, keypoints, pair_candidate_planes
 from .params import DetectorParams
@@ -33,7 +33,7 @@ from .voting import plane_support, vote, vote_candidates
 FLAT_THICKNESS = 1e-6
 
 
-def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
+def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=None):
     """Detect approximate reflective symmetry planes.
 
     Parameters
@@ -48,6 +48,10 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     params : DetectorParams, optional
     source : str
         Name used in error messages.
+    invented : (m,) bool, optional
+        Faces that are not data (a reconstruction's bridge over a hole, as
+        the repair knows them): the mirror registration and score leave
+        them out, as they leave out a cut's cap.
 
     Returns
     -------
@@ -80,7 +84,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
         cand, samples = _voted_candidates(Vn, Fn, params, stats, timings)
         t0 = time.perf_counter()
         try:
-            scorer = build_scorer(Vn, Fn, cand.extreme_points, params, stats, (center, scale))
+            scorer = build_scorer(Vn, Fn, cand.extreme_points, params, stats, (center, scale), _checked_mask(invented, F))
             found = select_planes(cand, samples, scorer, rule, params)
         finally:
             timings["refinement"] = time.perf_counter() - t0
@@ -90,6 +94,63 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>"):
     planes = _reported_planes(found, cand, samples, V, Vn, center, scale, params)
     timings["total"] = time.perf_counter() - t_start
     return SymmetryResult(planes, None, timings, stats, param_dict)
+
+
+def _checked_mask(mask, F):
+    if mask is None:
+        return None
+    mask = np.asarray(mask)
+    if mask.shape != (len(F),) or mask.dtype != bool:
+        raise ValueError(f"invented must be a (m,) bool mask over the {len(F)} faces, got {mask.dtype} {mask.shape}")
+    return mask
+
+
+def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented=None):
+    """How well a given plane maps the surface onto itself, measured as the detector measures its planes.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    normal : (3,) float
+        Normal of the plane ``normal . x + offset = 0`` in the input's
+        coordinates (need not be unit).
+    offset : float
+    params : DetectorParams, optional
+    invented : (m,) bool, optional
+        As for :func:`detect_symmetry`.
+
+    Returns
+    -------
+    dict
+        ``score`` (the selection's mirror score), ``inlier_fraction`` (share
+        of the surface mapped onto the surface within 1 % of the diagonal)
+        and ``mirror_error``, as in :class:`SymmetryPlane`; all 0 (error
+        inf) for a flat or degenerate mesh.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(1.0, 1.6, 2.3)).subdivide().subdivide()
+    >>> good = plane_evidence(box.vertices, box.faces, [1.0, 0, 0], 0.0)
+    >>> bad = plane_evidence(box.vertices, box.faces, [1.0, 1.0, 0], 0.0)
+    >>> good["score"] > 0.9, bad["score"] < 0.3   # random samples: even an exact symmetry maps about 80 % within 1 %
+    (True, True)
+    """
+    params = params or DetectorParams()
+    V, F = _mesh.validate(V, F, source)
+    normal = np.asarray(normal, float)
+    length = float(np.linalg.norm(normal))
+    if not length > 0 or not np.isfinite(offset):
+        raise ValueError(f"plane_evidence: the plane needs a non-zero normal and a finite offset, got {normal.tolist()}, {offset}")
+    try:
+        center, scale, Vn, Fn = _normalized(V, F)
+    except NoSymmetry:
+        return {"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf")}
+    n, d = to_normalized_frame(normal / length, float(offset) / length, center, scale)
+    scorer = build_scorer(Vn, Fn, features.hull_points(Vn), params, {}, (center, scale), _checked_mask(invented, F))
+    error, overlap = scorer.registration.mirror_error(n, d)
+    return {"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error}
 
 
 def _normalized(V, F):

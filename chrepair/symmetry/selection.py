@@ -49,7 +49,7 @@ class Scorer:
         return self.registration.score(n, d, ab.score, ab.score_inlier_distance, ab.score_power, ab.score_weighting, rows=self.rows)
 
 
-def build_scorer(Vn, Fn, extreme, params, stats, frame):
+def build_scorer(Vn, Fn, extreme, params, stats, frame, invented=None):
     """Sample the surface, set caps and the rotational part aside, and build the :class:`Scorer`.
 
     Parameters
@@ -60,6 +60,9 @@ def build_scorer(Vn, Fn, extreme, params, stats, frame):
         Its hull vertices (for the consistency score).
     frame : ((3,) float, float)
         Centre and scale of the normalised frame (for the reported axis).
+    invented : (m,) bool, optional
+        Faces that are not data (a reconstruction's bridge over a hole):
+        their samples are neither registered nor scored.
     """
     ab = params.ablation
     P, Np, sample_face = _mesh.sample_surface(Vn, Fn, params.refine_samples, seed=0)
@@ -67,6 +70,10 @@ def build_scorer(Vn, Fn, extreme, params, stats, frame):
         registered, scored = cap_masks(Vn, Fn, sample_face, ab, stats)
     else:
         registered, scored = np.ones(len(P), bool), np.ones(len(P), bool)
+    if invented is not None:
+        real = ~np.asarray(invented, bool)[sample_face]
+        stats["invented_share"] = float(1.0 - real.mean())
+        registered, scored = registered & real, scored & real
     registration = MirrorRegistration(P[registered], Np[registered], hull_points=extreme)
     rows = None
     if ab.rescore > 0 and ab.revolution:

@@ -1,0 +1,207 @@
+"""Refusal benchmark: ``python -m benchmarks.refusal`` -- is every result the repair reports defensible?
+
+Cases (from the shared meshes, :mod:`chrepair.damage`):
+
+- ``symmetric``: every mesh with a reference plane, complete and with 25 and
+  40 % cut away (a broken half 15 deg from the plane and a ball): a repair
+  is expected; a refusal is a miss, an accepted plane more than 5 deg or 2 %
+  of the diagonal off is a *wrong plane accepted*, the worst outcome;
+- ``not-symmetric``: the meshes planes.json lists as not symmetric, complete
+  and cut: a refusal is expected;
+- ``two-objects``: two copies of a mesh side by side in one input: refused;
+- ``hand-plane``: each symmetric mesh with a plane given by hand 15, 30 and
+  60 deg off its reference plane: refused.
+
+Each case runs the repair with ``force`` (so every stage runs and every rule
+is evaluated) and records the evidence the rules use: the plane's mirror
+score and overlap, the alignment's fitness, separate objects, the parts the
+mirror image adds, and the added share of the surface.  The tables then show
+what the default thresholds (``chrepair.verdict.Thresholds``) decide, and
+``--sweep`` what other thresholds would.
+"""
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from chrepair import damage
+from chrepair import mesh as _mesh
+from chrepair.io import load_mesh
+from chrepair.planes import plane_errors
+from chrepair.repair import RepairOptions, RepairRefused, repair
+from chrepair.verdict import Thresholds
+
+from . import common
+
+SUCCESS_ANGLE, SUCCESS_OFFSET = 5.0, 0.02
+
+
+def symmetric_cases(meshes_dir, refs, names, levels):
+    """``(group, name, kind, (V, F), ref, hand_plane)`` for the symmetric meshes."""
+    for name in names:
+        V, F = load_mesh(meshes_dir / name)
+        for level in levels:
+            for kind, Vc, Fc in damage.damage_cases(V, F, refs[name], level):
+                if kind in ("complete", "broken-half-15", "sphere-a"):
+                    yield "symmetric", name, f"{level}%-{kind}", (V, Vc, Fc), refs[name], None
+
+
+def hand_plane_cases(meshes_dir, refs, names, angles=(15.0, 30.0, 60.0)):
+    for name in names:
+        V, F = load_mesh(meshes_dir / name)
+        ref = refs[name]
+        center = 0.5 * (V.min(axis=0) + V.max(axis=0))
+        for angle in angles:
+            n = damage.tilted(ref["normal"], angle)
+            # through the reference plane's point nearest the centre: the plane is turned, not moved
+            p = center - (np.dot(ref["normal"], center) + ref["offset"]) * np.asarray(ref["normal"])
+            yield "hand-plane", name, f"{angle:.0f}deg-off", (V, V, F), ref, (*n.tolist(), -float(n @ p))
+
+
+def other_cases(meshes_dir, not_symmetric, pairs):
+    for name in not_symmetric:
+        V, F = load_mesh(meshes_dir / name)
+        ref = {"normal": [1.0, 0.0, 0.0], "offset": float(-V[:, 0].mean())}
+        for level in (0, 25):
+            for kind, Vc, Fc in damage.damage_cases(V, F, ref, level):
+                if kind in ("complete", "sphere-a"):
+                    yield "not-symmetric", name, f"{level}%-{kind}", (V, Vc, Fc), None, None
+    for name in pairs:
+        V, F = load_mesh(meshes_dir / name)
+        shift = np.array([1.2 * (V[:, 0].max() - V[:, 0].min()), 0.0, 0.0])
+        V2, F2 = _mesh.concatenate([(V, F), (V + shift, F)])
+        yield "two-objects", name, "side-by-side", (V2, V2, F2), None, None
+
+
+def run_case(group, name, kind, meshes, ref, hand_plane, work):
+    """Repair one case with every rule evaluated (``force``); the evidence and what the default thresholds decide."""
+    V, Vc, Fc = meshes
+    src = work / f"{Path(name).stem}-{group}-{kind}.ply"
+    trimesh.Trimesh(Vc, Fc, process=False).export(src)
+    row = {"group": group, "mesh": name, "kind": kind}
+    t0 = time.perf_counter()
+    try:
+        report = repair([src], None, RepairOptions(plane=hand_plane, force=True))
+        row["forced_reasons"] = [r["rule"] for r in report.verdict["reasons"]]
+    except RepairRefused as exc:  # no plane at all: nothing to force
+        report = exc.report
+        row["forced_reasons"] = [r["rule"] for r in report.verdict["reasons"]]
+    except Exception as exc:  # a failed stage is a result of the benchmark, not a crash
+        row.update(error=f"{type(exc).__name__}: {exc}", time=time.perf_counter() - t0)
+        return row
+    row["time"] = time.perf_counter() - t0
+    if report.planes:
+        p = report.planes[0]
+        row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"])
+        if ref is not None:
+            row["angle"], row["offset"] = plane_errors(p["normal"], p["offset"], ref["normal"], ref["offset"], V)
+    if report.alignments:
+        al = report.alignments[0]
+        row["fitness"] = al["fitness"] if al["accepted"] else al["plain_fitness"]
+    if report.areas:
+        row["added_share"] = report.areas["added"] / report.areas["replica"]
+        row["printable"] = report.verdict["printable"]
+    return row
+
+
+def decide(row, th):
+    """The reasons the rules give for a recorded row under thresholds ``th`` (a list of rule names)."""
+    if "error" in row:
+        return ["error"]
+    reasons = [r for r in row["forced_reasons"] if r in ("no-symmetry", "separate-objects", "detached-addition")]
+    if "score" in row and not (row["score"] >= th.min_score and row["overlap"] >= th.min_overlap):
+        reasons.append("plane-contradicted" if row["group"] == "hand-plane" else "weak-mirror-agreement")
+    if "fitness" in row and not row["fitness"] >= th.min_fitness:
+        reasons.append("alignment-maps-too-little")
+    return reasons
+
+
+def summary(rows, th):
+    """Per group: cases, refused, accepted with a right plane, accepted with a wrong plane."""
+    out = {}
+    for group in ("symmetric", "not-symmetric", "two-objects", "hand-plane"):
+        rs = [r for r in rows if r["group"] == group]
+        if not rs:
+            continue
+        refused = [r for r in rs if decide(r, th)]
+        accepted = [r for r in rs if not decide(r, th)]
+        wrong = [r for r in accepted if r.get("angle", 0.0) >= SUCCESS_ANGLE or r.get("offset", 0.0) >= SUCCESS_OFFSET]
+        out[group] = {"cases": len(rs), "refused": len(refused), "accepted": len(accepted), "accepted_wrong": len(wrong) if group == "symmetric" else len(accepted)}
+    return out
+
+
+def print_tables(rows, th, sweep):
+    print(f"\nVerdicts with {th}")
+    print("| group | cases | refused | accepted | accepted wrongly |")
+    print("|---|---|---|---|---|")
+    for group, s in summary(rows, th).items():
+        print(f"| {group} | {s['cases']} | {s['refused']} | {s['accepted']} | {s['accepted_wrong']} |")
+    print("\nPer case")
+    print("| group | mesh | case | score | overlap | fitness | angle | added share | forced reasons | verdict (defaults) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        f = lambda k, fmt: format(r[k], fmt) if isinstance(r.get(k), float) else "-"  # noqa: E731
+        verdict = ",".join(decide(r, th)) or "repaired"
+        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('overlap', '.3f')} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
+              f"| {f('added_share', '.3f')} | {','.join(r.get('forced_reasons', [])) or r.get('error', '')} | {verdict} |")
+    if sweep:
+        print("\nSweep: symmetric refused / wrong accepted, not-symmetric accepted, hand planes accepted")
+        print("| min_score | min_overlap | min_fitness | symmetric refused | wrong accepted | not-symmetric accepted | hand planes accepted |")
+        print("|---|---|---|---|---|---|---|")
+        for s in (0.4, 0.5, 0.55, 0.6, 0.65, 0.7):
+            for o in (0.15, 0.25, 0.35):
+                for fit in (0.1, 0.2, 0.3):
+                    t = Thresholds(min_score=s, min_overlap=o, min_fitness=fit)
+                    m = summary(rows, t)
+                    g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
+                    print(f"| {s} | {o} | {fit} | {g('symmetric', 'refused')} | {g('symmetric', 'accepted_wrong')} | {g('not-symmetric', 'accepted')} | {g('hand-plane', 'accepted')} |")
+
+
+def main(argv=None):
+    common.start()
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.refusal", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--meshes", default=str(common.default_meshes()))
+    parser.add_argument("--names", nargs="+", help="symmetric meshes (default: all with a reference plane)")
+    parser.add_argument("--levels", type=int, nargs="+", default=[0, 25, 40])
+    parser.add_argument("--groups", nargs="+", default=["symmetric", "not-symmetric", "two-objects", "hand-plane"])
+    parser.add_argument("--work", default="bench-out/refusal", help="folder for the case inputs")
+    parser.add_argument("--sweep", action="store_true", help="also tabulate other thresholds")
+    parser.add_argument("--out", help="write all rows as JSON here")
+    parser.add_argument("--rows", help="re-tabulate rows written by --out instead of running")
+    args = parser.parse_args(argv)
+    th = Thresholds()
+    if args.rows:
+        print_tables(json.loads(Path(args.rows).read_text()), th, args.sweep)
+        return 0
+    meshes_dir = Path(args.meshes)
+    planes_json = json.loads((meshes_dir / "planes.json").read_text())
+    refs = planes_json["planes"]
+    names = args.names or sorted(refs)
+    work = Path(args.work)
+    work.mkdir(parents=True, exist_ok=True)
+    generators = {
+        "symmetric": lambda: symmetric_cases(meshes_dir, refs, names, args.levels),
+        "hand-plane": lambda: hand_plane_cases(meshes_dir, refs, names),
+        "not-symmetric": lambda: other_cases(meshes_dir, sorted(planes_json.get("no_symmetry", {})), []),
+        "two-objects": lambda: other_cases(meshes_dir, [], ["spot.obj", "max-planck.obj"]),
+    }
+    rows = []
+    for group in args.groups:
+        for case in generators[group]():
+            row = run_case(*case, work)
+            rows.append(row)
+            print(f"  {row['group']:13s} {row['mesh']:18s} {row['kind']:20s} reasons {','.join(decide(row, th)) or 'none':40s} "
+                  f"score {row.get('score', float('nan')):.3f} overlap {row.get('overlap', float('nan')):.3f} fitness {row.get('fitness', float('nan')):.3f} "
+                  f"angle {row.get('angle', float('nan')):.1f} {row.get('time', 0):.1f}s", flush=True)
+            if args.out:
+                Path(args.out).write_text(json.dumps(rows, indent=1, default=float))
+    print_tables(rows, th, args.sweep)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

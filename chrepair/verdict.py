@@ -1,0 +1,204 @@
+"""Whether a repair can be defended: the refusal rules and the verdict.
+
+A replica is a claim about what the object looked like.  It is made only
+when the evidence supports it: the plane maps enough of the surface onto
+itself, closely (its mirror score and overlap); the aligned mirror image
+lies on the surface; the input is one object; and what the mirror image adds
+is attached to the object.  Otherwise the repair is *refused* with its
+reasons and writes no replica (``--force`` overrides, and the report says
+so).  A replica that is made but does not pass the print check is
+*repaired* but not printable.  The thresholds and the measurements behind
+them are in ``docs/repair.md`` §7.
+
+Exit codes of ``chrepair repair``: 0 repaired and printable; 3 refused (not
+restorable by symmetry); 4 failed, or repaired but not printable.
+"""
+import dataclasses
+
+import numpy as np
+
+from . import mesh as _mesh
+
+REPAIRED = "repaired"
+REFUSED = "refused"
+
+
+@dataclasses.dataclass(frozen=True)
+class Thresholds:
+    """Limits of the refusal rules (calibration: ``docs/repair.md`` §7).
+
+    Attributes
+    ----------
+    min_score : float
+        The plane's mirror score (the detector's consistency score with
+        Tukey-weighted matches) must reach this.
+    min_overlap : float
+        Share of the surface the plane maps onto the surface within 1 % of
+        the diagonal (``inlier_fraction``).
+    min_fitness : float
+        Share of the applied mirror image that the alignment maps onto the
+        surface within 0.4 % of the diagonal (open3d's ``fitness``).
+    min_part_share : float
+        Components of the merged input holding at least this share of its
+        volume are separate objects (a piece a cut detached from the rest,
+        5 % of an armadillo, is not; two copies of an object, 50 % each, are).
+    """
+
+    min_score: float = 0.6
+    min_overlap: float = 0.25
+    min_fitness: float = 0.2
+    min_part_share: float = 0.2
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not 0.0 <= value <= 1.0:
+                raise ValueError(f"Thresholds: {field.name} must be between 0 and 1, got {value!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Reason:
+    """One rule the repair fails: its name, what was measured and the limit."""
+
+    rule: str
+    message: str
+    value: float = float("nan")
+    limit: float = float("nan")
+
+    def to_dict(self):
+        return dataclasses.asdict(self)
+
+
+def separate_objects(V, F, thresholds):
+    """Reasons to refuse an input that holds several objects.
+
+    Mirrored together, separate objects would be mirrored into each other.
+    The components holding at least ``min_part_share`` of the volume count
+    (a loose chip does not); two of them belong to one object when their
+    convex hulls overlap, as the pieces of a broken or cut object do where
+    they wrap around what is missing, and are separate objects when the
+    components fall into groups whose hulls do not meet.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> a, b = trimesh.creation.box(), trimesh.creation.box().apply_translation((3, 0, 0))
+    >>> two = trimesh.util.concatenate([a, b])
+    >>> [r.rule for r in separate_objects(two.vertices, two.faces, Thresholds())]
+    ['separate-objects']
+    """
+    from scipy.sparse.csgraph import connected_components
+
+    from . import backends as _backends
+
+    V, F = np.asarray(V, float), np.asarray(F)
+    labels = _mesh.component_labels(F, len(V))
+    face_label = labels[F[:, 0]]
+    components = np.unique(face_label)
+    volumes = np.array([abs(_mesh.signed_volume(V, F[face_label == c])) for c in components])
+    share = volumes / max(volumes.sum(), 1e-300)
+    large = [c for c, s in zip(components, share) if s >= thresholds.min_part_share]
+    if len(large) < 2:
+        return []
+    hulls = [_backends.manifold_hull(V[np.unique(F[face_label == c])]) for c in large]
+    touching = np.eye(len(large), dtype=bool)
+    for i in range(len(large)):
+        for j in range(i + 1, len(large)):
+            touching[i, j] = touching[j, i] = (hulls[i] ^ hulls[j]).volume() > 1e-6 * min(hulls[i].volume(), hulls[j].volume())
+    groups = connected_components(touching, directed=False)[0]
+    if groups > 1:
+        listed = ", ".join(f"{s:.0%}" for s in sorted(share, reverse=True)[: len(large)])
+        return [Reason("separate-objects", f"the input holds {groups} separate objects (components of {listed} of the volume whose hulls do not meet); "
+                       "mirrored together they would be mirrored into each other: repair each on its own", groups, 1)]
+    return []
+
+
+def plane_reasons(evidence, thresholds, hand_given=False):
+    """Reasons to refuse a plane whose mirror agreement is too weak to trust.
+
+    Parameters
+    ----------
+    evidence : dict
+        ``score`` and ``inlier_fraction`` of the plane, measured as the
+        detector measures its planes (:func:`chrepair.symmetry.plane_evidence`).
+    hand_given : bool
+        The plane came from ``--plane``: the message says the data contradicts it.
+    """
+    what = "the plane given by hand is contradicted by the data" if hand_given else "the best plane's mirror agreement is too weak to trust"
+    reasons = []
+    if not evidence["score"] >= thresholds.min_score:
+        reasons.append(Reason("weak-mirror-agreement" if not hand_given else "plane-contradicted",
+                              f"{what}: mirror score {evidence['score']:.3f} < {thresholds.min_score}", evidence["score"], thresholds.min_score))
+    if not evidence["inlier_fraction"] >= thresholds.min_overlap:
+        reasons.append(Reason("weak-mirror-agreement" if not hand_given else "plane-contradicted",
+                              f"{what}: it maps {evidence['inlier_fraction']:.0%} of the surface onto the surface (< {thresholds.min_overlap:.0%})",
+                              evidence["inlier_fraction"], thresholds.min_overlap))
+    return reasons
+
+
+def alignment_reasons(alignment, thresholds):
+    """Reasons to refuse when the aligned mirror image maps too little of itself onto the surface.
+
+    ``alignment`` is an :class:`chrepair.align.AlignmentResult` as a dict;
+    the fitness of what is applied counts (the correction's when accepted,
+    the plain reflection's otherwise).
+    """
+    fitness = alignment["fitness"] if alignment["accepted"] else alignment["plain_fitness"]
+    if not fitness >= thresholds.min_fitness:
+        return [Reason("alignment-maps-too-little",
+                       f"the aligned mirror image lies on the surface for {fitness:.0%} of its area (< {thresholds.min_fitness:.0%})",
+                       fitness, thresholds.min_fitness)]
+    return []
+
+
+def addition_reasons(merged_parts, replica_parts):
+    """Reasons to refuse when the mirror image adds a part detached from the object."""
+    if replica_parts > merged_parts:
+        return [Reason("detached-addition", f"the mirror image adds {replica_parts - merged_parts} part(s) not attached to the object "
+                       f"({replica_parts} parts, the input {merged_parts})", replica_parts, merged_parts)]
+    return []
+
+
+def print_reasons(check):
+    """Why a replica is not printable (an empty list when it is)."""
+    reasons = []
+    if not check.solid:
+        reasons.append(Reason("not-a-solid", f"the written replica is not a closed solid once welded: {check.open_edges} open, "
+                              f"{check.non_manifold_edges} non-manifold edges, {check.reversed_facets} reversed facets, "
+                              f"manifold3d {check.manifold3d_status}"))
+    if check.self_intersecting_faces:
+        reasons.append(Reason("self-intersecting", f"{check.self_intersecting_faces} of {check.faces} faces intersect another face",
+                              check.self_intersecting_faces, 0))
+    return reasons
+
+
+@dataclasses.dataclass
+class Verdict:
+    """The outcome of a repair.
+
+    Attributes
+    ----------
+    verdict : {"repaired", "refused"}
+    reasons : list of dict
+        The rules it failed (``rule``, ``message``, ``value``, ``limit``);
+        with ``forced`` the refusal reasons that were overridden.
+    forced : bool
+        ``--force`` overrode a refusal.
+    printable : bool or None
+        Whether the written replica passes the print check (None when refused).
+    """
+
+    verdict: str
+    reasons: list
+    forced: bool = False
+    printable: object = None
+
+    @property
+    def exit_code(self):
+        """0 repaired and printable, 3 refused, 4 repaired but not printable."""
+        if self.verdict == REFUSED:
+            return 3
+        return 0 if self.printable else 4
+
+    def to_dict(self):
+        return dataclasses.asdict(self)

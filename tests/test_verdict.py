@@ -1,0 +1,118 @@
+"""Each refusal rule, end to end, and the rule that nothing is invented on a complete mesh."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import trimesh
+
+from chrepair import damage
+from chrepair import mesh as M
+from chrepair.io import load_mesh
+from chrepair.repair import OUTPUT_FILES, RepairOptions, RepairRefused, repair
+from chrepair.verdict import Thresholds, addition_reasons, alignment_reasons, plane_reasons, separate_objects
+
+
+def _refused(inputs, out, options=None):
+    with pytest.raises(RepairRefused) as info:
+        repair(inputs, out, options)
+    report = json.loads((out / "report.json").read_text())
+    assert report["verdict"]["verdict"] == "refused" and not report["verdict"]["forced"]
+    assert sorted(p.name for p in out.iterdir()) == ["report.json"]  # no replica
+    assert [r["rule"] for r in report["verdict"]["reasons"]] == [r["rule"] for r in info.value.report.verdict["reasons"]]
+    return report
+
+
+@pytest.fixture(scope="module")
+def two_spots(tmp_path_factory, mesh_path):
+    V, F = load_mesh(mesh_path("spot.obj"))
+    V2, F2 = M.concatenate([(V, F), (V + [1.5, 0.0, 0.0], F)])
+    path = tmp_path_factory.mktemp("two") / "two-spots.ply"
+    trimesh.Trimesh(V2, F2, process=False).export(path)
+    return path
+
+
+def test_two_objects_in_one_input_are_refused_before_anything_is_mirrored(two_spots, tmp_path):
+    report = _refused([two_spots], tmp_path / "out")
+    (reason,) = report["verdict"]["reasons"]
+    assert reason["rule"] == "separate-objects" and reason["value"] == 2
+    assert report["planes"] == []  # refused before detection
+    proc = subprocess.run([sys.executable, "-m", "chrepair", "repair", str(two_spots), "-o", str(tmp_path / "cli")], capture_output=True, text=True)
+    assert proc.returncode == 3 and "separate-objects" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_force_overrides_a_refusal_and_says_so(two_spots, tmp_path):
+    report = repair([two_spots], tmp_path / "out", RepairOptions(force=True))
+    assert report.verdict["verdict"] == "repaired" and report.verdict["forced"]
+    assert "separate-objects" in [r["rule"] for r in report.verdict["reasons"]]
+    assert (tmp_path / "out" / "replica.stl").exists()
+    assert json.loads((tmp_path / "out" / "report.json").read_text())["verdict"]["forced"] is True
+
+
+def test_a_hand_plane_the_data_contradicts_is_refused(mesh_path, reference_planes, tmp_path):
+    ref = reference_planes["spot.obj"]
+    n = damage.tilted(ref["normal"], 60.0)
+    report = _refused([mesh_path("spot.obj")], tmp_path / "out", RepairOptions(plane=(*n, 0.0)))
+    rules = {r["rule"] for r in report["verdict"]["reasons"]}
+    assert rules == {"plane-contradicted"}
+    plane = report["planes"][0]
+    assert plane["source"] == "given" and plane["score"] < Thresholds().min_score
+    # the right plane given by hand is measured the same way and passes
+    right = repair([mesh_path("spot.obj")], None, RepairOptions(plane=(*ref["normal"], ref["offset"])))
+    assert right.verdict["verdict"] == "repaired" and right.planes[0]["score"] > 0.8
+
+
+def test_no_symmetry_is_refused_with_the_detectors_reason(tmp_path):
+    src = tmp_path / "sphere.stl"
+    trimesh.creation.icosphere(subdivisions=4).export(src)
+    report = _refused([src], tmp_path / "out", RepairOptions(force=True))  # nothing to force: no plane
+    assert report["verdict"]["reasons"][0]["rule"] == "no-symmetry" and "featureless" in report["verdict"]["reasons"][0]["message"]
+
+
+def test_an_alignment_below_the_fitness_limit_is_refused(mesh_path, tmp_path):
+    report = _refused([mesh_path("spot.obj")], tmp_path / "out", RepairOptions(thresholds=Thresholds(min_fitness=0.99)))
+    (reason,) = report["verdict"]["reasons"]
+    assert reason["rule"] == "alignment-maps-too-little" and reason["value"] < 0.99 and report["alignments"]
+
+
+def test_a_refusal_removes_the_replica_an_earlier_run_left(mesh_path, tmp_path):
+    out = tmp_path / "out"
+    repair([mesh_path("spot.obj")], out)
+    assert (out / "replica.stl").exists()
+    _refused([mesh_path("spot.obj")], out, RepairOptions(thresholds=Thresholds(min_fitness=0.99)))
+
+
+def test_nothing_is_invented_on_a_complete_symmetric_mesh(mesh_path):
+    V, F = load_mesh(mesh_path("spot.obj"))
+    report = repair([mesh_path("spot.obj")], None)
+    assert report.verdict == {"verdict": "repaired", "reasons": [], "forced": False, "printable": True}
+    assert report.regions == [[]] and report.areas["added"] == 0.0
+    assert report.volumes["replica"] == pytest.approx(M.signed_volume(V, F), rel=1e-6)
+
+
+def test_the_rules_on_their_own():
+    th = Thresholds()
+    assert plane_reasons({"score": 0.9, "inlier_fraction": 0.6}, th) == []
+    assert [r.rule for r in plane_reasons({"score": 0.1, "inlier_fraction": 0.6}, th)] == ["weak-mirror-agreement"]
+    assert [r.rule for r in plane_reasons({"score": 0.9, "inlier_fraction": 0.01}, th, hand_given=True)] == ["plane-contradicted"]
+    # the fitness of what is applied counts: the plain reflection's when the correction was refused
+    assert alignment_reasons({"fitness": 0.9, "plain_fitness": 0.05, "accepted": False}, th)[0].value == 0.05
+    assert alignment_reasons({"fitness": 0.9, "plain_fitness": 0.05, "accepted": True}, th) == []
+    assert [r.rule for r in addition_reasons(1, 2)] == ["detached-addition"] and addition_reasons(2, 2) == []
+    # a chip of 5 % of the volume beside the object is not a second object
+    big = trimesh.creation.box(extents=(2.0, 2.0, 2.0))
+    chip = trimesh.creation.box(extents=(0.74, 0.74, 0.74)).apply_translation((3.0, 0.0, 0.0))
+    both = trimesh.util.concatenate([big, chip])
+    assert separate_objects(both.vertices, both.faces, th) == []
+    assert [r.rule for r in separate_objects(both.vertices, both.faces, Thresholds(min_part_share=0.04))] == ["separate-objects"]
+    with pytest.raises(ValueError, match="min_score"):
+        Thresholds(min_score=1.5)
+
+
+def test_a_mesh_without_symmetry_is_refused_for_weak_mirror_agreement(mesh_path, tmp_path):
+    # the bunny's best plane maps about half of it onto itself, loosely
+    report = _refused([mesh_path("stanford-bunny.obj")], tmp_path / "out")
+    (reason,) = report["verdict"]["reasons"]
+    assert reason["rule"] == "weak-mirror-agreement" and reason["value"] < Thresholds().min_score
+    assert report["planes"][0]["score"] == reason["value"] and report["alignments"] == []
