@@ -26,7 +26,7 @@ from .io import load_inputs, write_text_atomic
 from .merge import merge
 from .planes import reflection_matrix
 from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence
-from .union import UnionError, compose_replica
+from .union import UnionError, compose_replica, invented_faces
 from .verdict import REFUSED, REPAIRED, Reason, Thresholds, Verdict, addition_reasons, alignment_reasons, plane_reasons, print_reasons, separate_objects
 
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
@@ -234,8 +234,8 @@ def repair(inputs, outdir, options=None):
     run.judge(separate_objects(O_V, O_F, options.thresholds))
 
     # Poisson's bridges over missing parts are not data: the detector leaves them out
-    invented = None if merged.skipped else cKDTree(merged.real_points).query(O_V[O_F].mean(axis=1))[0] > options.tau * diag
-    planes, reasons = _choose_planes(O_V, O_F, options, run.timings, invented)
+    invented = invented_faces(O_V, O_F, merged.real_points, options.tau * diag)
+    planes, reasons = _choose_planes(O_V, O_F, options, run.timings, None if merged.skipped else invented)
     run.report.planes = [p.to_dict() for p in planes]
     run.judge(reasons, final=not planes)
 
@@ -247,7 +247,8 @@ def repair(inputs, outdir, options=None):
 
     t0 = time.perf_counter()
     V, F, regions, union_info = compose_replica(
-        O_V, O_F, reflections, merged.real_points, options.tau * diag, options.min_height * diag, options.min_area * _mesh.surface_area(O_V, O_F)
+        O_V, O_F, reflections, merged.real_points, options.tau * diag, options.min_height * diag, options.min_area * _mesh.surface_area(O_V, O_F),
+        invented_O=invented,
     )
     run.timings["union"] = time.perf_counter() - t0
     run.report.regions = [[r.to_dict() for r in rs] for rs in regions]

@@ -49,7 +49,12 @@ class CompletionRegion:
         return dataclasses.asdict(self)
 
 
-def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, overlap=None):
+def invented_faces(O_V, O_F, real_points, tau):
+    """Faces of ``O`` whose centroid is farther than ``tau`` from every real input point (a Poisson cap), ``(m,) bool``."""
+    return cKDTree(real_points).query(O_V[O_F].mean(axis=1))[0] > tau
+
+
+def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, overlap=None, invented_O=None):
     """The hulls ``K`` where the reflection ``R`` fills data missing from ``O``.
 
     Parameters
@@ -66,6 +71,8 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         A piece of evidence must reach this far from the data.
     min_area : float
         ... and have at least this area.
+    invented_O : (m,) bool, optional
+        :func:`invented_faces` of ``O``, when the caller has it already.
 
     Returns
     -------
@@ -75,8 +82,8 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     if overlap is None:
         overlap = 0.25 * tau
     real_tree = cKDTree(real_points)
-    d_real_O = real_tree.query(O_V[O_F].mean(axis=1))[0]
-    invented_O = d_real_O > tau
+    if invented_O is None:
+        invented_O = invented_faces(O_V, O_F, real_points, tau)
     R_centroids = R_V[R_F].mean(axis=1)
     d_real_R = real_tree.query(R_centroids)[0]
     _, nearest_face, sd_O = _backends.closest_on_surface(O_V, O_F, R_centroids, signed=True)
@@ -142,7 +149,7 @@ def _drop_slivers(manifold, relative=1e-5):
     return manifold3d.Manifold.compose(keep), len(parts) - len(keep)
 
 
-def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None):
+def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None, invented_O=None):
     """``(O − K) ∪ (R ∩ K)`` for each aligned reflection ``R`` in turn.
 
     Parameters
@@ -151,7 +158,7 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
         Watertight, outward object.
     reflections : list of (V, F)
         Aligned reflections (outward).
-    real_points, tau, min_height, min_area
+    real_points, tau, min_height, min_area, invented_O
         See :func:`completion_regions`.
 
     Returns
@@ -176,7 +183,7 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
         all_regions = []
         for k, (R_V, R_F) in enumerate(reflections):
             R = _backends.to_manifold(R_V, R_F, f"reflection {k}")
-            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area)
+            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, invented_O=invented_O)
             all_regions.append(regions)
             if not hulls:
                 continue
