@@ -56,8 +56,15 @@ def _remove_cap(V, F, normal, offset, tol):
     return _mesh.clean(V, F[~(on_plane & facing)])
 
 
-def evaluate(result, V, F, removed_mask, P, n_ref, d_ref, kept_tree, diag):
-    """Recovery, fidelity, Chamfer and Hausdorff of a result against the complete mesh."""
+def evaluate(result, V, F, removed_mask, P, n_ref, d_ref, kept_tree, diag, input_mesh=None):
+    """Recovery, fidelity, Chamfer, Hausdorff and invented material of a result against the complete mesh.
+
+    ``invented``: the share of the result's surface that was added (farther
+    than 1 % of the diagonal from ``input_mesh``) and lies more than 1 % of the
+    diagonal outside the complete (closed) mesh: material that was never
+    there; ``invented_p99``, the 99th percentile of that outside distance over
+    the added surface (diagonals).
+    """
     Vr, Fr = result
     _, _, d_gt_to_res = _backends.closest_on_surface(Vr, Fr, P, signed=False)
     removed = removed_mask
@@ -65,9 +72,17 @@ def evaluate(result, V, F, removed_mask, P, n_ref, d_ref, kept_tree, diag):
     restorable = kept_tree.query(mirrored)[0] <= 0.01 * diag
     rec_d = d_gt_to_res[removed]
     Q, _, _ = _mesh.sample_surface(Vr, Fr, 30000, seed=21)
-    _, _, d_res_to_gt = _backends.closest_on_surface(V, F, Q, signed=False)
+    _, _, sd_res_to_gt = _backends.closest_on_surface(V, F, Q, signed=True)
+    d_res_to_gt = np.abs(sd_res_to_gt)
+    invented, invented_p99 = float("nan"), float("nan")
+    if input_mesh is not None:
+        added = _backends.closest_on_surface(*input_mesh, Q, signed=False)[2] > 0.01 * diag
+        invented = float((added & (sd_res_to_gt > 0.01 * diag)).mean())
+        invented_p99 = float(np.percentile(sd_res_to_gt[added], 99) / diag) if added.any() else 0.0
     kept = ~removed
     return {
+        "invented": invented,
+        "invented_p99": invented_p99,
         "restorable": float(restorable.mean()) if removed.any() else float("nan"),
         "recovery": float((rec_d[restorable] <= 0.01 * diag).mean()) if restorable.any() else float("nan"),
         "raw_recovery": float((rec_d <= 0.01 * diag).mean()) if removed.any() else float("nan"),
@@ -123,7 +138,7 @@ def _cut_case(V, F, name, case, level, n_ref, P, dense, work, depth):
     open_mesh = _remove_cap(Vc, Fc, nrm, off, 1e-4 * diag)
     t0 = time.perf_counter()
     poisson = _try(lambda: merge([Fragment("open", *open_mesh)], depth=depth, force=True), name, case, "poisson")
-    return {"inputs": [src], "removed": P @ nrm > off, "kept_tree": cKDTree(dense[dense @ nrm <= off]), "open_mesh": open_mesh,
+    return {"inputs": [src], "removed": P @ nrm > off, "kept_tree": cKDTree(dense[dense @ nrm <= off]), "open_mesh": open_mesh, "input_mesh": (Vc, Fc),
             "poisson": poisson, "poisson_time": time.perf_counter() - t0, "cut": (Vc, Fc)}
 
 
@@ -140,7 +155,7 @@ def _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, depth):
     t0 = time.perf_counter()
     poisson = _try(lambda: merge([Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)], depth=depth), name, "fragments", "poisson")
     return {"inputs": [folder], "removed": sd < 0.002 * diag, "kept_tree": cKDTree(dense[sdd >= 0.002 * diag]),  # on or inside the dropped piece
-            "open_mesh": _mesh.concatenate(pieces), "poisson": poisson, "poisson_time": time.perf_counter() - t0, "cut": None}
+            "open_mesh": _mesh.concatenate(pieces), "input_mesh": _mesh.concatenate(pieces), "poisson": poisson, "poisson_time": time.perf_counter() - t0, "cut": None}
 
 
 def _methods(data, name, case, depth):
@@ -189,12 +204,13 @@ def run_complete(args):
             for method, result, elapsed in _methods(data, name, case, args.depth):
                 if result is None:
                     continue
-                metrics = evaluate(result, V, F, data["removed"], P, n_ref, d_ref, data["kept_tree"], diag)
+                metrics = evaluate(result, V, F, data["removed"], P, n_ref, d_ref, data["kept_tree"], diag, data["input_mesh"])
                 row = {"mesh": name, "case": case, "method": method, "time": elapsed, **metrics}
                 rows.append(row)
                 print(
                     f"  {name:16s} {case:10s} {method:9s} recovery {row['recovery']:.1%} (raw {row['raw_recovery']:.1%}, restorable {row['restorable']:.1%}) "
-                    f"fidelity {row['fidelity']:.1%} strict {row['strict_fidelity']:.1%} chamfer {row['chamfer']:.4f} hausdorff {row['hausdorff']:.3f} {elapsed:5.1f}s",
+                    f"fidelity {row['fidelity']:.1%} strict {row['strict_fidelity']:.1%} invented {row['invented']:.2%} (p99 {row['invented_p99']:.4f}) "
+                    f"chamfer {row['chamfer']:.4f} hausdorff {row['hausdorff']:.3f} {elapsed:5.1f}s",
                     flush=True,
                 )
     print_table(rows)
@@ -206,8 +222,8 @@ def run_complete(args):
 
 
 def print_table(rows):
-    print("\n| case | method | n | recovery | raw recovery | restorable | fidelity | strict fidelity | Chamfer | Hausdorff | time (s) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("\n| case | method | n | recovery | raw recovery | restorable | fidelity | strict fidelity | invented | invented p99 | Chamfer | Hausdorff | time (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     cases = sorted({r["case"] for r in rows}, key=lambda c: (c == "fragments", c))
     for case in cases:
         for method in ("chrepair", "poisson", "pymeshfix", "whole-union"):
@@ -218,9 +234,10 @@ def print_table(rows):
             mean = lambda k: float(np.nanmean([r[k] for r in rs]))  # noqa: E731
             print(
                 f"| {case} | {method} | {len(rs)} | {mean('recovery'):.1%} | {mean('raw_recovery'):.1%} | {mean('restorable'):.1%} "
-                f"| {mean('fidelity'):.1%} | {mean('strict_fidelity'):.1%} | {med('chamfer'):.4f} | {med('hausdorff'):.3f} | {med('time'):.1f} |"
+                f"| {mean('fidelity'):.1%} | {mean('strict_fidelity'):.1%} | {mean('invented'):.2%} | {max(r['invented_p99'] for r in rs):.4f} "
+                f"| {med('chamfer'):.4f} | {med('hausdorff'):.3f} | {med('time'):.1f} |"
             )
-    print("(recovery, fidelity: means over meshes; Chamfer, Hausdorff (diagonals) and time: medians)")
+    print("(recovery, fidelity, invented: means over meshes; invented p99: the largest; Chamfer, Hausdorff (diagonals) and time: medians)")
 
 
 def speed(meshes_dir, refs, args):
