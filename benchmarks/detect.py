@@ -18,8 +18,11 @@ from pathlib import Path
 import numpy as np
 
 from chrepair import mesh as _mesh
-from chrepair.damage import damage_cases
-from chrepair.io import load_mesh
+from chrepair.damage import damage_cases, fragment_set
+from chrepair.errors import MeshError
+from chrepair.io import Fragment, load_mesh
+from chrepair.merge import merge
+from chrepair.union import invented_faces
 from chrepair.planes import plane_errors
 from chrepair.symmetry import detect_symmetry
 from chrepair.symmetry.registration import MirrorRegistration
@@ -84,6 +87,8 @@ def run_detect(args):
                     f"offset {row['base_offset']:.4f} {'ok' if row['base_ok'] else 'FAIL'}",
                     flush=True,
                 )
+    if args.fragments:
+        rows += fragment_rows(meshes_dir, ref_all, names, params, args.fragments)
     print_detect_table(rows)
     if args.speed:
         speed(meshes_dir, params)
@@ -92,10 +97,33 @@ def run_detect(args):
     return 0
 
 
-def detect_row(name, level, kind, V, Vc, Fc, ref, params):
+def fragment_rows(meshes_dir, ref_all, names, params, count):
+    """Fragment sets (:func:`chrepair.damage.fragment_set`, the pieces across the plane dropped), merged by
+    Poisson as the repair merges them and detected with its bridges left out, ``count`` seeds per closed mesh."""
+    rows = []
+    for name in names:
+        V, F = load_mesh(meshes_dir / name)
+        ref = ref_all[name]
+        for seed in range(count):
+            try:
+                kept, dropped = fragment_set(V, F, ref["normal"], ref["offset"], seed=seed)
+            except MeshError:  # an open mesh cannot be broken by booleans
+                break
+            gone = sum(_mesh.surface_area(*m) for m in dropped) / _mesh.surface_area(V, F)
+            merged = merge([Fragment(f"piece-{k}", *m) for k, m in enumerate(kept)], depth=7)
+            invented = invented_faces(merged.V, merged.F, merged.real_points, 0.01 * _mesh.bbox_diagonal(merged.V))
+            row = detect_row(name, round(100 * gone), f"fragments-{seed}", V, merged.V, merged.F, ref, params, invented)
+            row["fragments"] = {"kept": len(kept), "dropped": len(dropped), "surface_gone": gone}
+            rows.append(row)
+            print(f"  {name:18s} {row['level']:3d}% {row['kind']:15s} angle {row['angle']:7.2f} offset {row['offset']:.4f} "
+                  f"{'ok ' if row['ok'] else 'FAIL'} {row['time']:5.1f}s ({len(kept)} pieces kept, {len(dropped)} dropped)", flush=True)
+    return rows
+
+
+def detect_row(name, level, kind, V, Vc, Fc, ref, params, invented=None):
     """One benchmark row: the detector's and the baseline's plane errors on one damaged mesh."""
     t0 = time.perf_counter()
-    res = detect_symmetry(Vc, Fc, params=params)
+    res = detect_symmetry(Vc, Fc, params=params, invented=invented)
     elapsed = time.perf_counter() - t0
     row = {"mesh": name, "level": level, "kind": kind, "time": elapsed, "timings": res.timings,
            "revolution_share": res.stats.get("revolution_share"), "cap_share": res.stats.get("cap_share")}
@@ -134,6 +162,9 @@ def print_detect_table(rows):
                 f"| {_median([r['base_offset'] for r in rs]):.4f} |"
             )
 
+    every = rows
+    fragments = [r for r in rows if "fragments" in r]
+    rows = [r for r in rows if "fragments" not in r]
     levels = sorted({r["level"] for r in rows})
     table("All cases, by level of missing surface", [(f"{lv}%", [r for r in rows if r["level"] == lv]) for lv in levels])
     table(
@@ -145,6 +176,9 @@ def print_detect_table(rows):
         table("All partial cases", [("10-40%", partial)])
     meshes = sorted({r["mesh"] for r in rows})
     table("By mesh (all levels)", [(m, [r for r in rows if r["mesh"] == m]) for m in meshes])
+    if fragments:
+        table("Fragment sets (the pieces across the plane dropped, merged by Poisson; level: share of the surface gone)",
+              [("all", fragments)] + [(m, [r for r in fragments if r["mesh"] == m]) for m in sorted({r["mesh"] for r in fragments})])
     print("\nMedian stage times (s)")
     print("| level | spectrum | keypoints | voting | refinement | total |")
     print("|---|---|---|---|---|---|")
@@ -152,7 +186,7 @@ def print_detect_table(rows):
         rs = [r for r in rows if r["level"] == lv]
         stage = lambda k: _median([r["timings"].get(k) for r in rs])  # noqa: E731
         print(f"| {lv}% | {stage('spectrum'):.2f} | {stage('keypoints'):.2f} | {stage('voting'):.2f} | {stage('refinement'):.2f} | {stage('total'):.2f} |")
-    failures = [r for r in rows if not r["ok"]]
+    failures = [r for r in every if not r["ok"]]
     if failures:
         print("\nFailures:")
         for r in failures:
@@ -191,6 +225,8 @@ def main(argv=None):
     parser.add_argument("--no-speed", dest="speed", action="store_false", help="skip the 100k-vertex timing")
     parser.add_argument("--speed-only", action="store_true", help="only time detection on a 100k-vertex mesh")
     parser.add_argument("--out", help="write all rows as JSON here")
+    parser.add_argument("--fragments", type=int, default=0, metavar="N",
+                        help="also N fragment sets per closed mesh with the pieces across the plane dropped, merged by Poisson")
     common.add_ablation_arguments(parser)
     return run_detect(parser.parse_args(argv))
 

@@ -179,3 +179,54 @@ def fragment_case(V, F, n_ref, d_ref):
     dropped = pieces[0]  # side of n1 beyond off1 and of perp beyond off2
     kept = [_backends.from_manifold(p) for p in pieces[1:] if not p.is_empty()]
     return kept, _backends.from_manifold(dropped)
+
+
+def fragment_set(V, F, normal, offset, cuts=4, drop=2, share=0.3, seed=0):
+    """Break a closed mesh into pieces by ``cuts`` random planes and drop pieces across the symmetry plane.
+
+    The cutting planes pass near the centre with random directions (fixed
+    ``seed``), giving up to ``2**cuts`` pieces.  Pieces that straddle the
+    plane ``normal . x + offset = 0`` are dropped, in random order, at most
+    ``drop`` of them, while less than ``share`` of the surface is gone (a
+    piece that would take it past 1.5 ``share`` is kept), so the missing part
+    lies across the plane, as when a face breaks off.
+
+    Returns
+    -------
+    kept : list of (V, F)
+    dropped : list of (V, F)
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(2.0, 1.0, 1.0))
+    >>> kept, dropped = fragment_set(box.vertices, box.faces, [1.0, 0, 0], 0.0, seed=1)
+    >>> len(kept) >= 4, 1 <= len(dropped) <= 2
+    (True, True)
+    """
+    V = np.asarray(V, float)
+    rng = np.random.default_rng(seed)
+    n = np.asarray(normal, float)
+    center = 0.5 * (V.min(axis=0) + V.max(axis=0))
+    spread = 0.1 * _mesh.bbox_diagonal(V)
+    pieces = [_backends.to_manifold(V, F)]
+    for _ in range(cuts):
+        direction = rng.normal(size=3)
+        direction /= np.linalg.norm(direction)
+        point = center + spread * rng.normal(size=3)
+        split = []
+        for piece in pieces:
+            split += [p for p in piece.split_by_plane(direction.tolist(), float(direction @ point)) if not p.is_empty()]
+        pieces = split
+    meshes = [_backends.from_manifold(p) for p in pieces]
+    total = _mesh.surface_area(V, F)
+    across = [k for k, (Vp, _) in enumerate(meshes) if (Vp @ n + offset).min() < 0 < (Vp @ n + offset).max()]
+    dropped, gone = [], 0.0
+    for k in rng.permutation(across):
+        if len(dropped) == drop or gone >= share:
+            break
+        piece = _mesh.surface_area(*meshes[k]) / total
+        if gone + piece <= 1.5 * share:  # no more than half again the share asked for
+            dropped.append(int(k))
+            gone += piece
+    return [m for k, m in enumerate(meshes) if k not in dropped], [meshes[k] for k in sorted(dropped)]
