@@ -33,7 +33,7 @@ from chrepair import mesh as _mesh
 from chrepair.io import load_mesh
 from chrepair.planes import plane_errors
 from chrepair.repair import RepairOptions, RepairRefused, repair
-from chrepair.verdict import Thresholds
+from chrepair.verdict import Thresholds, alignment_reasons, plane_reasons
 
 from . import common
 
@@ -109,14 +109,19 @@ def run_case(group, name, kind, meshes, ref, hand_plane, work):
 
 
 def decide(row, th):
-    """The reasons the rules give for a recorded row under thresholds ``th`` (a list of rule names)."""
+    """The reasons the rules give for a recorded row under thresholds ``th`` (a list of rule names).
+
+    The plane and alignment rules are those of :mod:`chrepair.verdict`, applied to the recorded
+    evidence; the others come from the forced repair itself.
+    """
     if "error" in row:
         return ["error"]
     reasons = [r for r in row["forced_reasons"] if r in ("no-symmetry", "separate-objects", "detached-addition")]
-    if "score" in row and not (row["score"] >= th.min_score and row["overlap"] >= th.min_overlap):
-        reasons.append("plane-contradicted" if row["group"] == "hand-plane" else "weak-mirror-agreement")
-    if "fitness" in row and not row["fitness"] >= th.min_fitness:
-        reasons.append("alignment-maps-too-little")
+    if "score" in row:
+        found = plane_reasons({"score": row["score"], "inlier_fraction": row["overlap"]}, th, hand_given=row["group"] == "hand-plane")
+        reasons += sorted({r.rule for r in found})
+    if "fitness" in row:  # the fitness recorded is already that of what was applied
+        reasons += [r.rule for r in alignment_reasons({"fitness": row["fitness"], "plain_fitness": row["fitness"], "accepted": True}, th)]
     return reasons
 
 

@@ -77,6 +77,7 @@ def _repair(args):
     from .merge import MergeError
     from .repair import RepairError, RepairOptions, RepairRefused, repair
     from .union import UnionError
+    from .verdict import Verdict
 
     options = RepairOptions(
         planes=args.planes,
@@ -98,7 +99,7 @@ def _repair(args):
         print(f"chrepair repair: refused, no replica written (report in {args.output}/report.json):", file=sys.stderr)
         for reason in exc.report.verdict["reasons"]:
             print(f"  {reason['rule']}: {reason['message']}", file=sys.stderr)
-        return EXIT_NO_SYMMETRY
+        return Verdict(**exc.report.verdict).exit_code
     except (RepairError, MergeError, UnionError, ValueError) as exc:
         print(f"chrepair repair: failed: {exc}", file=sys.stderr)
         return EXIT_FAILED
@@ -113,7 +114,7 @@ def _repair(args):
         print(f"  {reason['rule']}: {reason['message']}")
     for warning in report.warnings:
         print(f"warning: {warning}")
-    return 0 if verdict["printable"] else EXIT_FAILED
+    return Verdict(**verdict).exit_code
 
 
 def _check(args):

@@ -124,14 +124,13 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     hand_given : bool
         The plane came from ``--plane``: the message says the data contradicts it.
     """
+    rule = "plane-contradicted" if hand_given else "weak-mirror-agreement"
     what = "the plane given by hand is contradicted by the data" if hand_given else "the best plane's mirror agreement is too weak to trust"
     reasons = []
     if not evidence["score"] >= thresholds.min_score:
-        reasons.append(Reason("weak-mirror-agreement" if not hand_given else "plane-contradicted",
-                              f"{what}: mirror score {evidence['score']:.3f} < {thresholds.min_score}", evidence["score"], thresholds.min_score))
+        reasons.append(Reason(rule, f"{what}: mirror score {evidence['score']:.3f} < {thresholds.min_score}", evidence["score"], thresholds.min_score))
     if not evidence["inlier_fraction"] >= thresholds.min_overlap:
-        reasons.append(Reason("weak-mirror-agreement" if not hand_given else "plane-contradicted",
-                              f"{what}: it maps {evidence['inlier_fraction']:.0%} of the surface onto the surface (< {thresholds.min_overlap:.0%})",
+        reasons.append(Reason(rule, f"{what}: it maps {evidence['inlier_fraction']:.0%} of the surface onto the surface (< {thresholds.min_overlap:.0%})",
                               evidence["inlier_fraction"], thresholds.min_overlap))
     return reasons
 
