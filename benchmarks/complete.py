@@ -39,7 +39,7 @@ from chrepair import damage
 from chrepair import mesh as _mesh
 from chrepair.io import Fragment, load_mesh
 from chrepair.merge import merge
-from chrepair.planes import reflect_points
+from chrepair.planes import plane_errors, reflect_points
 from chrepair.repair import RepairOptions, RepairRefused, repair
 
 from . import common
@@ -153,22 +153,38 @@ def _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, depth):
     _, _, sd = _backends.closest_on_surface(Vd, Fd, P, signed=True)
     _, _, sdd = _backends.closest_on_surface(Vd, Fd, dense, signed=True)
     t0 = time.perf_counter()
-    poisson = _try(lambda: merge([Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)], depth=depth), name, "fragments", "poisson")
+    poisson = _try(lambda: merge([Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)], depth=depth, exact=False), name, "fragments", "poisson")
     return {"inputs": [folder], "removed": sd < 0.002 * diag, "kept_tree": cKDTree(dense[sdd >= 0.002 * diag]),  # on or inside the dropped piece
             "open_mesh": _mesh.concatenate(pieces), "input_mesh": _mesh.concatenate(pieces), "poisson": poisson, "poisson_time": time.perf_counter() - t0, "cut": None}
 
 
-def _methods(data, name, case, depth):
-    """``(method, (V, F) or None, seconds)`` for chrepair and the baselines on one case."""
+def repair_facts(report, n_ref, d_ref, V):
+    """The verdict, the plane's errors and the validity of the written replica, from a repair's report."""
+    facts = {"verdict": report.verdict.get("verdict", "failed"), "angle": float("nan"), "offset": float("nan"), "valid": False}
+    if report.planes:
+        p = report.planes[0]
+        facts["angle"], facts["offset"] = plane_errors(np.asarray(p["normal"]), p["offset"], n_ref, d_ref, V)
+    if report.check:
+        # the replica as written (float32, as STL stores it): closed 2-manifold once welded, no self-intersections
+        facts["valid"] = bool(report.check["printable"])
+    return facts
+
+
+def _methods(data, name, case, depth, n_ref, d_ref, V):
+    """``(method, (V, F) or None, seconds, facts)`` for chrepair and the baselines on one case."""
     t0 = time.perf_counter()
+    facts = {}
     try:
         report = repair(data["inputs"], None, RepairOptions(depth=depth))
         ours, ours_time = report.replica, time.perf_counter() - t0
+        facts = repair_facts(report, n_ref, d_ref, V)
     except RepairRefused as exc:  # a refusal is a result: no replica to measure
         ours, ours_time = None, time.perf_counter() - t0
+        facts = repair_facts(exc.report, n_ref, d_ref, V) | {"reason": str(exc)}
         print(f"  {name} {case}: repair refused: {exc}", flush=True)
     except Exception as exc:  # a failed case is a result, not a crash
         ours, ours_time = None, time.perf_counter() - t0
+        facts = {"verdict": "failed", "reason": str(exc)}
         print(f"  {name} {case}: repair failed: {exc}", flush=True)
     naive, naive_time = None, 0.0
     if ours is not None and data["cut"] is not None:
@@ -179,8 +195,8 @@ def _methods(data, name, case, depth):
     fixed = _try(lambda: _pymeshfix(*data["open_mesh"]), name, case, "pymeshfix") if data["cut"] is not None else None
     fix_time = time.perf_counter() - t0
     poisson = data["poisson"]
-    return [("chrepair", ours, ours_time), ("poisson", None if poisson is None else (poisson.V, poisson.F), data["poisson_time"]),
-            ("pymeshfix", fixed, fix_time), ("whole-union", naive, naive_time)]
+    return [("chrepair", ours, ours_time, facts), ("poisson", None if poisson is None else (poisson.V, poisson.F), data["poisson_time"], {}),
+            ("pymeshfix", fixed, fix_time, {}), ("whole-union", naive, naive_time, {})]
 
 
 def run_complete(args):
@@ -201,16 +217,19 @@ def run_complete(args):
                 data = _cut_case(V, F, name, case, level, n_ref, P, dense, work, args.depth)
             else:
                 data = _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, args.depth)
-            for method, result, elapsed in _methods(data, name, case, args.depth):
+            for method, result, elapsed, facts in _methods(data, name, case, args.depth, n_ref, d_ref, V):
                 if result is None:
+                    if method == "chrepair":
+                        rows.append({"mesh": name, "case": case, "method": method, "time": elapsed, **facts})
                     continue
                 metrics = evaluate(result, V, F, data["removed"], P, n_ref, d_ref, data["kept_tree"], diag, data["input_mesh"])
-                row = {"mesh": name, "case": case, "method": method, "time": elapsed, **metrics}
+                row = {"mesh": name, "case": case, "method": method, "time": elapsed, **metrics, **facts}
                 rows.append(row)
+                plane = f" plane {facts['angle']:.2f}deg {facts['offset']:.4f} valid {facts['valid']}" if facts else ""
                 print(
                     f"  {name:16s} {case:10s} {method:9s} recovery {row['recovery']:.1%} (raw {row['raw_recovery']:.1%}, restorable {row['restorable']:.1%}) "
                     f"fidelity {row['fidelity']:.1%} strict {row['strict_fidelity']:.1%} invented {row['invented']:.2%} (p99 {row['invented_p99']:.4f}) "
-                    f"chamfer {row['chamfer']:.4f} hausdorff {row['hausdorff']:.3f} {elapsed:5.1f}s",
+                    f"chamfer {row['chamfer']:.4f} hausdorff {row['hausdorff']:.3f}{plane} {elapsed:5.1f}s",
                     flush=True,
                 )
     print_table(rows)
@@ -221,7 +240,23 @@ def run_complete(args):
     return 0
 
 
+def print_cases(rows):
+    """One line per chrepair case: the verdict, the issue's completion metrics and the plane's errors."""
+    print("\n| mesh | case | verdict | recovery | fidelity | strict fidelity | invented | invented p99 | plane angle (deg) | offset (diag) | valid |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        if r["method"] != "chrepair":
+            continue
+        if "recovery" not in r:
+            print(f"| {r['mesh']} | {r['case']} | {r['verdict']} | | | | | | {r.get('angle', float('nan')):.2f} | {r.get('offset', float('nan')):.4f} | |")
+            continue
+        print(f"| {r['mesh']} | {r['case']} | {r['verdict']} | {r['recovery']:.1%} | {r['fidelity']:.1%} | {r['strict_fidelity']:.1%} | {r['invented']:.2%} "
+              f"| {r['invented_p99']:.4f} | {r['angle']:.2f} | {r['offset']:.4f} | {'yes' if r['valid'] else 'no'} |")
+
+
 def print_table(rows):
+    print_cases(rows)
+    rows = [r for r in rows if "recovery" in r]
     print("\n| case | method | n | recovery | raw recovery | restorable | fidelity | strict fidelity | invented | invented p99 | Chamfer | Hausdorff | time (s) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     cases = sorted({r["case"] for r in rows}, key=lambda c: (c == "fragments", c))

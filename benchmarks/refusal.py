@@ -10,7 +10,12 @@ Cases (from the shared meshes, :mod:`chrepair.damage`):
   and cut: a refusal is expected;
 - ``two-objects``: two copies of a mesh side by side in one input: refused;
 - ``hand-plane``: each symmetric mesh with a plane given by hand 15, 30 and
-  60 deg off its reference plane: refused.
+  60 deg off its reference plane: refused;
+- ``nothing-to-restore``: each symmetric mesh with 25 % cut away by a
+  half-space whose normal lies in the symmetry plane (both sides lose the
+  same part, the mirror image has nothing to bring) and the complete
+  meshes: nothing may be added; a replica adding more than 1 % of its
+  surface is *accepted wrongly*.
 
 Each case runs the repair with ``force`` (so every stage runs and every rule
 is evaluated) and records the evidence the rules use: the plane's mirror
@@ -38,6 +43,8 @@ from chrepair.verdict import Thresholds, alignment_reasons, plane_reasons
 from . import common
 
 SUCCESS_ANGLE, SUCCESS_OFFSET = 5.0, 0.02
+#: where nothing is missing, an added share above this is an invention
+ADDED_LIMIT = 0.01
 
 
 def symmetric_cases(meshes_dir, refs, names, levels):
@@ -48,6 +55,16 @@ def symmetric_cases(meshes_dir, refs, names, levels):
             for kind, Vc, Fc in damage.damage_cases(V, F, refs[name], level):
                 if kind in ("complete", "broken-half-15", "sphere-a"):
                     yield "symmetric", name, f"{level}%-{kind}", (V, Vc, Fc), refs[name], None
+
+
+def nothing_to_restore_cases(meshes_dir, refs, names, level=25):
+    """``(group, name, kind, ...)``: each symmetric mesh cut across its plane (``oblique-90``), and complete."""
+    for name in names:
+        V, F = load_mesh(meshes_dir / name)
+        yield "nothing-to-restore", name, "complete", (V, V, F), refs[name], None
+        for kind, Vc, Fc in damage.damage_cases(V, F, refs[name], level):
+            if kind == "oblique-90":
+                yield "nothing-to-restore", name, f"{level}%-{kind}", (V, Vc, Fc), refs[name], None
 
 
 def hand_plane_cases(meshes_dir, refs, names, angles=(15.0, 30.0, 60.0)):
@@ -128,14 +145,19 @@ def decide(row, th):
 def summary(rows, th):
     """Per group: cases, refused, accepted with a right plane, accepted with a wrong plane."""
     out = {}
-    for group in ("symmetric", "not-symmetric", "two-objects", "hand-plane"):
+    for group in ("symmetric", "not-symmetric", "two-objects", "hand-plane", "nothing-to-restore"):
         rs = [r for r in rows if r["group"] == group]
         if not rs:
             continue
         refused = [r for r in rs if decide(r, th)]
         accepted = [r for r in rs if not decide(r, th)]
-        wrong = [r for r in accepted if r.get("angle", 0.0) >= SUCCESS_ANGLE or r.get("offset", 0.0) >= SUCCESS_OFFSET]
-        out[group] = {"cases": len(rs), "refused": len(refused), "accepted": len(accepted), "accepted_wrong": len(wrong) if group == "symmetric" else len(accepted)}
+        if group == "symmetric":
+            wrong = [r for r in accepted if r.get("angle", 0.0) >= SUCCESS_ANGLE or r.get("offset", 0.0) >= SUCCESS_OFFSET]
+        elif group == "nothing-to-restore":
+            wrong = [r for r in accepted if r.get("added_share", 0.0) > ADDED_LIMIT]
+        else:
+            wrong = accepted
+        out[group] = {"cases": len(rs), "refused": len(refused), "accepted": len(accepted), "accepted_wrong": len(wrong)}
     return out
 
 
@@ -172,7 +194,7 @@ def main(argv=None):
     parser.add_argument("--meshes", default=str(common.default_meshes()))
     parser.add_argument("--names", nargs="+", help="symmetric meshes (default: all with a reference plane)")
     parser.add_argument("--levels", type=int, nargs="+", default=[0, 25, 40])
-    parser.add_argument("--groups", nargs="+", default=["symmetric", "not-symmetric", "two-objects", "hand-plane"])
+    parser.add_argument("--groups", nargs="+", default=["symmetric", "not-symmetric", "two-objects", "hand-plane", "nothing-to-restore"])
     parser.add_argument("--work", default="bench-out/refusal", help="folder for the case inputs")
     parser.add_argument("--sweep", action="store_true", help="also tabulate other thresholds")
     parser.add_argument("--out", help="write all rows as JSON here")
@@ -191,6 +213,7 @@ def main(argv=None):
     generators = {
         "symmetric": lambda: symmetric_cases(meshes_dir, refs, names, args.levels),
         "hand-plane": lambda: hand_plane_cases(meshes_dir, refs, names),
+        "nothing-to-restore": lambda: nothing_to_restore_cases(meshes_dir, refs, names),
         "not-symmetric": lambda: other_cases(meshes_dir, sorted(planes_json.get("no_symmetry", {})), []),
         "two-objects": lambda: other_cases(meshes_dir, [], ["spot.obj", "max-planck.obj"]),
     }

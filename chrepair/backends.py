@@ -174,6 +174,74 @@ def manifold_union(parts):
     return manifold3d.Manifold.batch_boolean(list(parts), manifold3d.OpType.Add)
 
 
+def drop_sliver_shells(manifold, relative=1e-5):
+    """Remove shells whose volume is a negligible share of the whole.
+
+    Booleans of touching or overlapping solids (fragments united along their
+    break faces, an object and a mirrored piece overlapping in a thin shell)
+    can leave shells of no volume and microscopic cavities (inverted shells
+    of ~1e-6 of the object); they are removed or filled.  Real parts and real
+    cavities are far larger.
+
+    Returns
+    -------
+    manifold : manifold3d.Manifold
+    removed : int
+        Shells removed.
+    """
+    import manifold3d
+
+    parts = manifold.decompose()
+    if len(parts) <= 1:
+        return manifold, 0
+    total = sum(abs(p.volume()) for p in parts)
+    keep = [p for p in parts if abs(p.volume()) > relative * total]
+    return manifold3d.Manifold.compose(keep), len(parts) - len(keep)
+
+
+def self_intersecting_mask(V, F):
+    """Which faces intersect another face (MeshLab's per-face self-intersection test), ``(m,) bool``."""
+    ms = to_pymeshlab(V, F)
+    ms.compute_selection_by_self_intersections_per_face()
+    mask = np.asarray(ms.current_mesh().face_selection_array(), bool)
+    if mask.shape != (len(F),):
+        raise RuntimeError("pymeshlab changed the face count while testing self-intersections")
+    return mask
+
+
+def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
+    """MeshLab's isotropic explicit remeshing of the faces ``mask`` and ``rings`` rings around them.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    mask : (m,) bool
+    rings : int
+        Times the selection is dilated by one ring of faces.
+    target_length : float
+        Edge length aimed at.
+    max_distance : float
+        Largest distance the remeshed surface may move from the original.
+
+    Returns
+    -------
+    V, F : arrays
+        The whole mesh, the selected part remeshed.
+    """
+    import pymeshlab
+
+    # the selection goes in as face quality: pymeshlab has no setter for it
+    ms = pymeshlab.MeshSet()
+    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(V, np.float64), face_matrix=np.asarray(F, np.int32), f_scalar_array=np.asarray(mask, np.float64)))
+    ms.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
+    for _ in range(rings):
+        ms.apply_selection_dilatation()
+    ms.meshing_isotropic_explicit_remeshing(iterations=iterations, selectedonly=True, targetlen=pymeshlab.PureValue(float(target_length)),
+                                           featuredeg=60.0, maxsurfdist=pymeshlab.PureValue(float(max_distance)))
+    return from_pymeshlab(ms)
+
+
 def meshlab_repair_manifold(V, F):
     """MeshLab's repairs towards a closed 2-manifold: weld, drop duplicate faces, remove the
     extra faces of non-manifold edges, split non-manifold vertices, close the holes this

@@ -75,9 +75,12 @@ class CheckReport:
 
 def self_intersecting_faces(V, F):
     """Number of faces that intersect another face (pymeshlab)."""
-    ms = _backends.to_pymeshlab(V, F)
-    ms.compute_selection_by_self_intersections_per_face()
-    return int(ms.current_mesh().selected_face_number())
+    return int(self_intersecting_mask(V, F).sum())
+
+
+def self_intersecting_mask(V, F):
+    """Which faces intersect another face (MeshLab's test), ``(m,) bool``."""
+    return _backends.self_intersecting_mask(V, F)
 
 
 def min_wall_thickness(V, F, samples=4000, seed=0):

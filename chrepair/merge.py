@@ -22,7 +22,15 @@ from scipy.spatial import cKDTree
 
 from . import backends as _backends
 from . import mesh as _mesh
+from .breaks import break_faces
 from .errors import MeshError
+
+
+#: largest distance (bbox diagonals) of a break surface's vertices from its plane
+BREAK_TOLERANCE = 1e-4
+#: smallest break surface, as a share of its mesh's surface (as small as the
+#: smallest completion region, ``RepairOptions.min_area``: a finger's stump counts)
+BREAK_MIN_SHARE = 0.002
 
 
 class MergeError(RuntimeError):
@@ -81,6 +89,10 @@ class MergeResult:
     real_points : (k, 3) float
         Samples of the real input surface (fracture faces excluded): where
         data exists.  Later stages use it to tell real from invented surface.
+    on_break : (k,) bool
+        Which of ``real_points`` lie on a break surface of the input
+        (:func:`chrepair.breaks.break_faces`: a cut's cap, a break face no
+        other fragment covers), where the object ends because it was damaged.
     real_surface : (V, F) or None
         The real input surface itself, the mesh fragments without their
         fracture faces (None when every input is a point cloud): exact
@@ -97,31 +109,38 @@ class MergeResult:
     skipped: bool
     info: dict
     real_surface: object = None
+    on_break: object = None
+
+    def __post_init__(self):
+        if self.on_break is None:
+            self.on_break = np.zeros(len(self.real_points), bool)
+        if np.shape(self.on_break) != (len(self.real_points),):
+            raise ValueError("MergeResult: on_break must be one flag per real point")
 
 
-def _oriented_points(fragments, drop_fracture, tolerance, budget):
-    """Oriented samples of the real input surface, that surface as meshes, and the fracture faces dropped."""
-    masks = fracture_faces(fragments, tolerance) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)
+def _oriented_points(fragments, masks, budget):
+    """Oriented samples of the real input surface (without the fracture faces ``masks``), which lie on a break surface, and that surface as meshes."""
     total_area = sum(_mesh.surface_area(f.V, f.F) for f in fragments if f.is_mesh) or 1.0
-    Ps, Ns, surfaces, dropped = [], [], [], 0
+    Ps, Ns, Bs, surfaces = [], [], [], []
     for frag, mask in zip(fragments, masks):
         if frag.is_mesh:
             F = frag.F
             if _mesh.signed_volume(frag.V, F) < 0:
                 F = _mesh.flip_winding(F)
             if mask is not None:
-                dropped += int(mask.sum())
                 F = F[~mask]
                 if len(F) == 0:
                     continue
             count = max(500, int(budget * _mesh.surface_area(frag.V, F) / total_area))
-            P, N, _ = _mesh.sample_surface(frag.V, F, count, seed=5)
+            P, N, face = _mesh.sample_surface(frag.V, F, count, seed=5)
+            Bs.append(break_faces(frag.V, F, tolerance=BREAK_TOLERANCE * _mesh.bbox_diagonal(frag.V), min_share=BREAK_MIN_SHARE)[face])
             surfaces.append((frag.V, F))
         else:
             P, N = frag.V, frag.N
+            Bs.append(np.zeros(len(P), bool))
         Ps.append(P)
         Ns.append(N)
-    return np.concatenate(Ps), np.concatenate(Ns), surfaces, dropped
+    return np.concatenate(Ps), np.concatenate(Ns), np.concatenate(Bs), surfaces
 
 
 def estimate_normals(P, k=16):
@@ -137,7 +156,48 @@ def estimate_normals(P, k=16):
     return N
 
 
-def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.03, points=200000):
+def exact_union(fragments, poisson_parts):
+    """The closed mesh fragments united exactly (manifold3d), or None with the reason it cannot stand for them.
+
+    Screened Poisson smooths the scanned detail everywhere.  Where every
+    fragment is a closed mesh and they overlap or touch where they join,
+    their union is the object's real surface exactly.  It is not used when it
+    falls into more parts than the Poisson surface ``poisson_parts`` (the
+    fragments leave gaps between them, which Poisson bridges), or when,
+    welded by position as an STL reader welds it, it crosses itself more
+    than the fragments do (a boolean of fragments that share their break
+    planes exactly can leave pinched sheets along the joins).
+
+    Returns
+    -------
+    (V, F) or None
+    info : dict
+        ``exact``: whether the union is used; ``exact_reason`` when not.
+    """
+    if not all(f.is_mesh and is_watertight_manifold(f.V, f.F) for f in fragments):
+        return None, {"exact": False, "exact_reason": "not every fragment is a closed mesh"}
+    try:
+        parts = [_backends.to_manifold(f.V, f.F if _mesh.signed_volume(f.V, f.F) > 0 else _mesh.flip_winding(f.F), f.name) for f in fragments]
+    except MeshError as exc:
+        return None, {"exact": False, "exact_reason": str(exc)}
+    import manifold3d
+
+    union, slivers = _backends.drop_sliver_shells(_backends.manifold_union(parts))
+    if union.status() != manifold3d.Error.NoError or union.is_empty():
+        return None, {"exact": False, "exact_reason": f"manifold3d: {union.status().name}"}
+    pieces = len(union.decompose())
+    if pieces > poisson_parts:
+        return None, {"exact": False, "exact_reason": f"the fragments leave gaps: their union has {pieces} parts, the Poisson surface bridging them {poisson_parts}"}
+    V, F = _backends.from_manifold(union)
+    Vw, inverse = np.unique(V, axis=0, return_inverse=True)
+    crossing = int(_backends.self_intersecting_mask(Vw, inverse.reshape(-1)[F]).sum())
+    own = sum(int(_backends.self_intersecting_mask(f.V, f.F).sum()) for f in fragments)
+    if crossing > own:
+        return None, {"exact": False, "exact_reason": f"the union has {crossing} self-intersecting faces, the fragments {own}"}
+    return (V, F), {"exact": True, "sliver_shells_removed": slivers}
+
+
+def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.03, points=200000, exact=True):
     """Merge fragments into one watertight, 2-manifold mesh.
 
     Parameters
@@ -154,6 +214,9 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         from the input points are removed.
     points : int
         Number of oriented points sampled from mesh fragments.
+    exact : bool
+        When every fragment is a closed mesh and they join without gaps, use
+        their union (:func:`exact_union`) instead of Poisson's surface.
 
     Returns
     -------
@@ -170,11 +233,14 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         frag = fragments[0]
         if is_watertight_manifold(frag.V, frag.F):
             F = frag.F if _mesh.signed_volume(frag.V, frag.F) > 0 else _mesh.flip_winding(frag.F)
-            P, _, _ = _mesh.sample_surface(frag.V, F, 100000, seed=5)
-            return MergeResult(frag.V, F, P, True, {"skipped": "single watertight mesh used as is"}, (frag.V, F))
+            P, _, face = _mesh.sample_surface(frag.V, F, 100000, seed=5)
+            on_break = break_faces(frag.V, F, tolerance=BREAK_TOLERANCE * diag, min_share=BREAK_MIN_SHARE)[face]
+            return MergeResult(frag.V, F, P, True, {"skipped": "single watertight mesh used as is"}, (frag.V, F), on_break)
     # point clouds without normals get estimated ones, on copies: the caller's fragments stay as given
     fragments = [dataclasses.replace(f, N=estimate_normals(f.V)) if not f.is_mesh and f.N is None else f for f in fragments]
-    P, N, surfaces, dropped = _oriented_points(fragments, drop_fracture, 0.005 * diag, points)
+    masks = fracture_faces(fragments, 0.005 * diag) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)
+    dropped = sum(int(m.sum()) for m in masks if m is not None)
+    P, N, on_break, surfaces = _oriented_points(fragments, masks, points)
     ms = _backends.to_pymeshlab(P, None, N)
     # one thread: with two, the reconstruction differs in its last bits from run
     # to run (and was not faster on two cores)
@@ -212,6 +278,12 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         "components": int(len(keep_comp)),
         "repaired_to_manifold": repaired,
     }
+    if exact:
+        exact_mesh, exact_info = exact_union(fragments, len(keep_comp))
+        info.update(exact_info)
+        if exact_mesh is not None:
+            V, F = exact_mesh
+            info["components"] = int(len(np.unique(_mesh.component_labels(F, len(V))[np.unique(F)])))
     every_mesh = all(f.is_mesh for f in fragments)
-    return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None)
+    return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None, on_break)
 

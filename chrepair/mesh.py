@@ -367,6 +367,61 @@ def flip_winding(F):
     return np.ascontiguousarray(F[:, ::-1])
 
 
+def collapse_short_edges(V, F, length=0.0, rounds=4):
+    """Collapse the edges no longer than ``length`` and drop the faces that become degenerate.
+
+    Rounding coordinates to float32, as STL stores them, can put both ends
+    of a sliver edge at one position, and an STL reader then welds them into
+    a zero-area face whose edges count three or four faces; the slivers a
+    boolean leaves along its seams cross their neighbours.  Collapsing such
+    edges first (each group of joined vertices keeps its lowest index's
+    position) leaves the faces around them intact.  A collapse that would
+    make an edge open or non-manifold is not made: the short edges at its
+    vertices are kept, and the rest collapsed again.
+
+    Returns
+    -------
+    V : (n, 3) float
+    F : (k, 3) int
+        Without the collapsed faces and the unreferenced vertices.
+    collapsed : int
+        Edges collapsed.
+
+    Example
+    -------
+    >>> V = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 0], [0, 1, 0]], float)
+    >>> F = np.array([[0, 1, 3], [1, 2, 3]])
+    >>> V2, F2, n = collapse_short_edges(V, F)
+    >>> len(V2), F2.tolist(), n
+    (3, [[0, 1, 2]], 1)
+    """
+    V = np.asarray(V, float)
+    F = np.asarray(F, np.int64)
+    n = len(V)
+    edges = edges_unique(F)
+    short = edges[np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1) <= length]
+    before = EdgeTable(F).counts()
+    kept = np.zeros(n, bool)
+    for _ in range(rounds):
+        short = short[~(kept[short[:, 0]] | kept[short[:, 1]])]
+        if len(short) == 0:
+            return V, F, 0
+        graph = sp.coo_matrix((np.ones(len(short)), (short[:, 0], short[:, 1])), shape=(n, n))
+        _, label = sp.csgraph.connected_components(graph, directed=False)
+        first = np.full(label.max() + 1, n, np.int64)
+        np.minimum.at(first, label, np.arange(n))
+        rep = first[label]
+        F2 = rep[F]
+        F2 = F2[(F2[:, 0] != F2[:, 1]) & (F2[:, 1] != F2[:, 2]) & (F2[:, 0] != F2[:, 2])]
+        table = EdgeTable(F2)
+        if table.counts()[:2] <= before[:2]:
+            used, F2 = np.unique(F2, return_inverse=True)
+            return V[used], F2.reshape(-1, 3), int(len(short))
+        bad = np.unique(table.edges()[table.count != 2])
+        kept |= np.isin(rep, bad)
+    return V, F, 0
+
+
 def separate_coincident_vertices(V, F, distance):
     """Move apart distinct vertices that share a position, each towards the centroid of its faces.
 

@@ -22,14 +22,17 @@ from . import mesh as _mesh
 from ._json import jsonable
 from .align import align_reflection, apply_transform, reflect_mesh
 from .check import check_mesh, is_solid
+from .seams import clean_seams, welded
 from .io import load_inputs, write_text_atomic
 from .merge import merge
 from .planes import reflection_matrix
 from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence
-from .union import UnionError, compose_replica, invented_faces
+from .union import UnionError, compose_replica, replaceable_faces
 from .verdict import REFUSED, REPAIRED, Reason, Thresholds, Verdict, addition_reasons, alignment_reasons, plane_reasons, print_reasons, separate_objects
 
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
+#: edges shorter than this (bbox diagonals) are collapsed in the written replica: seam slivers
+SHORT_EDGE = 2e-5
 OUTPUT_FILES = ("replica.stl", "replica.3mf", "replica.ply", "overlay.ply", "overlay.glb", "deviation.ply", "before_after.png", "report.json")
 
 
@@ -234,7 +237,7 @@ def repair(inputs, outdir, options=None):
     run.judge(separate_objects(O_V, O_F, options.thresholds))
 
     # Poisson's bridges over missing parts are not data: the detector leaves them out
-    invented = invented_faces(O_V, O_F, merged.real_points, options.tau * diag)
+    invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag)
     planes, reasons = _choose_planes(O_V, O_F, options, run.timings, None if merged.skipped else invented)
     run.report.planes = [p.to_dict() for p in planes]
     run.judge(reasons, final=not planes)
@@ -248,7 +251,7 @@ def repair(inputs, outdir, options=None):
     t0 = time.perf_counter()
     V, F, regions, union_info = compose_replica(
         O_V, O_F, reflections, merged.real_points, options.tau * diag, options.min_height * diag, options.min_area * _mesh.surface_area(O_V, O_F),
-        invented_O=invented,
+        invented_O=invented, replaceable_O=replaceable,
     )
     run.timings["union"] = time.perf_counter() - t0
     run.report.regions = [[r.to_dict() for r in rs] for rs in regions]
@@ -256,9 +259,10 @@ def repair(inputs, outdir, options=None):
     run.judge(addition_reasons(_parts(O_V, O_F), _parts(V, F)))
 
     t0 = time.perf_counter()
+    Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info)
+    V = Vmm / scale  # the replica as written, in input units
     added = _distance_to_real(merged, V[F].mean(axis=1)) > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
-    Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info)
     run.timings["check"] = time.perf_counter() - t0
     run.report.volumes = {
         # signed volumes of the mesh inputs (meaningful for closed fragments)
@@ -268,7 +272,11 @@ def repair(inputs, outdir, options=None):
     }
     run.report.areas = {"merged": _mesh.surface_area(O_V, O_F), "replica": _mesh.surface_area(V, F), "added": _export.surface_area_of(V, F, added)}
     run.report.check = check.to_dict()
-    run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in print_reasons(check)], bool(run.overridden), check.printable).to_dict()
+    input_crossing = None
+    if check.self_intersecting_faces:  # is it the input's own defect?
+        input_crossing = int(_backends.self_intersecting_mask(*welded(O_V, O_F)).sum())
+        run.report.check["input_self_intersecting_faces"] = input_crossing
+    run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in print_reasons(check, input_crossing)], bool(run.overridden), check.printable).to_dict()
     run.report.files = list(OUTPUT_FILES)
     report = run.report
     json.dumps(report.to_dict())  # fails here, before any file is written, if not serialisable
@@ -356,17 +364,24 @@ def _checked_replica(V, F, scale, diag, union_info):
     """The replica in output units as written (float32), its check and the warnings of that check.
 
     The replica must be a valid closed solid as computed (float64), or
-    :class:`UnionError`.  STL stores float32 coordinates, and rounding can
-    make distinct vertices coincide (they are moved apart by 1e-6 of the
-    diagonal first) or flip a sliver triangle: the written geometry is
-    checked and reported, and its defects are warnings.
+    :class:`UnionError`.  It is then made ready for STL, which stores float32
+    coordinates and is welded by position when read: edges shorter than
+    ``SHORT_EDGE`` (seam slivers, or both ends rounded to one position) are
+    collapsed, distinct vertices that share a position are moved apart by
+    1e-6 of the diagonal, and faces that cross their neighbours are remeshed
+    locally (:mod:`chrepair.seams`).  The written geometry is checked and
+    reported; its defects are warnings and make the replica not printable.
     """
     solid, fields = is_solid(V * scale, F)
     if not solid:
         raise UnionError(f"the replica is not a valid closed solid: {fields}")
     Vmm = (V * scale).astype(np.float32).astype(np.float64)
+    Vmm, F, collapsed = _mesh.collapse_short_edges(Vmm, F, SHORT_EDGE * diag * scale)
     Vmm, F, rounded_apart = _mesh.separate_coincident_vertices(Vmm, F, 1e-6 * diag * scale)
     Vmm = Vmm.astype(np.float32).astype(np.float64)
+    Vmm, F, seams = clean_seams(Vmm, F, diag * scale)
+    union_info["seams"] = seams.to_dict()
+    union_info["short_edges_collapsed"] = int(collapsed)
     union_info["coincident_after_rounding_separated"] = int(rounded_apart)
     check = check_mesh(Vmm, F)
     warnings = []

@@ -10,14 +10,23 @@ wherever it bulges outside the mirrored surface.  Instead the replica is
 where ``K`` covers only the regions where the mirror image brings evidence
 the input lacks:
 
+- *replaceable* faces of ``O``: invented surface (a Poisson bridge or cap
+  ``C``: faces far from every real point) and break surfaces of the input (a
+  cut's cap, a fragment's uncovered break face: ``chrepair.breaks``).  The
+  rest of ``O`` is original surface, which the mirror image never replaces;
 - *evidence* ``S``: faces of ``R`` far (> ``tau``) from every real input
-  point, that lie outside ``O`` or whose closest point on ``O`` is invented
-  surface (a Poisson cap ``C``: faces of ``O`` far from real points);
-- connected pieces of ``S`` that are thin (height < ``min_height``) or
-  small are asymmetry of the object, not missing data, and are dropped;
-- each remaining piece gives a convex hull of its vertices, their closest
-  points on ``O``, and the invented faces of ``O`` it covers; ``K`` is the
-  union of those hulls.
+  point, that lie outside ``O`` or whose closest point on ``O`` is invented;
+- a connected piece of ``S`` counts only when it is *seated* on replaceable
+  surface (at least ``SEATED_SHARE``, a quarter, of its area has its closest
+  point of ``O`` there): a mirror
+  image bulging out over original surface is asymmetry of the object (a
+  plinth, hair, a raised arm), not missing data;
+- pieces that are thin (height < ``min_height``) or small are dropped too;
+- each remaining piece is split by a grid into patches, and each patch gives
+  a convex hull of its vertices, their closest points on ``O``, and the
+  invented faces of ``O`` it covers; ``K`` is the union of those hulls (one
+  hull per piece would reach across concave parts of the object and replace
+  original surface there).
 
 Outside ``K`` the replica is the input, face for face; inside ``K`` it is the
 mirror image, invented caps included in ``K`` are replaced.
@@ -44,9 +53,20 @@ class CompletionRegion:
     area: float
     height: float
     hull_volume: float
+    #: share of its area over replaceable surface of the object
+    seated: float = 1.0
+    #: convex hulls ``K`` is made of for this piece
+    patches: int = 1
 
     def to_dict(self):
         return dataclasses.asdict(self)
+
+
+#: share of a piece of evidence's area that must lie over replaceable surface
+SEATED_SHARE = 0.25
+#: edges shorter than this (bbox diagonals) are collapsed after the booleans:
+#: the seams' sliver triangles, which welding in float32 (STL) would fold
+WELD_TOLERANCE = 1e-5
 
 
 def invented_faces(O_V, O_F, real_points, tau):
@@ -54,7 +74,45 @@ def invented_faces(O_V, O_F, real_points, tau):
     return cKDTree(real_points).query(O_V[O_F].mean(axis=1))[0] > tau
 
 
-def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, overlap=None, invented_O=None):
+def replaceable_faces(O_V, O_F, real_points, on_break, tau):
+    """Faces of ``O`` the mirror image may replace: invented, or nearest to a break surface of the input.
+
+    Parameters
+    ----------
+    O_V : (n, 3) float
+    O_F : (m, 3) int
+    real_points : (k, 3) float
+        Samples of the real input surface.
+    on_break : (k,) bool
+        Which samples lie on a break surface (``MergeResult.on_break``).
+    tau : float
+        Far-from-data distance.
+
+    Returns
+    -------
+    invented : (m,) bool
+        Farther than ``tau`` from every real point.
+    replaceable : (m,) bool
+        Invented, or whose nearest real point is on a break surface.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 0, 0], [6, 0, 0], [5, 1, 0]], float)
+    >>> F = np.array([[0, 1, 2], [3, 4, 5]])
+    >>> invented, replaceable = replaceable_faces(V, F, np.array([[0.3, 0.3, 0.0]]), np.array([True]), 0.1)
+    >>> invented.tolist(), replaceable.tolist()
+    ([False, True], [True, True])
+    """
+    on_break = np.asarray(on_break, bool)
+    if on_break.shape != (len(real_points),):
+        raise ValueError("replaceable_faces: on_break must be one flag per real point")
+    dist, nearest = cKDTree(real_points).query(O_V[O_F].mean(axis=1))
+    invented = dist > tau
+    return invented, invented | on_break[nearest]
+
+
+def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, overlap=None, invented_O=None, replaceable_O=None, patch_size=None):
     """The hulls ``K`` where the reflection ``R`` fills data missing from ``O``.
 
     Parameters
@@ -73,6 +131,12 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         ... and have at least this area.
     invented_O : (m,) bool, optional
         :func:`invented_faces` of ``O``, when the caller has it already.
+    replaceable_O : (m,) bool, optional
+        :func:`replaceable_faces` of ``O``; by default only the invented
+        faces (every face of the input is original surface).
+    patch_size : float, optional
+        Edge of the grid cells a piece is split into, one convex hull per
+        cell (default ``2 * min_height``).
 
     Returns
     -------
@@ -84,6 +148,10 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     real_tree = cKDTree(real_points)
     if invented_O is None:
         invented_O = invented_faces(O_V, O_F, real_points, tau)
+    if replaceable_O is None:
+        replaceable_O = invented_O
+    if patch_size is None:
+        patch_size = 2.0 * min_height
     R_centroids = R_V[R_F].mean(axis=1)
     d_real_R = real_tree.query(R_centroids)[0]
     _, nearest_face, sd_O = _backends.closest_on_surface(O_V, O_F, R_centroids, signed=True)
@@ -96,60 +164,74 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         faces = idx[labels == lab]
         area = float(R_areas[faces].sum())
         height = float(d_real_R[faces].max())
-        if height < min_height or area < min_area:
+        seated = float(R_areas[faces][replaceable_O[nearest_face[faces]]].sum()) / max(area, 1e-300)
+        if height < min_height or area < min_area or seated < SEATED_SHARE:
             continue
-        verts = np.unique(R_F[faces])
-        pts = [R_V[verts]]
-        closest, _, _ = _backends.closest_on_surface(O_V, O_F, R_V[verts], signed=False)
-        # Reach a little past O's surface so the hull overlaps O in volume
-        # instead of touching it (exact contact leaves coincident, pinched
-        # geometry in the boolean).
-        step = closest - R_V[verts]
-        length = np.linalg.norm(step, axis=1, keepdims=True)
-        pts.append(closest + overlap * step / np.maximum(length, 1e-300))
-        # invented caps of O under this piece are replaced with it
-        hit = np.unique(nearest_face[faces])
-        hit = hit[invented_O[hit]]
-        if len(hit):
-            cap_labels = np.unique(invented_labels[np.searchsorted(invented_idx, hit)])
-            cap_faces = invented_idx[np.isin(invented_labels, cap_labels)]
-            pts.append(O_V[np.unique(O_F[cap_faces])])
-        hull = _backends.manifold_hull(np.concatenate(pts))
-        if hull.is_empty():
+        piece_hulls = _patch_hulls(O_V, O_F, R_V, R_F, faces, overlap, patch_size, _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels))
+        if not piece_hulls:
             continue
-        hulls.append(hull)
-        regions.append(CompletionRegion(int(len(faces)), area, height, float(hull.volume())))
+        hulls += piece_hulls
+        hull_volume = float(_backends.manifold_union(piece_hulls).volume())
+        regions.append(CompletionRegion(int(len(faces)), area, height, hull_volume, seated, len(piece_hulls)))
     return hulls, regions
 
 
-def _grown(hull, distance):
-    """A convex manifold scaled about its centre so its faces move out by at least ``distance``."""
-    box = np.asarray(hull.bounding_box(), float)
-    lo, hi = box[:3], box[3:]
-    center = 0.5 * (lo + hi)
-    half = np.maximum(0.5 * (hi - lo), 1e-12)
-    factor = 1.0 + distance / half
-    return hull.translate((-center).tolist()).scale(factor.tolist()).translate(center.tolist())
+def _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels):
+    """The invented faces of ``O`` in the caps (connected invented regions) that a piece of evidence lies over."""
+    hit = np.unique(nearest_face[faces])
+    hit = hit[invented_O[hit]]
+    if not len(hit):
+        return np.zeros(0, int)
+    cap_labels = np.unique(invented_labels[np.searchsorted(invented_idx, hit)])
+    return invented_idx[np.isin(invented_labels, cap_labels)]
 
 
-def _drop_slivers(manifold, relative=1e-5):
-    """Remove shells whose volume is a negligible share of the whole.
+def _patch_hulls(O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_faces):
+    """Convex hulls filling the space between one piece of evidence and ``O``, a hull per grid cell.
 
-    The thin overlap between the object and the mirrored piece can leave
-    microscopic cavities (inverted shells of volume ~1e-6 of the object);
-    they are filled.  Real parts and real cavities are far larger.
+    The faces of the piece are grouped by the grid cell (edge
+    ``patch_size``) of their centroid.  Each group's hull holds its
+    vertices, their closest points on ``O`` pushed ``overlap`` past it (so
+    the hull overlaps ``O`` in volume instead of touching it, which would
+    leave pinched geometry), and the invented cap faces of ``O`` nearest to
+    the group.  Neighbouring groups share the vertices of the edges between
+    them, so their hulls meet.  One hull for the whole piece would reach
+    across concave parts of the object and replace original surface there.
     """
-    import manifold3d
+    C = R_V[R_F[faces]].mean(axis=1)
+    _, group = np.unique(np.floor(C / patch_size).astype(np.int64), axis=0, return_inverse=True)
+    group = group.ravel()
+    verts, corner = np.unique(R_F[faces], return_inverse=True)
+    corner = corner.reshape(-1, 3)
+    closest, _, _ = _backends.closest_on_surface(O_V, O_F, R_V[verts], signed=False)
+    step = closest - R_V[verts]
+    length = np.linalg.norm(step, axis=1, keepdims=True)
+    below = closest + overlap * step / np.maximum(length, 1e-300)
+    cap_group = group[cKDTree(C).query(O_V[O_F[cap_faces]].mean(axis=1))[1]] if len(cap_faces) else np.zeros(0, int)
+    hulls = []
+    for g in range(int(group.max()) + 1):
+        ids = np.unique(corner[group == g])
+        pts = [R_V[verts[ids]], below[ids], O_V[np.unique(O_F[cap_faces[cap_group == g]])]]
+        hull = _backends.manifold_hull(np.concatenate(pts))
+        if not hull.is_empty():
+            hulls.append(hull)
+    return hulls
 
-    parts = manifold.decompose()
-    if len(parts) <= 1:
-        return manifold, 0
-    total = sum(abs(p.volume()) for p in parts)
-    keep = [p for p in parts if abs(p.volume()) > relative * total]
-    return manifold3d.Manifold.compose(keep), len(parts) - len(keep)
+
+def _grown(hull, distance):
+    """A convex manifold whose faces all move out by at least ``distance``.
+
+    The hull of its vertices offset to the 8 corners of a cube of half-edge
+    ``distance`` (the Minkowski sum with the cube, which holds the ball of
+    that radius).  Scaling about the centre would stretch a thin, oblique
+    hull far beyond ``distance`` along its length.
+    """
+    P = np.asarray(hull.to_mesh().vert_properties, float)[:, :3]
+    corners = distance * np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    return _backends.manifold_hull((P[:, None, :] + corners[None]).reshape(-1, 3))
 
 
-def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None, invented_O=None):
+def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None, invented_O=None, replaceable_O=None):
     """``(O − K) ∪ (R ∩ K)`` for each aligned reflection ``R`` in turn.
 
     Parameters
@@ -158,7 +240,7 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
         Watertight, outward object.
     reflections : list of (V, F)
         Aligned reflections (outward).
-    real_points, tau, min_height, min_area, invented_O
+    real_points, tau, min_height, min_area, invented_O, replaceable_O
         See :func:`completion_regions`.
 
     Returns
@@ -176,18 +258,20 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
         When manifold3d rejects an input or the result.
     """
     if weld_tolerance is None:
-        weld_tolerance = 1e-7 * _mesh.bbox_diagonal(O_V)
+        weld_tolerance = WELD_TOLERANCE * _mesh.bbox_diagonal(O_V)
     grow = 0.1 * tau
     try:
         replica = _backends.to_manifold(O_V, O_F, "merged mesh")
         all_regions = []
         for k, (R_V, R_F) in enumerate(reflections):
             R = _backends.to_manifold(R_V, R_F, f"reflection {k}")
-            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, invented_O=invented_O)
+            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, invented_O=invented_O, replaceable_O=replaceable_O)
             all_regions.append(regions)
             if not hulls:
                 continue
-            K = _backends.manifold_union(hulls)
+            # neighbouring hulls share faces; grown a little they overlap in
+            # volume instead, and their union has no coincident inner faces
+            K = _backends.manifold_union([_grown(h, 0.2 * grow) for h in hulls])
             # R is clipped by a slightly larger K, so the mirrored piece
             # overlaps the remaining object in a thin shell instead of
             # sharing K's faces with it (shared faces leave pinched seams).
@@ -202,7 +286,7 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
     # error apart; simplifying within a negligible tolerance removes them, so
     # welding by position (as slicers do) keeps the mesh 2-manifold.
     replica = replica.simplify(weld_tolerance) if weld_tolerance > 0 else replica
-    replica, dropped = _drop_slivers(replica)
+    replica, dropped = _backends.drop_sliver_shells(replica)
     if replica.status() != manifold3d.Error.NoError:
         raise UnionError(f"manifold3d union failed: {replica.status().name}")
     if replica.is_empty():

@@ -158,15 +158,20 @@ def addition_reasons(merged_parts, replica_parts):
     return []
 
 
-def print_reasons(check):
-    """Why a replica is not printable (an empty list when it is)."""
+def print_reasons(check, input_crossing=None):
+    """Why a replica is not printable (an empty list when it is).
+
+    ``input_crossing``: self-intersecting faces of the input itself, when
+    counted (a replica keeps the input's own defects where it is the input).
+    """
     reasons = []
     if not check.solid:
         reasons.append(Reason("not-a-solid", f"the written replica is not a closed solid once welded: {check.open_edges} open, "
                               f"{check.non_manifold_edges} non-manifold edges, {check.reversed_facets} reversed facets, "
                               f"manifold3d {check.manifold3d_status}"))
     if check.self_intersecting_faces:
-        reasons.append(Reason("self-intersecting", f"{check.self_intersecting_faces} of {check.faces} faces intersect another face",
+        own = "" if input_crossing is None else f" (the input itself has {input_crossing})"
+        reasons.append(Reason("self-intersecting", f"{check.self_intersecting_faces} of {check.faces} faces intersect another face{own}",
                               check.self_intersecting_faces, 0))
     return reasons
 

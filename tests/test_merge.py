@@ -1,5 +1,6 @@
-"""Fracture faces on fragments whose break surfaces are known."""
+"""Merging fragments: fracture faces on fragments whose break surfaces are known, and the exact union of closed fragments."""
 import numpy as np
+import pytest
 import trimesh
 
 from chrepair.io import Fragment
@@ -49,3 +50,46 @@ def test_a_point_cloud_neighbour_is_tested_against_its_points_and_normals():
     assert masks[1] is None  # nothing to drop from a point cloud
     x = left[0][left[1]].mean(axis=1)[:, 0]
     assert masks[0][np.abs(x) < 1e-9].all() and not masks[0][x < -0.2].any()
+
+
+def _ball_pieces(gap):
+    """An ellipsoid cut by the plane x = 0 into two closed halves, the right one moved ``gap`` to the right."""
+    import manifold3d
+
+    from chrepair import backends
+
+    ball = manifold3d.Manifold.sphere(1.0, 64).scale([1.5, 1.0, 0.8])
+    left, right = ball.split_by_plane([-1.0, 0.0, 0.0], 0.0)
+    return backends.from_manifold(left), backends.from_manifold(right.translate([gap, 0.0, 0.0])), ball.volume()
+
+
+def test_closed_fragments_keep_their_surface_exactly():
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.merge import merge
+
+    left, right, _ = _ball_pieces(-0.002)  # overlapping a little where they join, as scanned pieces do
+    union = backends.manifold_union([backends.to_manifold(*left), backends.to_manifold(*right)])
+    result = merge([Fragment("left", *left), Fragment("right", *right)], depth=6)
+    assert result.info["exact"] and result.info["components"] == 1
+    # every vertex of the merged mesh is on a fragment, and the volume is their union's
+    _, _, d_left = backends.closest_on_surface(*left, result.V, signed=False)
+    _, _, d_right = backends.closest_on_surface(*right, result.V, signed=False)
+    assert np.minimum(d_left, d_right).max() < 1e-6  # float32 closest points
+    assert M.signed_volume(result.V, result.F) == pytest.approx(union.volume(), rel=1e-9)
+    backends.to_manifold(result.V, result.F)
+    # Poisson alone smooths the surface: this is what exact=False gives
+    smooth = merge([Fragment("left", *left), Fragment("right", *right)], depth=6, exact=False)
+    _, _, d = backends.closest_on_surface(*left, smooth.V[smooth.V[:, 0] < -0.2], signed=False)
+    assert "exact" not in smooth.info and d.max() > 1e-3
+
+
+def test_fragments_with_a_slit_between_them_are_bridged_by_poisson_and_say_so():
+    from chrepair import backends
+    from chrepair.merge import merge
+
+    left, right, _ = _ball_pieces(0.01)  # a slit of 0.25 % of the diagonal
+    result = merge([Fragment("left", *left), Fragment("right", *right)], depth=7)
+    assert not result.info["exact"] and "gaps" in result.info["exact_reason"]
+    assert result.info["components"] == 1  # Poisson closed the slit
+    backends.to_manifold(result.V, result.F)

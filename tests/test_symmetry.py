@@ -339,7 +339,7 @@ def _damaged(mesh_path, reference_planes, name, level, kind):
 
 def test_cut_caps_are_found_flat_and_spherical(mesh_path, reference_planes):
     from chrepair import mesh as M
-    from chrepair.symmetry.caps import flat_regions, spherical_regions
+    from chrepair.breaks import flat_regions, spherical_regions
 
     # a half-space cut leaves one flat cap, in the cutting plane
     V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "cheburashka.obj", 40, "broken-half-15")

@@ -1,16 +1,18 @@
 """Completion where data is missing, on a shape whose missing part is known exactly.
 
 The object is a 2 x 2 x 2 box with a 1 x 1 x 1 wing on its left (x < -1);
-its mirror image across x = 0 brings the wing on the right, which is missing.
+its mirror image across x = 0 brings the wing on the right, which is missing
+when the box's right face (x = 1) is where it broke off, and is asymmetry of
+the object when that face is original surface.
 """
 import manifold3d
 import numpy as np
 import pytest
 
-from chrepair import backends
+from chrepair import backends, breaks
 from chrepair import mesh as M
 from chrepair.align import reflect_mesh
-from chrepair.union import completion_regions, compose_replica
+from chrepair.union import completion_regions, compose_replica, replaceable_faces
 
 
 def _box(lo, hi):
@@ -24,6 +26,11 @@ def _winged(wing_length):
     return backends.from_manifold(body + wing)
 
 
+def _right_face(V, F):
+    """The faces on the box's right side, x = 1: where the missing wing broke off."""
+    return np.abs(V[F][:, :, 0] - 1.0).max(axis=1) < 1e-9
+
+
 def _lengths(V):
     diag = M.bbox_diagonal(V)
     return {"tau": 0.01 * diag, "min_height": 0.03 * diag}
@@ -35,12 +42,14 @@ def test_the_missing_wing_is_one_region_and_the_replica_has_both_wings():
     R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
     L = _lengths(O_V)
     min_area = 0.002 * M.surface_area(O_V, O_F)
-    hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real, L["tau"], L["min_height"], min_area)
-    assert len(hulls) == len(regions) == 1
+    broken = _right_face(O_V, O_F)
+    hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real, L["tau"], L["min_height"], min_area, replaceable_O=broken)
+    assert len(regions) == 1
     region = regions[0]
+    assert region.patches == len(hulls) > 1
     # the wing's end and four sides (area 5), reaching 1 beyond the data
     assert region.area == pytest.approx(5.0, rel=0.05) and region.height == pytest.approx(1.0, rel=0.05)
-    V, F, _, info = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], min_area)
+    V, F, _, info = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], min_area, replaceable_O=broken)
     backends.to_manifold(V, F)
     assert M.signed_volume(V, F) == pytest.approx(10.0, rel=1e-4)  # body 8, two wings
     lo, hi = V.min(axis=0), V.max(axis=0)
@@ -51,14 +60,31 @@ def test_the_missing_wing_is_one_region_and_the_replica_has_both_wings():
     assert d.max() < 1e-6
 
 
-def test_a_stub_lower_than_min_height_is_asymmetry_not_missing_data():
-    O_V, O_F = _winged(0.05)  # 0.05 long, min_height is 0.03 x diagonal (about 0.09)
+def test_a_wing_over_original_surface_is_asymmetry_and_is_never_mirrored_in():
+    O_V, O_F = _winged(1.0)
     real, _, _ = M.sample_surface(O_V, O_F, 40000, seed=1)
     R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
     L = _lengths(O_V)
     hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real, L["tau"], L["min_height"], 0.0)
     assert hulls == [] and regions == []
-    V, F, all_regions, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.0)
+    # only part of the right face broken: the piece is not seated on it, nothing is added
+    C = O_V[O_F].mean(axis=1)
+    corner = _right_face(O_V, O_F) & (C[:, 1] > 0.4) & (C[:, 2] > 0.4)
+    hulls, _ = completion_regions(O_V, O_F, R_V, R_F, real, L["tau"], L["min_height"], 0.0, replaceable_O=corner)
+    assert hulls == []
+    V, F, _, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.0, replaceable_O=corner)
+    assert M.signed_volume(V, F) == pytest.approx(M.signed_volume(O_V, O_F), rel=1e-9)
+
+
+def test_a_stub_lower_than_min_height_is_asymmetry_not_missing_data():
+    O_V, O_F = _winged(0.05)  # 0.05 long, min_height is 0.03 x diagonal (about 0.09)
+    real, _, _ = M.sample_surface(O_V, O_F, 40000, seed=1)
+    R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
+    L = _lengths(O_V)
+    broken = _right_face(O_V, O_F)
+    hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real, L["tau"], L["min_height"], 0.0, replaceable_O=broken)
+    assert hulls == [] and regions == []
+    V, F, all_regions, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.0, replaceable_O=broken)
     assert all_regions == [[]] and M.signed_volume(V, F) == pytest.approx(M.signed_volume(O_V, O_F), rel=1e-9)
 
 
@@ -67,5 +93,37 @@ def test_a_symmetric_object_gets_nothing_added():
     real, _, _ = M.sample_surface(O_V, O_F, 40000, seed=1)
     R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
     L = _lengths(O_V)
-    hulls, _ = completion_regions(O_V, O_F, R_V, R_F, real, L["tau"], L["min_height"], 0.0)
+    everywhere = np.ones(len(O_F), bool)
+    hulls, _ = completion_regions(O_V, O_F, R_V, R_F, real, L["tau"], L["min_height"], 0.0, replaceable_O=everywhere)
     assert hulls == []
+
+
+def _bumped_ellipsoid():
+    """An ellipsoid (semi-axes 2, 1, 1) with a bump on its upper left: symmetric across x = 0 but for the bump."""
+    body = manifold3d.Manifold.sphere(1.0, 96).scale([2.0, 1.0, 1.0])
+    bump = manifold3d.Manifold.sphere(1.0, 48).scale([0.35, 0.3, 0.4]).translate([-0.8, 0.0, 0.9])
+    return body + bump
+
+
+def test_a_cut_end_is_restored_and_the_bump_over_original_surface_is_not_mirrored():
+    whole = _bumped_ellipsoid()
+    cut = whole - _box([1.4, -2, -2], [3, 2, 2])  # the right end broken off: a flat cap at x = 1.4
+    O_V, O_F = backends.from_manifold(cut)
+    real, _, face = M.sample_surface(O_V, O_F, 60000, seed=1)
+    on_break = breaks.break_faces(O_V, O_F, tolerance=1e-4 * M.bbox_diagonal(O_V))
+    # the cap is the only break surface: neither the ellipsoid nor the bump is a sphere
+    C = O_V[O_F].mean(axis=1)
+    assert on_break[np.abs(C[:, 0] - 1.4) < 1e-9].all() and not on_break[C[:, 0] < 1.3].any()
+    L = _lengths(O_V)
+    invented, replaceable = replaceable_faces(O_V, O_F, real, on_break[face], L["tau"])
+    assert not invented.any()
+    R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
+    V, F, regions, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.002 * M.surface_area(O_V, O_F),
+                                       invented_O=invented, replaceable_O=replaceable)
+    backends.to_manifold(V, F)
+    assert len(regions[0]) == 1 and regions[0][0].seated > 0.9
+    # the end is back: the replica is the whole object, with one bump
+    assert M.signed_volume(V, F) == pytest.approx(whole.volume(), rel=2e-3)
+    assert V[:, 0].max() == pytest.approx(2.0, abs=0.01)
+    right_top = V[(V[:, 0] > 0.45) & (V[:, 0] < 1.15)][:, 2].max()
+    assert right_top < 1.0 * np.sqrt(1 - (0.45 / 2.0) ** 2) + 0.01  # no bump mirrored onto the right

@@ -1,0 +1,85 @@
+"""Cleaning the seams the booleans leave, so the written replica passes MeshLab's self-intersection test.
+
+Where the union cuts through the object and its mirror image, which lie on
+each other near the data, manifold3d returns a valid solid whose seams hold
+needle and sliver triangles.  Rounded to float32 (as STL stores them) and
+welded by position (as slicers weld them), some of these cross their
+neighbours.  The faces MeshLab flags, and a few rings of faces around them,
+are remeshed isotropically (MeshLab's explicit remeshing, held within a
+small distance of the surface), and the mesh is tested again; a round that
+would leave the mesh not closed and 2-manifold is not kept.
+"""
+import dataclasses
+
+import numpy as np
+
+from . import backends as _backends
+from . import mesh as _mesh
+
+#: rings of faces around the flagged ones that are remeshed with them
+RINGS = 3
+#: the remeshed surface stays within this distance (bbox diagonals) of the original
+MAX_DISTANCE = 1e-4
+
+
+@dataclasses.dataclass
+class SeamReport:
+    """What :func:`clean_seams` found and did."""
+
+    crossing_before: int
+    crossing_after: int
+    rounds: int
+
+    def to_dict(self):
+        return dataclasses.asdict(self)
+
+
+def welded(V, F):
+    """Vertices welded by exact position, as an STL reader welds them: ``(V, F)``."""
+    Vw, inverse = np.unique(np.asarray(V, float), axis=0, return_inverse=True)
+    return Vw, inverse.reshape(-1)[np.asarray(F)]
+
+
+def clean_seams(V, F, diag, max_rounds=3):
+    """Remesh the self-intersecting faces of a closed mesh (and rings around them) until none is left.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+        Float32-representable coordinates (the written replica).
+    F : (m, 3) int
+    diag : float
+        The object's bounding-box diagonal, in the units of ``V``.
+    max_rounds : int
+
+    Returns
+    -------
+    V, F : arrays
+        Welded by position; coordinates rounded to float32.
+    report : SeamReport
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box()
+    >>> V, F, report = clean_seams(box.vertices, box.faces, 1.7)
+    >>> report.crossing_before, report.crossing_after, report.rounds
+    (0, 0, 0)
+    """
+    V, F = welded(V, F)
+    crossing = _backends.self_intersecting_mask(V, F)
+    before = int(crossing.sum())
+    rounds = 0
+    while crossing.any() and rounds < max_rounds:
+        edges = _mesh.edges_unique(F)
+        target = float(np.median(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1)))
+        V2, F2 = _backends.remesh_faces(V, F, crossing, RINGS, 0.5 * target, MAX_DISTANCE * diag)
+        V2, F2 = welded(V2.astype(np.float32).astype(np.float64), F2)
+        rounds += 1
+        if _mesh.EdgeTable(F2).counts() != (0, 0, 0):
+            break  # the remeshing broke the surface: keep the previous round
+        crossing2 = _backends.self_intersecting_mask(V2, F2)
+        if crossing2.sum() >= crossing.sum():
+            break
+        V, F, crossing = V2, F2, crossing2
+    return V, F, SeamReport(before, int(crossing.sum()), rounds)
