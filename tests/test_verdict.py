@@ -83,9 +83,12 @@ def test_a_refusal_removes_the_replica_an_earlier_run_left(mesh_path, tmp_path):
     _refused([mesh_path("spot.obj")], out, RepairOptions(thresholds=Thresholds(min_fitness=0.99)))
 
 
-def test_nothing_is_invented_on_a_complete_symmetric_mesh(mesh_path):
-    V, F = load_mesh(mesh_path("spot.obj"))
-    report = repair([mesh_path("spot.obj")], None)
+@pytest.mark.parametrize("name", ["spot.obj", "armadillo.obj"])
+def test_nothing_is_invented_on_a_complete_mesh(mesh_path, name):
+    # spot is symmetric; the armadillo's pose is not, and its mirror image bulges out of it in five
+    # places (up to 9.5 % of the diagonal) over original surface: asymmetry, never mirrored in
+    V, F = load_mesh(mesh_path(name))
+    report = repair([mesh_path(name)], None)
     assert report.verdict == {"verdict": "repaired", "reasons": [], "forced": False, "printable": True}
     assert report.regions == [[]] and report.areas["added"] == 0.0
     assert report.volumes["replica"] == pytest.approx(M.signed_volume(V, F), rel=1e-6)
