@@ -14,8 +14,8 @@ Cases (from the shared meshes, :mod:`chrepair.damage`):
 - ``nothing-to-restore``: each symmetric mesh with 25 % cut away by a
   half-space whose normal lies in the symmetry plane (both sides lose the
   same part, the mirror image has nothing to bring) and the complete
-  meshes: nothing may be added; a replica adding more than 1 % of its
-  surface is *accepted wrongly*.
+  meshes: nothing may be mirrored in; a replica whose mirrored pieces make
+  more than 1 % of its surface is *accepted wrongly*.
 
 Each case runs the repair with ``force`` (so every stage runs and every rule
 is evaluated) and records the evidence the rules use: the plane's mirror
@@ -121,6 +121,8 @@ def run_case(group, name, kind, meshes, ref, hand_plane, work):
         row["fitness"] = al["fitness"] if al["accepted"] else al["plain_fitness"]
     if report.areas:
         row["added_share"] = report.areas["added"] / report.areas["replica"]
+        # the mirror image's share (the added share also counts Poisson's closure of an open mesh's holes)
+        row["mirrored_share"] = sum(r["area"] for rs in report.regions for r in rs) / report.areas["replica"]
         row["printable"] = report.verdict["printable"]
     return row
 
@@ -154,7 +156,7 @@ def summary(rows, th):
         if group == "symmetric":
             wrong = [r for r in accepted if r.get("angle", 0.0) >= SUCCESS_ANGLE or r.get("offset", 0.0) >= SUCCESS_OFFSET]
         elif group == "nothing-to-restore":
-            wrong = [r for r in accepted if r.get("added_share", 0.0) > ADDED_LIMIT]
+            wrong = [r for r in accepted if r.get("mirrored_share", r.get("added_share", 0.0)) > ADDED_LIMIT]
         else:
             wrong = accepted
         out[group] = {"cases": len(rs), "refused": len(refused), "accepted": len(accepted), "accepted_wrong": len(wrong)}
@@ -168,13 +170,13 @@ def print_tables(rows, th, sweep):
     for group, s in summary(rows, th).items():
         print(f"| {group} | {s['cases']} | {s['refused']} | {s['accepted']} | {s['accepted_wrong']} |")
     print("\nPer case")
-    print("| group | mesh | case | score | overlap | fitness | angle | added share | forced reasons | verdict (defaults) |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| group | mesh | case | score | overlap | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         f = lambda k, fmt: format(r[k], fmt) if isinstance(r.get(k), float) else "-"  # noqa: E731
         verdict = ",".join(decide(r, th)) or "repaired"
         print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('overlap', '.3f')} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
-              f"| {f('added_share', '.3f')} | {','.join(r.get('forced_reasons', [])) or r.get('error', '')} | {verdict} |")
+              f"| {f('added_share', '.3f')} | {f('mirrored_share', '.3f')} | {','.join(r.get('forced_reasons', [])) or r.get('error', '')} | {verdict} |")
     if sweep:
         print("\nSweep: symmetric refused / wrong accepted, not-symmetric accepted, hand planes accepted")
         print("| min_score | min_overlap | min_fitness | symmetric refused | wrong accepted | not-symmetric accepted | hand planes accepted |")

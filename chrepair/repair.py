@@ -264,19 +264,7 @@ def repair(inputs, outdir, options=None):
     added = _distance_to_real(merged, V[F].mean(axis=1)) > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
     run.timings["check"] = time.perf_counter() - t0
-    run.report.volumes = {
-        # signed volumes of the mesh inputs (meaningful for closed fragments)
-        "input": float(sum(_mesh.signed_volume(f.V, f.F) for f in fragments if f.is_mesh)),
-        "merged": _mesh.signed_volume(O_V, O_F),
-        "replica": _mesh.signed_volume(V, F),
-    }
-    run.report.areas = {"merged": _mesh.surface_area(O_V, O_F), "replica": _mesh.surface_area(V, F), "added": _export.surface_area_of(V, F, added)}
-    run.report.check = check.to_dict()
-    input_crossing = None
-    if check.self_intersecting_faces:  # is it the input's own defect?
-        input_crossing = int(_backends.self_intersecting_mask(*welded(O_V, O_F)).sum())
-        run.report.check["input_self_intersecting_faces"] = input_crossing
-    run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in print_reasons(check, input_crossing)], bool(run.overridden), check.printable).to_dict()
+    _record_replica(run, fragments, (O_V, O_F), (V, F), added, check, regions)
     run.report.files = list(OUTPUT_FILES)
     report = run.report
     json.dumps(report.to_dict())  # fails here, before any file is written, if not serialisable
@@ -324,6 +312,29 @@ class _Run:
             write_text_atomic(Path(self.outdir) / "report.json", json.dumps(self.report.to_dict(), indent=1) + "\n")
             self.report.files = ["report.json"]
         raise RepairRefused(self.report)
+
+
+def _record_replica(run, fragments, merged, replica, added, check, regions):
+    """Volumes, areas, the check, warnings and the verdict of a made replica, into ``run.report``."""
+    (O_V, O_F), (V, F) = merged, replica
+    run.report.volumes = {
+        # signed volumes of the mesh inputs (meaningful for closed fragments)
+        "input": float(sum(_mesh.signed_volume(f.V, f.F) for f in fragments if f.is_mesh)),
+        "merged": _mesh.signed_volume(O_V, O_F),
+        "replica": _mesh.signed_volume(V, F),
+    }
+    run.report.areas = {"merged": _mesh.surface_area(O_V, O_F), "replica": _mesh.surface_area(V, F), "added": _export.surface_area_of(V, F, added)}
+    run.report.check = check.to_dict()
+    if not any(regions) and run.report.areas["added"] > 0:
+        run.report.warnings.append(
+            f"the mirror image adds nothing the input lacks; {run.report.areas['added'] / run.report.areas['replica']:.1%} of the replica's surface "
+            "is Poisson's surface closing the input's holes, not restored by symmetry"
+        )
+    input_crossing = None
+    if check.self_intersecting_faces:  # is it the input's own defect?
+        input_crossing = int(_backends.self_intersecting_mask(*welded(O_V, O_F)).sum())
+        run.report.check["input_self_intersecting_faces"] = input_crossing
+    run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in print_reasons(check, input_crossing)], bool(run.overridden), check.printable).to_dict()
 
 
 def _distance_to_real(merged, Q):

@@ -15,7 +15,9 @@ the input lacks:
   cut's cap, a fragment's uncovered break face: ``chrepair.breaks``).  The
   rest of ``O`` is original surface, which the mirror image never replaces;
 - *evidence* ``S``: faces of ``R`` far (> ``tau``) from every real input
-  point, that lie outside ``O`` or whose closest point on ``O`` is invented;
+  point, that lie outside ``O`` or whose closest point on ``O`` is invented,
+  and that are not the mirror image of invented surface (the mirror image of
+  a Poisson cap is no evidence of the original surface);
 - a connected piece of ``S`` counts only when it is *seated* on replaceable
   surface (at least ``SEATED_SHARE``, a quarter, of its area has its closest
   point of ``O`` there): a mirror
@@ -120,7 +122,9 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     O_V, O_F : arrays
         The merged (watertight) object.
     R_V, R_F : arrays
-        Its aligned reflection (watertight, outward).
+        Its aligned reflection (watertight, outward): face ``i`` is the
+        mirror image of face ``i`` of ``O``, as
+        :func:`chrepair.align.reflect_mesh` makes it.
     real_points : (k, 3) float
         Samples of the real input surface.
     tau : float
@@ -152,10 +156,13 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         replaceable_O = invented_O
     if patch_size is None:
         patch_size = 2.0 * min_height
+    if len(R_F) != len(O_F):
+        raise ValueError(f"completion_regions: the reflection must be the mirror image of the object face for face ({len(R_F)} faces, the object {len(O_F)})")
     R_centroids = R_V[R_F].mean(axis=1)
     d_real_R = real_tree.query(R_centroids)[0]
     _, nearest_face, sd_O = _backends.closest_on_surface(O_V, O_F, R_centroids, signed=True)
-    evidence = (d_real_R > tau) & ((sd_O > 0) | invented_O[nearest_face])
+    # the mirror image of invented surface (a Poisson bridge or cap) is no evidence of the original
+    evidence = (d_real_R > tau) & ((sd_O > 0) | invented_O[nearest_face]) & ~invented_O
     idx, labels = _mesh.face_components(R_F, evidence)
     _, R_areas = _mesh.face_normals_and_areas(R_V, R_F)
     hulls, regions = [], []

@@ -76,6 +76,26 @@ def test_a_wing_over_original_surface_is_asymmetry_and_is_never_mirrored_in():
     assert M.signed_volume(V, F) == pytest.approx(M.signed_volume(O_V, O_F), rel=1e-9)
 
 
+def test_the_mirror_image_of_invented_surface_is_no_evidence():
+    # the wing is a reconstruction's cap over missing data, not data: its mirror image brings nothing
+    # to restore on the right, even over the broken right face (and the box's mirrored flat right face,
+    # data, replaces the invented wing)
+    O_V, O_F = _winged(1.0)
+    wing = O_V[O_F].mean(axis=1)[:, 0] < -1.0 + 1e-9
+    real, _, _ = M.sample_surface(O_V, O_F[~wing], 40000, seed=1)
+    R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
+    L = _lengths(O_V)
+    replaceable = wing | _right_face(O_V, O_F)
+    V, F, _, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.0, invented_O=wing, replaceable_O=replaceable)
+    backends.to_manifold(V, F)
+    assert V[:, 0].max() < 1.0 + 1e-6  # no mirrored wing
+    assert M.signed_volume(V, F) == pytest.approx(8.0, rel=1e-3)  # the box: the invented wing is gone too
+    # the same wing as data is mirrored in (the first test)
+    real_all, _, _ = M.sample_surface(O_V, O_F, 40000, seed=1)
+    _, regions = completion_regions(O_V, O_F, R_V, R_F, real_all, L["tau"], L["min_height"], 0.0, replaceable_O=_right_face(O_V, O_F))
+    assert len(regions) == 1
+
+
 def test_a_stub_lower_than_min_height_is_asymmetry_not_missing_data():
     O_V, O_F = _winged(0.05)  # 0.05 long, min_height is 0.03 x diagonal (about 0.09)
     real, _, _ = M.sample_surface(O_V, O_F, 40000, seed=1)
