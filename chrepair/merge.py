@@ -14,7 +14,12 @@ from the inputs.  Choices, all checked:
   The largest-component rule is never used: with a middle piece missing, real
   parts of the object are disconnected;
 - the result is checked to be closed and 2-manifold (manifold3d accepts it);
-  otherwise the run fails with the reason.
+  otherwise the run fails with the reason;
+- when every fragment is a closed mesh and they join without gaps, their
+  exact union replaces Poisson's smoothed surface (:func:`exact_union`);
+- the samples of the input that lie on a break surface (a cut's cap, a
+  break face no other fragment covers: :mod:`chrepair.breaks`) are flagged,
+  for the union to know where the object ends because it was damaged.
 """
 import dataclasses
 import numpy as np
