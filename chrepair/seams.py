@@ -6,8 +6,9 @@ needle and sliver triangles.  Rounded to float32 (as STL stores them) and
 welded by position (as slicers weld them), some of these cross their
 neighbours.  The faces MeshLab flags, and a few rings of faces around them,
 are remeshed isotropically (MeshLab's explicit remeshing, held within a
-small distance of the surface), and the mesh is tested again; a round that
-would leave the mesh not closed and 2-manifold is not kept.
+small distance of the surface), and the mesh is tested again; up to three
+rounds, each wider, and a round that would leave the mesh not closed and
+2-manifold, or crossing itself no less, is not kept.
 """
 import dataclasses
 
@@ -16,10 +17,9 @@ import numpy as np
 from . import backends as _backends
 from . import mesh as _mesh
 
-#: rings of faces around the flagged ones that are remeshed with them
-RINGS = 3
-#: the remeshed surface stays within this distance (bbox diagonals) of the original
-MAX_DISTANCE = 1e-4
+#: per round: rings of faces around the flagged ones remeshed with them, and the largest
+#: distance (bbox diagonals) the remeshed surface may move from the original
+ROUNDS = ((3, 1e-4), (5, 3e-4), (7, 3e-4))
 
 
 @dataclasses.dataclass
@@ -40,8 +40,12 @@ def welded(V, F):
     return Vw, inverse.reshape(-1)[np.asarray(F)]
 
 
-def clean_seams(V, F, diag, max_rounds=3):
+def clean_seams(V, F, diag):
     """Remesh the self-intersecting faces of a closed mesh (and rings around them) until none is left.
+
+    Each round (:data:`ROUNDS`) remeshes a wider neighbourhood, a little more
+    freely; a round is kept only when it leaves the mesh closed and 2-manifold
+    and crossing itself less.
 
     Parameters
     ----------
@@ -50,7 +54,6 @@ def clean_seams(V, F, diag, max_rounds=3):
     F : (m, 3) int
     diag : float
         The object's bounding-box diagonal, in the units of ``V``.
-    max_rounds : int
 
     Returns
     -------
@@ -70,16 +73,17 @@ def clean_seams(V, F, diag, max_rounds=3):
     crossing = _backends.self_intersecting_mask(V, F)
     before = int(crossing.sum())
     rounds = 0
-    while crossing.any() and rounds < max_rounds:
+    for rings, max_distance in ROUNDS:
+        if not crossing.any():
+            break
         edges = _mesh.edges_unique(F)
         target = float(np.median(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1)))
-        V2, F2 = _backends.remesh_faces(V, F, crossing, RINGS, 0.5 * target, MAX_DISTANCE * diag)
+        V2, F2 = _backends.remesh_faces(V, F, crossing, rings, 0.5 * target, max_distance * diag)
         V2, F2 = welded(V2.astype(np.float32).astype(np.float64), F2)
         rounds += 1
         if _mesh.EdgeTable(F2).counts() != (0, 0, 0):
-            break  # the remeshing broke the surface: keep the previous round
+            continue  # the remeshing broke the surface: this round is not kept
         crossing2 = _backends.self_intersecting_mask(V2, F2)
-        if crossing2.sum() >= crossing.sum():
-            break
-        V, F, crossing = V2, F2, crossing2
+        if crossing2.sum() < crossing.sum():
+            V, F, crossing = V2, F2, crossing2
     return V, F, SeamReport(before, int(crossing.sum()), rounds)
