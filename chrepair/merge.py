@@ -195,7 +195,11 @@ def exact_union(fragments, poisson_parts):
         return None, {"exact": False, "exact_reason": f"the fragments leave gaps: their union has {pieces} parts, the Poisson surface bridging them {poisson_parts}"}
     V, F = _backends.from_manifold(union)
     Vw, inverse = np.unique(V, axis=0, return_inverse=True)
-    crossing = int(_backends.self_intersecting_mask(Vw, inverse.reshape(-1)[F]).sum())
+    Fw = inverse.reshape(-1)[F]
+    open_edges, non_manifold, reversed_faces = _mesh.EdgeTable(Fw).counts()
+    if open_edges or non_manifold or reversed_faces:
+        return None, {"exact": False, "exact_reason": f"welded by position the union has {open_edges} open and {non_manifold} non-manifold edges, {reversed_faces} reversed faces"}
+    crossing = int(_backends.self_intersecting_mask(Vw, Fw).sum())
     own = sum(int(_backends.self_intersecting_mask(f.V, f.F).sum()) for f in fragments)
     if crossing > own:
         return None, {"exact": False, "exact_reason": f"the union has {crossing} self-intersecting faces, the fragments {own}"}
