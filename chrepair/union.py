@@ -20,18 +20,17 @@ the input lacks:
   a Poisson cap is no evidence of the original surface);
 - a connected piece of ``S`` counts only when it is *seated* on replaceable
   surface (at least ``SEATED_SHARE``, a quarter, of its area has its closest
-  point of ``O`` there): a mirror
-  image bulging out over original surface is asymmetry of the object (a
-  plinth, hair, a raised arm), not missing data;
+  point of ``O`` there): a mirror image bulging out over original surface is
+  asymmetry of the object (a plinth, hair, a raised arm), not missing data;
 - pieces that are thin (height < ``min_height``) or small are dropped too;
 - each remaining piece is split by a grid into patches, and each patch gives
   a convex hull of its vertices, their closest points on ``O``, and the
-  invented faces of ``O`` it covers; ``K`` is the union of those hulls (one
-  hull per piece would reach across concave parts of the object and replace
-  original surface there).
+  invented faces of ``O`` it covers; ``K`` is the union of those hulls, each
+  grown a little so that neighbours overlap (one hull per piece would reach
+  across concave parts of the object and replace original surface there).
 
 Outside ``K`` the replica is the input, face for face; inside ``K`` it is the
-mirror image, invented caps included in ``K`` are replaced.
+mirror image: invented caps and break faces included in ``K`` are replaced.
 """
 import dataclasses
 
