@@ -75,12 +75,7 @@ class CheckReport:
 
 def self_intersecting_faces(V, F):
     """Number of faces that intersect another face (pymeshlab)."""
-    return int(self_intersecting_mask(V, F).sum())
-
-
-def self_intersecting_mask(V, F):
-    """Which faces intersect another face (MeshLab's test), ``(m,) bool``."""
-    return _backends.self_intersecting_mask(V, F)
+    return int(_backends.self_intersecting_mask(V, F).sum())
 
 
 def min_wall_thickness(V, F, samples=4000, seed=0):
@@ -92,13 +87,17 @@ def min_wall_thickness(V, F, samples=4000, seed=0):
     return float(np.percentile(hit, 1)) if len(hit) else float("nan")
 
 
-def check_mesh(V, F):
+def check_mesh(V, F, self_intersecting=None):
     """Check a mesh for 3D printing.
 
     Parameters
     ----------
     V : (n, 3) float
     F : (m, 3) int
+    self_intersecting : int, optional
+        The self-intersecting faces of this mesh welded by position, when the
+        caller has just counted them (:func:`chrepair.seams.clean_seams`
+        does); by default they are counted here.
 
     Returns
     -------
@@ -119,7 +118,7 @@ def check_mesh(V, F):
         **solid,
         area=_mesh.surface_area(Vw, Fw),
         size=(Vw.max(axis=0) - Vw.min(axis=0)).tolist(),
-        self_intersecting_faces=self_intersecting_faces(Vw, Fw),
+        self_intersecting_faces=self_intersecting_faces(Vw, Fw) if self_intersecting is None else int(self_intersecting),
         min_wall_thickness=min_wall_thickness(Vw, Fw),
         faces=int(len(Fw)),
     )
@@ -127,8 +126,7 @@ def check_mesh(V, F):
 
 def _solid_fields(V, F):
     """Welded mesh and the fields :attr:`CheckReport.solid` depends on (the cheap part of the check)."""
-    Vw, inverse = np.unique(V, axis=0, return_inverse=True)
-    Fw = inverse.reshape(-1)[F]
+    Vw, Fw = _mesh.weld(V, F)
     open_edges, non_manifold, reversed_facets = _mesh.EdgeTable(Fw).counts()
     labels = _mesh.component_labels(Fw, len(Vw))
     referenced = np.bincount(Fw.reshape(-1), minlength=len(Vw)) > 0

@@ -194,8 +194,7 @@ def exact_union(fragments, poisson_parts):
     if pieces > poisson_parts:
         return None, {"exact": False, "exact_reason": f"the fragments leave gaps: their union has {pieces} parts, the Poisson surface bridging them {poisson_parts}"}
     V, F = _backends.from_manifold(union)
-    Vw, inverse = np.unique(V, axis=0, return_inverse=True)
-    Fw = inverse.reshape(-1)[F]
+    Vw, Fw = _mesh.weld(V, F)
     open_edges, non_manifold, reversed_faces = _mesh.EdgeTable(Fw).counts()
     if open_edges or non_manifold or reversed_faces:
         return None, {"exact": False, "exact_reason": f"welded by position the union has {open_edges} open and {non_manifold} non-manifold edges, {reversed_faces} reversed faces"}

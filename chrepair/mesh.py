@@ -367,6 +367,22 @@ def flip_winding(F):
     return np.ascontiguousarray(F[:, ::-1])
 
 
+def weld(V, F):
+    """Vertices welded by exact position, as an STL reader welds them: ``(V, F)``.
+
+    Unlike :func:`clean`, nothing else is changed: faces that become
+    degenerate stay, so a check sees what a slicer sees.
+
+    Example
+    -------
+    >>> V, F = weld([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 0, 0]], [[0, 1, 2], [3, 0, 2]])
+    >>> len(V), F.tolist()
+    (3, [[0, 2, 1], [2, 0, 1]])
+    """
+    Vw, inverse = np.unique(np.asarray(V, float), axis=0, return_inverse=True)
+    return Vw, inverse.reshape(-1)[np.asarray(F)]
+
+
 def collapse_short_edges(V, F, length=0.0, rounds=4):
     """Collapse the edges no longer than ``length`` and drop the faces that become degenerate.
 

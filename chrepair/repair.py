@@ -22,7 +22,7 @@ from . import mesh as _mesh
 from ._json import jsonable
 from .align import align_reflection, apply_transform, reflect_mesh
 from .check import check_mesh, is_solid
-from .seams import clean_seams, welded
+from .seams import clean_seams
 from .io import load_inputs, write_text_atomic
 from .merge import merge
 from .planes import reflection_matrix
@@ -332,7 +332,7 @@ def _record_replica(run, fragments, merged, replica, added, check, regions):
         )
     input_crossing = None
     if check.self_intersecting_faces:  # is it the input's own defect?
-        input_crossing = int(_backends.self_intersecting_mask(*welded(O_V, O_F)).sum())
+        input_crossing = int(_backends.self_intersecting_mask(*_mesh.weld(O_V, O_F)).sum())
         run.report.check["input_self_intersecting_faces"] = input_crossing
     run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in print_reasons(check, input_crossing)], bool(run.overridden), check.printable).to_dict()
 
@@ -394,7 +394,8 @@ def _checked_replica(V, F, scale, diag, union_info):
     union_info["seams"] = seams.to_dict()
     union_info["short_edges_collapsed"] = int(collapsed)
     union_info["coincident_after_rounding_separated"] = int(rounded_apart)
-    check = check_mesh(Vmm, F)
+    # the seam cleaning counted the crossing faces of this very mesh, welded as the check welds it
+    check = check_mesh(Vmm, F, self_intersecting=seams.crossing_after)
     warnings = []
     if not check.solid:
         warnings.append(

@@ -34,12 +34,6 @@ class SeamReport:
         return dataclasses.asdict(self)
 
 
-def welded(V, F):
-    """Vertices welded by exact position, as an STL reader welds them: ``(V, F)``."""
-    Vw, inverse = np.unique(np.asarray(V, float), axis=0, return_inverse=True)
-    return Vw, inverse.reshape(-1)[np.asarray(F)]
-
-
 def clean_seams(V, F, diag):
     """Remesh the self-intersecting faces of a closed mesh (and rings around them) until none is left.
 
@@ -69,7 +63,7 @@ def clean_seams(V, F, diag):
     >>> report.crossing_before, report.crossing_after, report.rounds
     (0, 0, 0)
     """
-    V, F = welded(V, F)
+    V, F = _mesh.weld(V, F)
     crossing = _backends.self_intersecting_mask(V, F)
     before = int(crossing.sum())
     rounds = 0
@@ -79,7 +73,7 @@ def clean_seams(V, F, diag):
         edges = _mesh.edges_unique(F)
         target = float(np.median(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1)))
         V2, F2 = _backends.remesh_faces(V, F, crossing, rings, 0.5 * target, max_distance * diag)
-        V2, F2 = welded(V2.astype(np.float32).astype(np.float64), F2)
+        V2, F2 = _mesh.weld(V2.astype(np.float32).astype(np.float64), F2)
         rounds += 1
         if _mesh.EdgeTable(F2).counts() != (0, 0, 0):
             continue  # the remeshing broke the surface: this round is not kept
