@@ -123,6 +123,25 @@ def ray_hits(V, F, origins, directions):
     return _raycasting_scene(V, F).cast_rays(o3d.core.Tensor(rays))["t_hit"].numpy().astype(np.float64)
 
 
+def first_hits(V, F, origins, directions):
+    """The first face each ray hits on ``(V, F)`` and the distance to it.
+
+    Returns
+    -------
+    t : (k,) float
+        ``inf`` where the ray hits nothing.
+    face : (k,) int
+        ``-1`` where the ray hits nothing.
+    """
+    import open3d as o3d
+
+    rays = np.concatenate([origins, directions], axis=1).astype(np.float32)
+    hit = _raycasting_scene(V, F).cast_rays(o3d.core.Tensor(rays))
+    t = hit["t_hit"].numpy().astype(np.float64)
+    face = hit["primitive_ids"].numpy().astype(np.int64)
+    return t, np.where(np.isfinite(t), face, -1)
+
+
 def closest_on_surface(V, F, Q, signed=True):
     """Exact closest points of ``Q`` on the surface ``(V, F)`` (open3d RaycastingScene).
 

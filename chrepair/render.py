@@ -1,15 +1,16 @@
-"""Headless software rendering of meshes to PNG (numpy z-buffer, no GL, no display).
+"""Headless software rendering of meshes to PNG (ray cast, no GL, no display).
 
 Small and deterministic: flat-shaded triangles with per-face colours,
-orthographic view, written as PNG with zlib.  Large meshes are rendered
-face by face in vectorised blocks of pixels, which is fast enough for
-previews of a few hundred thousand triangles.
+orthographic view, one ray per pixel (open3d's ``RaycastingScene`` on the
+CPU, a BVH: the cost grows with the pixels, barely with the faces), written
+as PNG with zlib.
 """
 import struct
 import zlib
 
 import numpy as np
 
+from . import backends as _backends
 from . import mesh as _mesh
 
 
@@ -53,45 +54,23 @@ def render(V, F, face_colors, view_dir, size=(640, 640), bounds=None, background
         lo, hi = V.min(axis=0), V.max(axis=0)
         bounds = (0.5 * (lo + hi), 0.5 * float(np.linalg.norm(hi - lo)))
     center, radius = bounds
-    P = (np.asarray(V, float) - center) @ R.T
     s = 0.5 * min(width, height) / (radius * 1.05)
-    x = P[:, 0] * s + width / 2
-    y = -P[:, 1] * s + height / 2
-    z = P[:, 2]  # larger is closer to the camera
-    Nf, _ = _mesh.face_normals_and_areas(V, F)
-    light = R.T @ np.array([0.3, 0.4, 1.0])
-    light /= np.linalg.norm(light)
-    shade = 0.25 + 0.75 * np.abs(Nf @ light)
-    col = np.clip(np.asarray(face_colors, float) * shade[:, None], 0, 1)
-    zbuf = np.full((height, width), -np.inf)
     img = np.empty((height, width, 3))
     img[:] = np.asarray(background, float) / 255.0
-    tx, ty, tz = x[F], y[F], z[F]
-    x0 = np.clip(np.floor(tx.min(axis=1)).astype(int), 0, width - 1)
-    x1 = np.clip(np.ceil(tx.max(axis=1)).astype(int), 0, width - 1)
-    y0 = np.clip(np.floor(ty.min(axis=1)).astype(int), 0, height - 1)
-    y1 = np.clip(np.ceil(ty.max(axis=1)).astype(int), 0, height - 1)
-    for i in np.flatnonzero((x1 >= x0) & (y1 >= y0)):
-        xs = np.arange(x0[i], x1[i] + 1) + 0.5
-        ys = np.arange(y0[i], y1[i] + 1) + 0.5
-        gx, gy = np.meshgrid(xs, ys)
-        (ax, bx, cx), (ay, by, cy) = tx[i], ty[i]
-        det = (by - cy) * (ax - cx) + (cx - bx) * (ay - cy)
-        if abs(det) < 1e-12:
-            continue
-        l1 = ((by - cy) * (gx - cx) + (cx - bx) * (gy - cy)) / det
-        l2 = ((cy - ay) * (gx - cx) + (ax - cx) * (gy - cy)) / det
-        l3 = 1 - l1 - l2
-        inside = (l1 >= 0) & (l2 >= 0) & (l3 >= 0)
-        if not inside.any():
-            continue
-        depth = l1 * tz[i, 0] + l2 * tz[i, 1] + l3 * tz[i, 2]
-        rows, cols = np.nonzero(inside)
-        rows_img, cols_img = rows + y0[i], cols + x0[i]
-        d = depth[rows, cols]
-        closer = d > zbuf[rows_img, cols_img]
-        zbuf[rows_img[closer], cols_img[closer]] = d[closer]
-        img[rows_img[closer], cols_img[closer]] = col[i]
+    if len(F):
+        # one orthographic ray per pixel centre, from in front of the bounds
+        cols, rows = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
+        camera = np.stack([(cols - width / 2) / s, -(rows - height / 2) / s, np.full(cols.shape, 2.0 * radius)], axis=-1)
+        origins = np.asarray(center, float) + camera.reshape(-1, 3) @ R
+        directions = np.broadcast_to(-R[2], origins.shape)
+        _, face = _backends.first_hits(V, F, origins, directions)
+        Nf, _ = _mesh.face_normals_and_areas(V, F)
+        light = R.T @ np.array([0.3, 0.4, 1.0])
+        light /= np.linalg.norm(light)
+        shade = 0.25 + 0.75 * np.abs(Nf @ light)
+        col = np.clip(np.asarray(face_colors, float) * shade[:, None], 0, 1)
+        hit = face >= 0
+        img.reshape(-1, 3)[hit] = col[face[hit]]
     return (img * 255).round().astype(np.uint8)
 
 

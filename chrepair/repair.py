@@ -225,6 +225,7 @@ def repair(inputs, outdir, options=None):
     run = _Run(options, outdir)
     t0 = time.perf_counter()
     fragments = load_inputs(inputs)
+    _check_memory(fragments)
     run.timings["load"] = time.perf_counter() - t0
     run.report.inputs = [f.name for f in fragments]
 
@@ -281,6 +282,34 @@ def repair(inputs, outdir, options=None):
     run.timings["total"] = time.perf_counter() - run.t_start
     write_text_atomic(Path(outdir) / "report.json", json.dumps(report.to_dict(), indent=1) + "\n")
     return report
+
+
+#: Peak memory of a repair per input face or point, with a margin: measured
+#: 0.55-0.6 kB per face at 0.8M-3.2M faces (``docs/benchmarks.md``, speed).
+BYTES_PER_ELEMENT = 1500
+
+
+def available_memory():
+    """Bytes the system can give this process without swapping (``MemAvailable``), or ``None`` when unknown."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        return None
+    return None
+
+
+def _check_memory(fragments):
+    """Refuse, before any work, an input whose repair would not fit in memory (a swap storm otherwise)."""
+    elements = sum(len(f.F) if f.F is not None else len(f.V) for f in fragments)
+    need, have = elements * BYTES_PER_ELEMENT, available_memory()
+    if have is not None and need > have:
+        raise RepairError(
+            f"{', '.join(f.name for f in fragments)}: {elements} faces/points need about {need / 2**30:.1f} GB to repair, "
+            f"{have / 2**30:.1f} GB are available: decimate the scan (e.g. MeshLab's quadric edge collapse) or use a larger machine"
+        )
 
 
 class _Run:

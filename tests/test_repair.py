@@ -251,3 +251,19 @@ def test_batch_one_bad_object_does_not_stop_the_others(tmp_path, mesh_path):
     assert (tmp_path / "out" / "a-spot-cut" / "replica.stl").exists()
     assert not (tmp_path / "out" / "b-broken" / "replica.stl").exists()
     assert json.loads((tmp_path / "out" / "batch.json").read_text())[0]["status"] == "ok"
+
+
+def test_an_input_too_large_for_the_memory_is_refused_before_any_work(tmp_path, monkeypatch, capsys):
+    import chrepair.repair as repair_module
+    from chrepair.cli import EXIT_FAILED, main
+
+    # 4 GB needed per the measured bytes per face, 1 GB available
+    monkeypatch.setattr(repair_module, "available_memory", lambda: 2**30)
+    monkeypatch.setattr(repair_module, "BYTES_PER_ELEMENT", 4 * 2**30 // 5856)
+    out = tmp_path / "out"
+    with pytest.raises(RepairError, match=r"spot.obj: 5856 faces/points need about 4.0 GB to repair, 1.0 GB are available"):
+        repair([REPO / "samples" / "spot.obj"], out)
+    assert main(["repair", str(REPO / "samples" / "spot.obj"), "-o", str(out)]) == EXIT_FAILED
+    assert "decimate the scan" in capsys.readouterr().err
+    assert not out.exists()
+    assert repair_module.available_memory() is None or repair_module.available_memory() > 0

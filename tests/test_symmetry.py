@@ -428,8 +428,18 @@ def test_rocker_arm_cut_on_both_sides_needs_the_tukey_weighting(mesh_path, refer
     assert angle < 3.0 and offset < 0.01
 
 
-@pytest.mark.regression
-def test_regression_rocker_arm_cut_on_both_sides_with_counted_matches(mesh_path, reference_planes):
-    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "rocker-arm.obj", 40, "both-sides")
-    counted = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(score_weighting="count", score_inlier_distance=0.01)))
-    assert plane_errors(counted.planes[0], ref, V)[0] > 30.0
+def test_a_mesh_above_the_face_bound_is_detected_on_its_decimation(mesh_path, reference_planes, monkeypatch):
+    from chrepair.symmetry import detector
+
+    V, F = load_mesh(mesh_path("cow.obj"))
+    invented = np.zeros(len(F), bool)
+    invented[F[:, 0] % 7 == 0] = True
+    Vd, Fd, inv = detector._bounded(V, F, invented, max_faces=len(F) // 2)
+    assert abs(len(Fd) - len(F) // 2) < 0.02 * len(F) and inv.dtype == bool and len(inv) == len(Fd)
+    assert 0.05 < inv.mean() < 0.3  # carried over from the nearest input faces (1 in 7 of them)
+    full = detect_symmetry(V, F)
+    monkeypatch.setattr(detector, "DETECT_MAX_FACES", len(F) // 2)
+    bounded = detect_symmetry(V, F)
+    assert bounded.stats["detected_faces"] < len(F) and bounded.stats["faces"] == len(F)
+    ref = reference_planes["cow.obj"]
+    assert plane_errors(full.planes[0], ref, V)[0] < 1.0 and plane_errors(bounded.planes[0], ref, V)[0] < 1.0

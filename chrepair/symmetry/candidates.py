@@ -20,6 +20,9 @@ from .. import planes as _planes
 SAMPLE_PAIR = -1
 MULTI_START = -2
 
+#: A keypoint exceeds its neighbours' ``H`` by more than this share of ``max H``.
+KEYPOINT_MARGIN = 1e-9
+
 #: Sample-pair cells closer than this (degrees) and two offset cells are one plane.
 PAIR_MERGE_ANGLE = 5.0
 
@@ -91,7 +94,10 @@ def keypoints(H, F, rings=2):
     R = _mesh.ring_adjacency(F, len(H), rings)
     neighbour_max = R.multiply(H[None, :]).max(axis=1).toarray().ravel()
     has_neighbour = np.diff(R.indptr) > 0
-    idx = np.flatnonzero((H > neighbour_max) & has_neighbour)
+    # a maximum by less than the eigensolver's precision is no feature (flat
+    # H on small separate pieces): it would come and go with rounding
+    margin = KEYPOINT_MARGIN * float(np.abs(H).max(initial=0.0))
+    idx = np.flatnonzero((H > neighbour_max + margin) & has_neighbour)
     return idx[np.argsort(-H[idx])]
 
 
@@ -198,13 +204,10 @@ def pair_candidate_planes(samples, beta, cos_min, top, min_distance=0.02, max_pa
     _, inverse, counts = np.unique(cell, return_inverse=True, return_counts=True)
     # more cells than asked for: merging near-duplicates below thins them
     best = np.argsort(-counts, kind="stable")[: 4 * top]
-    normals = np.empty((len(best), 3))
-    offsets = np.empty(len(best))
-    for r, c in enumerate(best):
-        members = inverse == c
-        mean = m[members].mean(axis=0)
-        normals[r] = mean / np.linalg.norm(mean)
-        offsets[r] = d[members].mean()
+    inverse = inverse.ravel()
+    sums = np.stack([np.bincount(inverse, m[:, a], minlength=len(counts))[best] for a in range(3)], axis=1)
+    normals = sums / np.linalg.norm(sums, axis=1)[:, None]
+    offsets = np.bincount(inverse, d, minlength=len(counts))[best] / counts[best]
     keep, _ = _planes.merge_planes(normals, offsets, counts[best].astype(float), PAIR_MERGE_ANGLE, 2.0 * offset_bin)
     keep = keep[:top]
     return normals[keep], offsets[keep], counts[best][keep]

@@ -31,6 +31,12 @@ from .voting import plane_support, vote, vote_candidates
 
 #: A mesh whose smallest principal extent is below this share of its largest is flat (a sheet).
 FLAT_THICKNESS = 1e-6
+#: Larger meshes are detected on a quadric decimation to this many faces: the
+#: spectrum and the votes run on a 4000-vertex proxy anyway, and the 8000
+#: registration samples of a 250k-face decimation lie within a few 1e-5
+#: diagonals of the full surface, while the caps, hull and sampling of the
+#: full mesh grew with its size (3M faces: 21-28 s of 37-43).
+DETECT_MAX_FACES = 250_000
 
 
 def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=None):
@@ -52,6 +58,9 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
         Faces that are not data (a reconstruction's bridge over a hole, as
         the repair knows them): the mirror registration and score leave
         them out, as they leave out a cut's cap.
+
+    A mesh of more than :data:`DETECT_MAX_FACES` faces is detected on its
+    quadric decimation to that many (``stats["detected_faces"]``).
 
     Returns
     -------
@@ -79,12 +88,17 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
     timings, stats = {}, {"vertices": int(len(V)), "faces": int(len(F))}
     param_dict = dataclasses.asdict(params) | {"rule": rule}
     t_start = time.perf_counter()
+    invented = _checked_mask(invented, F)
+    if len(F) > DETECT_MAX_FACES:
+        V, F, invented = _bounded(V, F, invented)
+        timings["decimation"] = time.perf_counter() - t_start
+    stats["detected_faces"] = int(len(F))
     try:
         center, scale, Vn, Fn = _normalized(V, F)
         cand, samples = _voted_candidates(Vn, Fn, params, stats, timings)
         t0 = time.perf_counter()
         try:
-            scorer = build_scorer(Vn, Fn, cand.extreme_points, params, stats, (center, scale), _checked_mask(invented, F))
+            scorer = build_scorer(Vn, Fn, cand.extreme_points, params, stats, (center, scale), invented)
             found = select_planes(cand, samples, scorer, rule, params)
         finally:
             timings["refinement"] = time.perf_counter() - t0
@@ -143,14 +157,33 @@ def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented
     length = float(np.linalg.norm(normal))
     if not length > 0 or not np.isfinite(offset):
         raise ValueError(f"plane_evidence: the plane needs a non-zero normal and a finite offset, got {normal.tolist()}, {offset}")
+    V, F, invented = _bounded(V, F, _checked_mask(invented, F))
     try:
         center, scale, Vn, Fn = _normalized(V, F)
     except NoSymmetry:
         return {"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf")}
     n, d = to_normalized_frame(normal / length, float(offset) / length, center, scale)
-    scorer = build_scorer(Vn, Fn, features.hull_points(Vn), params, {}, (center, scale), _checked_mask(invented, F))
+    scorer = build_scorer(Vn, Fn, features.hull_points(Vn), params, {}, (center, scale), invented)
     error, overlap = scorer.registration.mirror_error(n, d)
     return {"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error}
+
+
+def _bounded(V, F, invented, max_faces=None):
+    """``(V, F)`` quadric-decimated to ``max_faces`` (:data:`DETECT_MAX_FACES`) when larger, and ``invented`` carried over.
+
+    A decimated face is invented when the input face nearest its centroid is.
+    """
+    max_faces = DETECT_MAX_FACES if max_faces is None else max_faces
+    if len(F) <= max_faces:
+        return V, F, invented
+    import fast_simplification
+
+    Vd, Fd = fast_simplification.simplify(V.astype(np.float32), F.astype(np.int32), target_reduction=1.0 - max_faces / len(F))
+    Vd, Fd = _mesh.clean(Vd.astype(np.float64), Fd.astype(np.int64))
+    if invented is not None:
+        nearest = cKDTree(V[F].mean(axis=1)).query(Vd[Fd].mean(axis=1))[1]
+        invented = invented[nearest]
+    return Vd, Fd, invented
 
 
 def _normalized(V, F):
@@ -215,7 +248,7 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
 
 
 def _reported_planes(found, cand, samples, V, Vn, center, scale, params):
-    """The selected planes in the input's frame, keypoints mapped to vertices of the full mesh, heaviest first."""
+    """The selected planes in the input's frame, keypoints mapped to vertices of the detected mesh, heaviest first."""
     full_tree = cKDTree(Vn)
     rescore = params.ablation.rescore > 0
     planes = []

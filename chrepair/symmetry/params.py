@@ -43,6 +43,11 @@ class Ablation:
         Every vote is first estimated on samples thinned to one per grid
         cell ``screen_stride`` spacings wide (the spacing scaled to match);
         1 votes every candidate exactly.
+    screen_radius : float
+        Rejection radius of the screening estimate's ``"mirror"`` weights, in
+        (thinned) sample spacings: pairs beyond 2 spacings carry at most
+        ``e^-4`` each and about 2 % of a vote, and a smaller ball holds
+        fewer pairs to test.
     screen_keep : int
         The ``screen_keep`` best estimates ...
     screen_ratio : float
@@ -120,6 +125,7 @@ class Ablation:
     mirror_radius: float = 3.0
     orientation_test: str = "angle"
     screen_stride: int = 2
+    screen_radius: float = 2.0
     screen_keep: int = 64
     screen_ratio: float = 0.5
     rescore: int = 8
@@ -149,7 +155,7 @@ class Ablation:
         _one_of(self, "ignore_caps", CAP_MODES)
         _one_of(self, "score", SCORES)
         _one_of(self, "score_weighting", SCORE_WEIGHTINGS)
-        for name in ("score_inlier_distance", "refine_scale_start", "mirror_radius"):
+        for name in ("score_inlier_distance", "refine_scale_start", "mirror_radius", "screen_radius"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"Ablation: {name} must be positive, got {getattr(self, name)!r}")
         for name in ("screen_stride",):

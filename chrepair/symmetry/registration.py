@@ -19,6 +19,11 @@ NORMAL_AGREEMENT_COS = 0.5
 OVERLAP_DISTANCE = 0.01
 #: The refinement's last Tukey scale (diagonals), about the sampling floor of 8000 samples.
 REFINE_SCALE_END = 0.004
+#: While its Tukey scale is above this multiple of the last, a refinement on at
+#: least COARSE_MIN_SAMPLES samples reflects every COARSE_ROW_STRIDE-th one only.
+COARSE_SCALE_FACTOR = 4.0
+COARSE_ROW_STRIDE = 4
+COARSE_MIN_SAMPLES = 4000
 #: The refinement stops when fewer matches than this carry weight (3 unknowns).
 MIN_WEIGHTED_MATCHES = 12
 #: The consistency score's hull is shrunk by this much (diagonals).
@@ -98,6 +103,10 @@ class MirrorRegistration:
         _, dist, _, inlier = self._inliers(n, d, inlier_distance)
         return float(dist.mean()), float(inlier.mean())
 
+    def overlap(self, n, d, inlier_distance=OVERLAP_DISTANCE):
+        """The inlier share of :meth:`mirror_error` alone (a bounded query: faster)."""
+        return float(self._inliers(n, d, inlier_distance, bound=inlier_distance)[3].mean())
+
     def _inliers(self, n, d, inlier_distance, rows=None, bound=np.inf):
         """Reflected samples, their nearest-sample distances (``inf`` beyond ``bound``) and indices, and the inlier mask."""
         Pr, Nr, dist, idx = self.residuals(n, d, rows, bound)
@@ -152,16 +161,24 @@ class MirrorRegistration:
         reflected samples against their nearest samples, over the plane's
         three degrees of freedom (two tangent rotations of ``n`` and ``d``),
         with the Tukey scale shrinking geometrically from ``scale_start`` to
-        ``scale_end``.  Stops early when fewer than
+        ``scale_end``.  While the scale is above
+        :data:`COARSE_SCALE_FACTOR` x ``scale_end``, a registration on at
+        least :data:`COARSE_MIN_SAMPLES` samples reflects every
+        :data:`COARSE_ROW_STRIDE`-th sample only (each is still matched
+        against all samples): three unknowns need few rows, and the wide
+        scale tolerates their spacing.  Stops early when fewer than
         :data:`MIN_WEIGHTED_MATCHES` matches carry weight or the step
         vanishes.
         """
         n = np.asarray(n, float) / np.linalg.norm(n)
         d = float(d)
+        coarse_rows = np.arange(0, len(self.P), COARSE_ROW_STRIDE) if len(self.P) >= COARSE_MIN_SAMPLES else None
         for k in range(iterations):
             c = scale_start * (scale_end / scale_start) ** (k / max(iterations - 1, 1))
+            rows = coarse_rows if coarse_rows is not None and c > COARSE_SCALE_FACTOR * scale_end else None
+            P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
             # matches at 3 c or beyond get zero weight: the query need not find them
-            Pr, Nr, dist, idx = self.residuals(n, d, bound=3 * c)
+            Pr, Nr, dist, idx = self.residuals(n, d, rows=rows, bound=3 * c)
             Ny = self.N[idx]
             res = np.einsum("ij,ij->i", Pr - self.P[idx], Ny)
             normal_ok = np.einsum("ij,ij->i", Nr, Ny) > NORMAL_AGREEMENT_COS
@@ -172,10 +189,10 @@ class MirrorRegistration:
             t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
             t1 /= np.linalg.norm(t1)
             t2 = np.cross(n, t1)
-            s = self.P @ n + d
+            s = P @ n + d
             J = np.empty((len(res), 3))
             for col, t in enumerate((t1, t2)):
-                dP = -2.0 * (self.P @ t)[:, None] * n[None, :] - 2.0 * s[:, None] * t[None, :]
+                dP = -2.0 * (P @ t)[:, None] * n[None, :] - 2.0 * s[:, None] * t[None, :]
                 J[:, col] = np.einsum("ij,ij->i", dP, Ny)
             J[:, 2] = -2.0 * (Ny @ n)
             A = J.T @ (w[:, None] * J)

@@ -174,7 +174,7 @@ def refine_plane(registration, n0, d0, params, registered=False):
         n_r, d_r = registration.refine(n0, d0, iterations, scale_start=ab.refine_scale_start)
         moved = plane_offset_error(n_r, d_r, n0, d0, np.zeros(3))
         if plane_angle_deg(n_r, n0) <= params.max_refine_angle and moved <= params.max_refine_offset:
-            if registration.mirror_error(n_r, d_r)[1] >= registration.mirror_error(n0, d0)[1]:
+            if registration.overlap(n_r, d_r) >= registration.overlap(n0, d0):
                 n1, d1, refined = n_r, d_r, True
     if np.dot(n1, n0) < 0:
         n1, d1 = -n1, -d1  # keep the voted orientation (i < j)

@@ -6,6 +6,7 @@ reflected sample); :func:`vote_brute_force` enumerates them and is the
 reference it is tested against.  :func:`vote_candidates` votes a set of
 candidates, screening them on thinned samples first.
 """
+import dataclasses
 import math
 
 import numpy as np
@@ -135,28 +136,57 @@ def _vote_core(samples, n, dist, support, params):
     radius = _query_radius(a, params, samples, cos_min, support) * (1 + 1e-9) + 1e-12
     reflected = samples.X[pos] - 2.0 * a[:, None] * n[None, :]
     if params.ablation.weights == "mirror":
-        # one radius for all: a tree-to-tree query runs entirely in C
-        found = cKDTree(reflected).sparse_distance_matrix(samples.tree, radius[0], output_type="ndarray")
-        q, r, gap = pos[found["i"]], found["j"].astype(np.int64), found["v"]
-    else:
-        hits = samples.tree.query_ball_point(reflected, radius, return_sorted=False)
-        counts = np.fromiter((len(h) for h in hits), dtype=np.int64, count=len(hits))
-        if counts.sum() == 0:
-            return 0.0
-        r = np.concatenate([np.asarray(h, dtype=np.int64) for h in hits if len(h)])
-        q = np.repeat(pos, counts)
-        gap = None
+        return _mirror_vote(samples, n, dist, inside, pos, reflected, radius[0], params, cos_min)
+    hits = samples.tree.query_ball_point(reflected, radius, return_sorted=False)
+    counts = np.fromiter((len(h) for h in hits), dtype=np.int64, count=len(hits))
+    if counts.sum() == 0:
+        return 0.0
+    r = np.concatenate([np.asarray(h, dtype=np.int64) for h in hits if len(h)])
+    q = np.repeat(pos, counts)
     keep = inside[r] & (dist[r] < 0)
     q, r = q[keep], r[keep]
     if len(q) == 0:
         return 0.0
-    if gap is None:
-        lateral_sq = _lateral_sq(samples, n, q, r, dist)
-    else:
-        # |r - q'|^2 = dd^2 + lateral^2, and dd = (r - q') . n
-        dd = dist[q] + dist[r]
-        lateral_sq = np.maximum(gap[keep] ** 2 - dd**2, 0.0)
+    lateral_sq = _lateral_sq(samples, n, q, r, dist)
     return float(_pair_weights(samples, n, q, r, dist, lateral_sq, params, cos_min).sum())
+
+
+def _mirror_vote(samples, n, dist, inside, pos, reflected, radius, params, cos_min):
+    """The vote with the ``"mirror"`` weights: :func:`_pair_weights`'s tests and weights on the pairs of one ball query.
+
+    One radius for all, so a tree-to-tree query finds the pairs in C.  The
+    tests are applied cheapest first on ever fewer pairs; the pairs found
+    are on both sides (``q`` above the plane, ``r`` below), and
+    ``|r - q'|^2 = dd^2 + lateral^2`` with ``dd = (r - q') . n``, so the
+    distance and lateral Gaussians are one ``exp(-|r - q'|^2 / sigma^2)``.
+    """
+    found = cKDTree(reflected).sparse_distance_matrix(samples.tree, radius, output_type="ndarray")
+    q, r, gap = pos[found["i"]], found["j"].astype(np.int64), found["v"]
+    side = np.sign(samples.N @ n)
+    keep = inside[r] & (dist[r] < 0) & (side[q] != side[r])
+    q, r, gap = q[keep], r[keep], gap[keep]
+    dH = samples.H[q] - samples.H[r]
+    a, b = dist[q], dist[r]
+    dd = a + b
+    keep = (np.abs(dH) <= params.rho) & (np.abs(dd) <= params.theta)
+    dH, a, b, dd, gap = dH[keep], a[keep], b[keep], dd[keep], gap[keep]
+    lateral_sq = np.maximum(gap**2 - dd**2, 0.0)
+    along = a - b
+    sigma = samples.spacing
+    ok = along / np.maximum(np.sqrt(along**2 + lateral_sq), 1e-300) >= cos_min
+    ok &= dd**2 + lateral_sq <= (params.ablation.mirror_radius * sigma) ** 2
+    return float(np.exp(-(dd[ok] ** 2 + lateral_sq[ok]) / sigma**2 - dH[ok] ** 2).sum())
+
+
+def _screen_block(samples, normals, offsets, supports, params):
+    """Estimated votes of a block of candidates on (thinned) ``samples``: :func:`_vote_core` for each.
+
+    With the ``"mirror"`` weights the ball is ``screen_radius`` spacings.
+    """
+    dist = samples.X @ normals.T + offsets
+    if params.ablation.weights == "mirror":
+        params = dataclasses.replace(params, ablation=dataclasses.replace(params.ablation, mirror_radius=params.ablation.screen_radius))
+    return np.array([_vote_core(samples, normals[k], dist[:, k], supports[k], params) for k in range(len(normals))])
 
 
 def vote_brute_force(samples, extreme_points, n, d, params):
@@ -182,7 +212,8 @@ def vote_candidates(samples, extreme_points, normals, offsets, params, stats):
 
     With ``Ablation.screen_stride > 1`` and more than ``screen_keep``
     candidates, every vote is first estimated on samples thinned to one per
-    grid cell ``screen_stride`` spacings wide; only the ``screen_keep`` best
+    grid cell ``screen_stride`` spacings wide (the ``"mirror"`` weights'
+    ball ``screen_radius`` spacings); only the ``screen_keep`` best
     and those within ``screen_ratio`` of the best are then voted exactly.  The
     others keep their estimate (they are never reported).
 
@@ -198,11 +229,9 @@ def vote_candidates(samples, extreme_points, normals, offsets, params, stats):
         coarse = samples.thinned(ab.screen_stride)
         for lo in range(0, len(normals), SCREEN_BLOCK):
             block = slice(lo, lo + SCREEN_BLOCK)
-            dist_block = coarse.X @ normals[block].T + offsets[block]
             ext = extreme_points @ normals[block].T + offsets[block]
             supports[block] = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))
-            for k, c in enumerate(range(lo, min(lo + SCREEN_BLOCK, len(normals)))):
-                weights[c] = _vote_core(coarse, normals[c], dist_block[:, k], supports[c], params)
+            weights[block] = _screen_block(coarse, normals[block], offsets[block], supports[block], params)
         order = np.argsort(-weights)
         near_top = np.flatnonzero(weights >= ab.screen_ratio * weights.max())
         exact = np.union1d(order[: ab.screen_keep], near_top)
