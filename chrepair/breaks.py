@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from . import mesh as _mesh
 
 
-def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4):
+def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=None):
     """Faces on large planar regions (a saw cut, a boolean cut's cap, a flat base).
 
     A region is a set of edge-connected faces whose neighbours' normals differ
@@ -33,6 +33,8 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4):
     min_share : float
     max_angle_deg : float
     tolerance : float
+    pairs : (p, 2) int, optional
+        :func:`chrepair.mesh.face_adjacency` of ``F``, when already computed.
 
     Returns
     -------
@@ -51,7 +53,7 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4):
     V = np.asarray(V, float)
     F = np.asarray(F)
     Nf, A = _mesh.face_normals_and_areas(V, F)
-    pairs = _mesh.face_adjacency(F)
+    pairs = _mesh.face_adjacency(F) if pairs is None else pairs
     smooth = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) > np.cos(np.radians(max_angle_deg))
     flat = np.zeros(len(F), bool)
     for faces in _mesh.large_face_regions(F, A, pairs[smooth], min_share):
@@ -90,7 +92,7 @@ def _vertex_spheres(V, F, rings):
     return center + V.mean(axis=0), radius, rms
 
 
-def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None):
+def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pairs=None):
     """Faces on large spherical regions (the cap of a ball-shaped cut, a dome).
 
     A sphere is fitted to every vertex's 2-ring; faces whose vertices fit the
@@ -110,6 +112,8 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None):
     max_radius : float, optional
         Larger spheres are not looked for (default: the bounding-box
         diagonal; flatter regions are :func:`flat_regions`).
+    pairs : (p, 2) int, optional
+        :func:`chrepair.mesh.face_adjacency` of ``F``, when already computed.
 
     Returns
     -------
@@ -137,7 +141,7 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None):
         return (np.linalg.norm(center[i] - center[j], axis=-1) < tol) & (np.abs(radius[i] - radius[j]) < tol)
 
     on_sphere = good[F].all(axis=1) & agree(F[:, 0], F[:, 1]) & agree(F[:, 0], F[:, 2])
-    pairs = _mesh.face_adjacency(F)
+    pairs = _mesh.face_adjacency(F) if pairs is None else pairs
     pairs = pairs[on_sphere[pairs[:, 0]] & on_sphere[pairs[:, 1]]]
     pairs = pairs[agree(F[pairs[:, 0], 0], F[pairs[:, 1], 0])]
     _, A = _mesh.face_normals_and_areas(V, F)
@@ -190,4 +194,6 @@ def break_faces(V, F, tolerance=1e-4, min_share=0.02):
     Fn = Fn.reshape(F.shape)
     diag = max(_mesh.bbox_diagonal(V[used]), 1e-300)
     Vn = (V[used] - V[used].mean(axis=0)) / diag
-    return flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag) | spherical_regions(Vn, Fn, min_share, tolerance=10.0 * tolerance / diag)
+    pairs = _mesh.face_adjacency(Fn)
+    flat = flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag, pairs=pairs)
+    return flat | spherical_regions(Vn, Fn, min_share, tolerance=10.0 * tolerance / diag, pairs=pairs)

@@ -9,6 +9,7 @@ not original surface, so the detector sets such samples aside
 import numpy as np
 
 from ..breaks import flat_regions, spherical_regions
+from ..mesh import face_adjacency
 
 
 def cap_masks(Vn, Fn, sample_face, ablation, stats):
@@ -36,8 +37,9 @@ def cap_masks(Vn, Fn, sample_face, ablation, stats):
     scored = np.ones(len(sample_face), bool)
     if ablation.ignore_caps == "off":
         return registered, scored
-    flat = flat_regions(Vn, Fn)[sample_face]
-    dome = spherical_regions(Vn, Fn)[sample_face]
+    pairs = face_adjacency(Fn)
+    flat = flat_regions(Vn, Fn, pairs=pairs)[sample_face]
+    dome = spherical_regions(Vn, Fn, pairs=pairs)[sample_face]
     cap = flat | dome
     stats["cap_share"] = float(cap.mean())
     if 0 < cap.mean() <= ablation.cap_max_share:
