@@ -198,6 +198,9 @@ def main(argv=None):
     parser.add_argument("--json", help="write all runs as JSON here")
     args = parser.parse_args(argv)
     refs = common.reference_planes(args.meshes)
+    missing = [name for name in args.names if name not in refs]
+    if missing:
+        raise SystemExit(f"{', '.join(missing)}: no reference plane in {Path(args.meshes) / 'planes.json'} (the cut is placed by it)")
     work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
     print(f"speed benchmark: {', '.join(args.names)}; faces {args.faces}; {args.runs} runs each, one process per run, noise {args.noise}")
