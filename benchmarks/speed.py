@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from chrepair import backends as _backends
 from chrepair import damage
 from chrepair import mesh as _mesh
 from chrepair.io import load_mesh
@@ -51,7 +52,6 @@ def scan_like(V, F, faces, noise=5e-4, seed=0):
     >>> abs(len(F) - 5000) < 100
     True
     """
-    import fast_simplification
     import trimesh
 
     rng = np.random.default_rng(seed)
@@ -61,8 +61,7 @@ def scan_like(V, F, faces, noise=5e-4, seed=0):
         V, F = trimesh.remesh.subdivide_loop(V, F)
         V = V + _mesh.vertex_normals(V, F) * rng.normal(0.0, noise * diag, size=(len(V), 1))
     if len(F) > faces * 1.01:
-        Vs, Fs = fast_simplification.simplify(V.astype(np.float32), F.astype(np.int32), target_reduction=1.0 - faces / len(F))
-        V, F = _mesh.clean(Vs.astype(np.float64), Fs.astype(np.int64))
+        V, F = _backends.decimate(V, F, 1.0 - faces / len(F))
     return V, F
 
 

@@ -1,9 +1,9 @@
 """Conversions between plain ``(V, F)`` arrays and library objects.
 
 This is the only module that builds pymeshlab, open3d or manifold3d objects
-from arrays or back.  Library objects never leave the stage that created
-them (they do not pickle, and pymeshlab is not thread-safe); stages exchange
-arrays.  ``open3d.visualization`` is never imported (no display).
+from arrays or back, and the one that calls fast-simplification.  Library
+objects never leave the stage that created them (they do not pickle, and
+pymeshlab is not thread-safe); stages exchange arrays.  ``open3d.visualization`` is never imported (no display).
 """
 import contextlib
 
@@ -117,10 +117,26 @@ def _raycasting_scene(V, F):
 
 def ray_hits(V, F, origins, directions):
     """Distance along each ray to the first hit on ``(V, F)`` (``inf`` where none), ``(k,) float``."""
-    import open3d as o3d
+    return first_hits(V, F, origins, directions)[0]
 
-    rays = np.concatenate([origins, directions], axis=1).astype(np.float32)
-    return _raycasting_scene(V, F).cast_rays(o3d.core.Tensor(rays))["t_hit"].numpy().astype(np.float64)
+
+def decimate(V, F, reduction):
+    """``(V, F)`` quadric-decimated (fast-simplification) by the share ``reduction`` of its faces, then :func:`chrepair.mesh.clean`.
+
+    The decimation runs in float32 / int32, as the library does.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> s = trimesh.creation.icosphere(subdivisions=4)
+    >>> V, F = decimate(s.vertices, s.faces, 0.75)
+    >>> abs(len(F) - len(s.faces) // 4) < 0.02 * len(s.faces)
+    True
+    """
+    import fast_simplification
+
+    Vd, Fd = fast_simplification.simplify(np.asarray(V).astype(np.float32), np.asarray(F).astype(np.int32), target_reduction=reduction)
+    return _mesh.clean(Vd.astype(np.float64), Fd.astype(np.int64))
 
 
 def first_hits(V, F, origins, directions):

@@ -20,6 +20,7 @@ import time
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .. import backends as _backends
 from .. import mesh as _mesh
 from ..planes import to_input_frame, to_normalized_frame
 from . import features
@@ -176,10 +177,7 @@ def _bounded(V, F, invented, max_faces=None):
     max_faces = DETECT_MAX_FACES if max_faces is None else max_faces
     if len(F) <= max_faces:
         return V, F, invented
-    import fast_simplification
-
-    Vd, Fd = fast_simplification.simplify(V.astype(np.float32), F.astype(np.int32), target_reduction=1.0 - max_faces / len(F))
-    Vd, Fd = _mesh.clean(Vd.astype(np.float64), Fd.astype(np.int64))
+    Vd, Fd = _backends.decimate(V, F, 1.0 - max_faces / len(F))
     if invented is not None:
         nearest = cKDTree(V[F].mean(axis=1)).query(Vd[Fd].mean(axis=1))[1]
         invented = invented[nearest]

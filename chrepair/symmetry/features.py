@@ -10,6 +10,7 @@ import dataclasses
 import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
+from .. import backends as _backends
 from .. import curvature as _curvature
 from .. import mesh as _mesh
 from .. import spectral as _spectral
@@ -25,12 +26,7 @@ def proxy_mesh(Vn, Fn, target):
     """``(Vn, Fn)`` quadric-decimated to about ``target`` vertices (unchanged when smaller)."""
     if len(Vn) <= target:
         return Vn, Fn
-    import fast_simplification
-
-    Vp, Fp = fast_simplification.simplify(
-        Vn.astype(np.float32), Fn.astype(np.int32), target_reduction=1.0 - target / len(Vn)
-    )
-    return _mesh.clean(Vp.astype(np.float64), Fp.astype(np.int64))
+    return _backends.decimate(Vn, Fn, 1.0 - target / len(Vn))
 
 
 def heat_feature(Vp, Fp, params):

@@ -178,17 +178,6 @@ def _mirror_vote(samples, n, dist, inside, pos, reflected, radius, params, cos_m
     return float(np.exp(-(dd[ok] ** 2 + lateral_sq[ok]) / sigma**2 - dH[ok] ** 2).sum())
 
 
-def _screen_block(samples, normals, offsets, supports, params):
-    """Estimated votes of a block of candidates on (thinned) ``samples``: :func:`_vote_core` for each.
-
-    With the ``"mirror"`` weights the ball is ``screen_radius`` spacings.
-    """
-    dist = samples.X @ normals.T + offsets
-    if params.ablation.weights == "mirror":
-        params = dataclasses.replace(params, ablation=dataclasses.replace(params.ablation, mirror_radius=params.ablation.screen_radius))
-    return np.array([_vote_core(samples, normals[k], dist[:, k], supports[k], params) for k in range(len(normals))])
-
-
 def vote_brute_force(samples, extreme_points, n, d, params):
     """The paper's vote: every unordered pair of samples inside the support is tested.
 
@@ -227,11 +216,15 @@ def vote_candidates(samples, extreme_points, normals, offsets, params, stats):
     exact = np.arange(len(normals))
     if ab.screen_stride > 1 and len(normals) > ab.screen_keep:
         coarse = samples.thinned(ab.screen_stride)
+        # the estimate's ball (the "mirror" weights' radius; the "paper" weights have none)
+        screen_params = dataclasses.replace(params, ablation=dataclasses.replace(ab, mirror_radius=ab.screen_radius))
         for lo in range(0, len(normals), SCREEN_BLOCK):
             block = slice(lo, lo + SCREEN_BLOCK)
+            dist_block = coarse.X @ normals[block].T + offsets[block]
             ext = extreme_points @ normals[block].T + offsets[block]
             supports[block] = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))
-            weights[block] = _screen_block(coarse, normals[block], offsets[block], supports[block], params)
+            for k, c in enumerate(range(lo, min(lo + SCREEN_BLOCK, len(normals)))):
+                weights[c] = _vote_core(coarse, normals[c], dist_block[:, k], supports[c], screen_params)
         order = np.argsort(-weights)
         near_top = np.flatnonzero(weights >= ab.screen_ratio * weights.max())
         exact = np.union1d(order[: ab.screen_keep], near_top)
