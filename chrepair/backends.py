@@ -247,6 +247,14 @@ def self_intersecting_mask(V, F):
 def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
     """MeshLab's isotropic explicit remeshing of the faces ``mask`` and ``rings`` rings around them.
 
+    It runs in a new Python process: in a process where other libraries'
+    threads have allocated and freed memory, MeshLab's remeshing gave one of
+    two results for the same input (2 of 10 runs of one repair differed in
+    the 7th digit of the volume), as if it ordered elements by their memory
+    address; in a fresh process (:mod:`chrepair._remesh_process`) it gives
+    the same result every time.  The process costs about a third of a
+    second; only replicas whose seams cross themselves need it.
+
     Parameters
     ----------
     V : (n, 3) float
@@ -264,17 +272,20 @@ def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
     V, F : arrays
         The whole mesh, the selected part remeshed.
     """
-    import pymeshlab
+    import io
+    import subprocess
+    import sys
 
-    # the selection goes in as face quality: pymeshlab has no setter for it
-    ms = pymeshlab.MeshSet()
-    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(V, np.float64), face_matrix=np.asarray(F, np.int32), f_scalar_array=np.asarray(mask, np.float64)))
-    ms.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
-    for _ in range(rings):
-        ms.apply_selection_dilatation()
-    ms.meshing_isotropic_explicit_remeshing(iterations=iterations, selectedonly=True, targetlen=pymeshlab.PureValue(float(target_length)),
-                                           featuredeg=60.0, maxsurfdist=pymeshlab.PureValue(float(max_distance)))
-    return from_pymeshlab(ms)
+    buf = io.BytesIO()
+    np.savez(buf, V=np.asarray(V, np.float64), F=np.asarray(F, np.int64), mask=np.asarray(mask, bool),
+             params=np.array([rings, target_length, max_distance, iterations], np.float64))
+    proc = subprocess.run([sys.executable, "-m", "chrepair._remesh_process"], input=buf.getvalue(), capture_output=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"MeshLab's remeshing failed in its process (exit {proc.returncode}): {proc.stderr.decode(errors='replace')[-800:]}")
+    out = np.load(io.BytesIO(proc.stdout))
+    return out["V"], out["F"]
+
+
 
 
 def meshlab_repair_manifold(V, F):

@@ -129,8 +129,48 @@ def deviation_colors(values, limit):
     return np.where(t >= 0, white + t * (np.array([0.85, 0.1, 0.1]) - white), white - t * (np.array([0.1, 0.25, 0.85]) - white))
 
 
-def write_before_after(path, before, after, after_added, size=(640, 640), view_dirs=None):
-    """PNG: the input and the replica from the same viewpoints, the added surface coloured.
+def _nice_length(target):
+    """The round length (1, 2 or 5 times a power of ten) closest below ``target``."""
+    power = 10.0 ** np.floor(np.log10(target))
+    return max(m * power for m in (1.0, 2.0, 5.0) if m * power <= target)
+
+
+def _label(image, title, mm_per_pixel, column_width):
+    """The picture with a title band (object name, before / after) and a legend band (colours, a scale bar in mm)."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    h, w, _ = image.shape
+    band = 34
+    canvas = Image.new("RGB", (w, h + 2 * band), (255, 255, 255))
+    canvas.paste(Image.fromarray(image), (0, band))
+    draw = ImageDraw.Draw(canvas)
+    font = ImageFont.load_default(size=18)
+    small = ImageFont.load_default(size=15)
+    ink = (40, 40, 40)
+    if title:
+        draw.text((8, 8), title, font=font, fill=ink)
+    for k, text in enumerate(("before", "after")):
+        x = k * (column_width + 8) + column_width // 2
+        draw.text((x, 8), text, font=font, fill=ink, anchor="ma")
+    y = h + band + 9
+    x = 8
+    for color, text in ((GREY, "input surface"), (ADDED, "added by the repair")):
+        draw.rectangle([x, y, x + 16, y + 16], fill=tuple(int(round(c * 255)) for c in color), outline=ink)
+        draw.text((x + 22, y), text, font=small, fill=ink)
+        x += 30 + int(draw.textlength(text, font=small))
+    length_mm = _nice_length(0.25 * column_width * mm_per_pixel)
+    bar = int(round(length_mm / mm_per_pixel))
+    x1 = w - 12
+    x0 = x1 - bar
+    draw.rectangle([x0, y + 10, x1, y + 14], fill=ink)
+    draw.text((x0 - 8, y), f"{length_mm:g} mm", font=small, fill=ink, anchor="ra")
+    return np.asarray(canvas)
+
+
+def write_before_after(path, before, after, after_added, size=(640, 640), view_dirs=None, title=None):
+    """PNG: the input and the replica from the same viewpoints, the added surface coloured, labelled.
+
+    Coordinates are millimetres: the scale bar says how long its length is.
 
     Parameters
     ----------
@@ -140,8 +180,10 @@ def write_before_after(path, before, after, after_added, size=(640, 640), view_d
         Faces of ``after`` that the repair added.
     view_dirs : list of (3,) float
         One row of the picture per direction (default: two oblique views).
+    title : str, optional
+        The object's name, written at the top.
     """
-    from .render import render, write_png
+    from .render import pixels_per_unit, render, write_png
 
     Vb, Fb = before
     Va, Fa = after
@@ -157,8 +199,9 @@ def write_before_after(path, before, after, after_added, size=(640, 640), view_d
         right = render(Va, Fa, colors, vd, size, bounds)
         gap = np.full((size[1], 8, 3), 255, np.uint8)
         rows.append(np.concatenate([left, gap, right], axis=1))
+    image = _label(np.concatenate(rows, axis=0), title, 1.0 / pixels_per_unit(size, bounds[1]), size[0])
     with atomic_path(path) as tmp:
-        write_png(tmp, np.concatenate(rows, axis=0))
+        write_png(tmp, image)
 
 
 def surface_area_of(V, F, mask=None):

@@ -27,6 +27,11 @@ def look_at_rotation(view_dir, up=(0.0, 1.0, 0.0)):
     return np.stack([r, u, -f])
 
 
+def pixels_per_unit(size, radius):
+    """Scale of :func:`render`'s orthographic view: pixels per unit of length when ``radius`` is framed."""
+    return 0.5 * min(size) / (radius * 1.05)
+
+
 def render(V, F, face_colors, view_dir, size=(640, 640), bounds=None, background=(255, 255, 255)):
     """Render a mesh to an RGB image.
 
@@ -54,7 +59,7 @@ def render(V, F, face_colors, view_dir, size=(640, 640), bounds=None, background
         lo, hi = V.min(axis=0), V.max(axis=0)
         bounds = (0.5 * (lo + hi), 0.5 * float(np.linalg.norm(hi - lo)))
     center, radius = bounds
-    s = 0.5 * min(width, height) / (radius * 1.05)
+    s = pixels_per_unit(size, radius)
     img = np.empty((height, width, 3))
     img[:] = np.asarray(background, float) / 255.0
     if len(F):

@@ -33,7 +33,11 @@ from .verdict import REFUSED, REPAIRED, Reason, Thresholds, Verdict, addition_re
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
 #: edges shorter than this (bbox diagonals) are collapsed in the written replica: seam slivers
 SHORT_EDGE = 2e-5
-OUTPUT_FILES = ("replica.stl", "replica.3mf", "replica.ply", "overlay.ply", "overlay.glb", "deviation.ply", "before_after.png", "report.json")
+#: the files a repair can write besides ``report.json`` (``RepairOptions.outputs`` chooses among them)
+REPLICA_OUTPUTS = ("replica.stl", "replica.3mf", "replica.ply", "overlay.ply", "overlay.glb", "deviation.ply", "before_after.png")
+OUTPUT_FILES = REPLICA_OUTPUTS + ("report.json",)
+#: the stages a repair reports to its ``progress`` callback, in order
+REPAIR_STAGES = ("load", "merge", "detect", "align", "union", "check", "export")
 
 
 class RepairError(RuntimeError):
@@ -85,6 +89,12 @@ class RepairOptions:
         not support it (the report records it).
     thresholds : chrepair.verdict.Thresholds
         Limits of the refusal rules.
+    outputs : tuple of str
+        Which of :data:`REPLICA_OUTPUTS` to write (``report.json`` always is).
+    min_wall : float, optional
+        Thinnest wall the printer can make, in mm (e.g. the nozzle width): a
+        replica whose estimated minimum wall thickness is below it is not
+        printable.
     """
 
     planes: object = "best"
@@ -100,6 +110,16 @@ class RepairOptions:
     added_distance: float = 0.005
     force: bool = False
     thresholds: Thresholds = dataclasses.field(default_factory=Thresholds)
+    outputs: tuple = REPLICA_OUTPUTS
+    min_wall: object = None
+
+    def __post_init__(self):
+        self.outputs = tuple(self.outputs)
+        unknown = [name for name in self.outputs if name not in REPLICA_OUTPUTS]
+        if unknown:
+            raise ValueError(f"RepairOptions: unknown outputs {', '.join(map(repr, unknown))} (known: {', '.join(REPLICA_OUTPUTS)})")
+        if self.min_wall is not None and not (float(self.min_wall) > 0):
+            raise ValueError(f"RepairOptions: min_wall must be a positive number of mm, got {self.min_wall!r}")
 
     def scale_to_mm(self):
         if self.scale is not None:
@@ -134,6 +154,8 @@ class RepairReport:
     parameters: dict = dataclasses.field(default_factory=dict)
     versions: dict = dataclasses.field(default_factory=dict)
     scale_to_output: float = 1.0
+    #: the unit of every length, area and volume in the report (the inputs' own units are scaled by ``scale_to_output``)
+    units: str = "mm"
     files: list = dataclasses.field(default_factory=list)
     #: the replica ``(V, F)`` in output units (not serialised)
     replica: object = dataclasses.field(default=None, repr=False)
@@ -191,7 +213,7 @@ def _choose_planes(V, F, options, timings, invented=None):
     return planes, reasons
 
 
-def repair(inputs, outdir, options=None):
+def repair(inputs, outdir, options=None, progress=None):
     """Repair one object and write the replica, overlays and report into ``outdir``.
 
     Parameters
@@ -203,6 +225,10 @@ def repair(inputs, outdir, options=None):
         Where to write; ``None`` computes everything and writes nothing
         (the replica is in ``report.replica``).
     options : RepairOptions, optional
+    progress : callable, optional
+        Called as ``progress(stage, seconds)`` when a stage (``load``,
+        ``merge``, ``detect``, ``align``, ``union``, ``check``, ``export``)
+        has finished.
 
     Returns
     -------
@@ -222,17 +248,17 @@ def repair(inputs, outdir, options=None):
     """
     options = options or RepairOptions()
     scale = options.scale_to_mm()
-    run = _Run(options, outdir)
+    run = _Run(options, outdir, progress)
     t0 = time.perf_counter()
     fragments = load_inputs(inputs)
     _check_memory(fragments)
-    run.timings["load"] = time.perf_counter() - t0
+    run.done("load", t0)
     run.report.inputs = [f.name for f in fragments]
 
     t0 = time.perf_counter()
     merged = merge(fragments, depth=options.depth, force=options.force_merge, drop_fracture=options.drop_fracture)
     O_V, O_F = merged.V, merged.F
-    run.timings["merge"] = time.perf_counter() - t0
+    run.done("merge", t0)
     run.report.merge = {k: v for k, v in merged.info.items()} | {"skipped": merged.skipped}
     diag = _mesh.bbox_diagonal(O_V)
     run.judge(separate_objects(O_V, O_F, options.thresholds))
@@ -240,12 +266,13 @@ def repair(inputs, outdir, options=None):
     # Poisson's bridges over missing parts are not data: the detector leaves them out
     invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag)
     planes, reasons = _choose_planes(O_V, O_F, options, run.timings, None if merged.skipped else invented)
+    run.notify("detect")
     run.report.planes = [p.to_dict() for p in planes]
     run.judge(reasons, final=not planes)
 
     t0 = time.perf_counter()
     reflections, alignments = _aligned_reflections(O_V, O_F, planes)
-    run.timings["align"] = time.perf_counter() - t0
+    run.done("align", t0)
     run.report.alignments = alignments
     run.judge([r for al in alignments for r in alignment_reasons(al, options.thresholds)])
 
@@ -254,7 +281,7 @@ def repair(inputs, outdir, options=None):
         O_V, O_F, reflections, merged.real_points, options.tau * diag, options.min_height * diag, options.min_area * _mesh.surface_area(O_V, O_F),
         invented_O=invented, replaceable_O=replaceable,
     )
-    run.timings["union"] = time.perf_counter() - t0
+    run.done("union", t0)
     run.report.regions = [[r.to_dict() for r in rs] for rs in regions]
     run.report.union = union_info
     run.judge(addition_reasons(_parts(O_V, O_F), _parts(V, F)))
@@ -264,9 +291,9 @@ def repair(inputs, outdir, options=None):
     V = Vmm / scale  # the replica as written, in input units
     added = _distance_to_real(merged, V[F].mean(axis=1)) > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
-    run.timings["check"] = time.perf_counter() - t0
-    _record_replica(run, fragments, (O_V, O_F), (V, F), added, check, regions)
-    run.report.files = list(OUTPUT_FILES)
+    run.done("check", t0)
+    _record_replica(run, fragments, (O_V, O_F), (V, F), added, check, regions, scale, options.min_wall)
+    run.report.files = [name for name in OUTPUT_FILES if name in options.outputs or name == "report.json"]
     report = run.report
     json.dumps(report.to_dict())  # fails here, before any file is written, if not serialisable
     report.replica = (Vmm, F)
@@ -277,8 +304,9 @@ def repair(inputs, outdir, options=None):
 
     t0 = time.perf_counter()
     before = [(f.V * scale, f.F) for f in fragments if f.is_mesh] or [(O_V * scale, O_F)]
-    _write_outputs(Path(outdir), _mesh.concatenate(before), (Vmm, F), added, deviation * scale)
-    run.timings["export"] = time.perf_counter() - t0
+    title = ", ".join(Path(p).name for p in inputs)
+    _write_outputs(Path(outdir), _mesh.concatenate(before), (Vmm, F), added, deviation * scale, options.outputs, title)
+    run.done("export", t0)
     run.timings["total"] = time.perf_counter() - run.t_start
     write_text_atomic(Path(outdir) / "report.json", json.dumps(report.to_dict(), indent=1) + "\n")
     return report
@@ -315,13 +343,22 @@ def _check_memory(fragments):
 class _Run:
     """The report of one repair as it is built, and the refusal rule's decision after each stage."""
 
-    def __init__(self, options, outdir):
-        self.options, self.outdir = options, outdir
+    def __init__(self, options, outdir, progress=None):
+        self.options, self.outdir, self.progress = options, outdir, progress
         self.t_start = time.perf_counter()
         self.timings = {}
         self.overridden = []
         self.report = RepairReport(inputs=[], outdir=None if outdir is None else str(Path(outdir)), timings=self.timings,
                                    parameters=jsonable(dataclasses.asdict(options)), versions=_versions(), scale_to_output=options.scale_to_mm())
+
+    def done(self, stage, t0):
+        """Record that ``stage``, begun at ``t0`` (``perf_counter``), has finished."""
+        self.timings[stage] = time.perf_counter() - t0
+        self.notify(stage)
+
+    def notify(self, stage):
+        if self.progress is not None:
+            self.progress(stage, self.timings.get(stage, 0.0))
 
     def judge(self, reasons, final=False):
         """Refuse (write report.json, raise :class:`RepairRefused`) when ``reasons`` is not empty, unless forced.
@@ -343,27 +380,38 @@ class _Run:
         raise RepairRefused(self.report)
 
 
-def _record_replica(run, fragments, merged, replica, added, check, regions):
-    """Volumes, areas, the check, warnings and the verdict of a made replica, into ``run.report``."""
+#: a replica smaller than this across (mm) is reported: usually the input's units were not millimetres
+SMALL_PRINT_MM = 5.0
+
+
+def _record_replica(run, fragments, merged, replica, added, check, regions, scale, min_wall=None):
+    """Volumes and areas (mm³, mm²), the check, warnings and the verdict of a made replica, into ``run.report``."""
     (O_V, O_F), (V, F) = merged, replica
+    run.report.units = "mm"
     run.report.volumes = {
         # signed volumes of the mesh inputs (meaningful for closed fragments)
-        "input": float(sum(_mesh.signed_volume(f.V, f.F) for f in fragments if f.is_mesh)),
-        "merged": _mesh.signed_volume(O_V, O_F),
-        "replica": _mesh.signed_volume(V, F),
+        "input": float(sum(_mesh.signed_volume(f.V, f.F) for f in fragments if f.is_mesh)) * scale**3,
+        "merged": _mesh.signed_volume(O_V, O_F) * scale**3,
+        "replica": _mesh.signed_volume(V, F) * scale**3,
     }
-    run.report.areas = {"merged": _mesh.surface_area(O_V, O_F), "replica": _mesh.surface_area(V, F), "added": _export.surface_area_of(V, F, added)}
+    run.report.areas = {"merged": _mesh.surface_area(O_V, O_F) * scale**2, "replica": _mesh.surface_area(V, F) * scale**2,
+                        "added": _export.surface_area_of(V, F, added) * scale**2}
     run.report.check = check.to_dict()
     if not any(regions) and run.report.areas["added"] > 0:
         run.report.warnings.append(
             f"the mirror image adds nothing the input lacks; {run.report.areas['added'] / run.report.areas['replica']:.1%} of the replica's surface "
             "is Poisson's surface closing the input's holes, not restored by symmetry"
         )
+    size = float(np.max(check.size))
+    if size < SMALL_PRINT_MM:
+        run.report.warnings.append(f"the printed replica is only {size:.3g} mm across: if the scan is not in millimetres, give --units or --scale")
     input_crossing = None
     if check.self_intersecting_faces:  # is it the input's own defect?
         input_crossing = int(_backends.self_intersecting_mask(*_mesh.weld(O_V, O_F)).sum())
         run.report.check["input_self_intersecting_faces"] = input_crossing
-    run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in print_reasons(check, input_crossing)], bool(run.overridden), check.printable).to_dict()
+    reasons = print_reasons(check, input_crossing, min_wall)
+    printable = check.printable and not reasons
+    run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in reasons], bool(run.overridden), printable).to_dict()
 
 
 def _distance_to_real(merged, Q):
@@ -440,16 +488,30 @@ def _checked_replica(V, F, scale, diag, union_info):
     return Vmm, F, check, warnings
 
 
-def _write_outputs(out, before, replica, added, deviation_mm):
-    """Every output but ``report.json``, each atomically, the picture first."""
+def _write_outputs(out, before, replica, added, deviation_mm, outputs=REPLICA_OUTPUTS, title=None):
+    """The files named in ``outputs`` (all but ``report.json``), each atomically, the picture first.
+
+    Whatever an earlier repair left in ``out`` is removed first, ``report.json``
+    before the rest, so that the folder never mixes old and new outputs nor
+    looks finished before this report is written.
+    """
     Vmm, F = replica
     out.mkdir(parents=True, exist_ok=True)
-    _export.write_before_after(out / "before_after.png", before, (Vmm, F), added)
-    _export.write_stl(out / "replica.stl", Vmm, F)
-    _export.write_3mf(out / "replica.3mf", Vmm, F)
-    _export.write_ply(out / "replica.ply", Vmm, F)
+    for name in ("report.json",) + REPLICA_OUTPUTS:
+        (out / name).unlink(missing_ok=True)
+    if "before_after.png" in outputs:
+        _export.write_before_after(out / "before_after.png", before, (Vmm, F), added, title=title)
+    if "replica.stl" in outputs:
+        _export.write_stl(out / "replica.stl", Vmm, F)
+    if "replica.3mf" in outputs:
+        _export.write_3mf(out / "replica.3mf", Vmm, F)
+    if "replica.ply" in outputs:
+        _export.write_ply(out / "replica.ply", Vmm, F)
     Vo, Fo, colors = _export.overlay_mesh(Vmm, F, added)
-    _export.write_ply(out / "overlay.ply", Vo, Fo, vertex_colors=colors)
-    _export.write_glb(out / "overlay.glb", Vo, Fo, colors)
-    limit = max(float(np.percentile(np.abs(deviation_mm), 99)), 1e-9)
-    _export.write_ply(out / "deviation.ply", Vmm, F, vertex_colors=_export.deviation_colors(deviation_mm, limit), scalars={"Deviation": deviation_mm})
+    if "overlay.ply" in outputs:
+        _export.write_ply(out / "overlay.ply", Vo, Fo, vertex_colors=colors)
+    if "overlay.glb" in outputs:
+        _export.write_glb(out / "overlay.glb", Vo / 1000.0, Fo, colors)  # glTF's unit is the metre
+    if "deviation.ply" in outputs:
+        limit = max(float(np.percentile(np.abs(deviation_mm), 99)), 1e-9)
+        _export.write_ply(out / "deviation.ply", Vmm, F, vertex_colors=_export.deviation_colors(deviation_mm, limit), scalars={"Deviation": deviation_mm})

@@ -158,13 +158,17 @@ def addition_reasons(merged_parts, replica_parts):
     return []
 
 
-def print_reasons(check, input_crossing=None):
+def print_reasons(check, input_crossing=None, min_wall=None):
     """Why a replica is not printable (an empty list when it is).
 
     ``input_crossing``: self-intersecting faces of the input itself, when
     counted (a replica keeps the input's own defects where it is the input).
+    ``min_wall``: the thinnest wall the printer makes, in the check's units.
     """
     reasons = []
+    if min_wall is not None and check.min_wall_thickness < min_wall:
+        reasons.append(Reason("thin-wall", f"estimated minimum wall thickness {check.min_wall_thickness:.3g} mm is below the printer's "
+                              f"{min_wall:.3g} mm", check.min_wall_thickness, min_wall))
     if not check.solid:
         reasons.append(Reason("not-a-solid", f"the written replica is not a closed solid once welded: {check.open_edges} open, "
                               f"{check.non_manifold_edges} non-manifold edges, {check.reversed_facets} reversed facets, "

@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
 # Set up chrepair on a fresh Debian machine: system libraries, a virtualenv
 # in .venv, and the package with the tested versions of its dependencies
-# (constraints.txt).
+# (constraints.txt).  `setup.sh test` also installs what the tests need:
+# pytest, Playwright, dask[distributed] and Debian's chromium (the browser the
+# batch report is tested in; `playwright install` cannot download one here).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SYSTEM_PACKAGES="libusb-1.0-0 libgl1 libegl1 libgomp1"
+EXTRAS=""
+if [ "${1:-}" = test ]; then
+    SYSTEM_PACKAGES="$SYSTEM_PACKAGES chromium"
+    EXTRAS="[test]"
+fi
 missing=""
 for pkg in $SYSTEM_PACKAGES; do
     dpkg -s "$pkg" >/dev/null 2>&1 || missing="$missing $pkg"
@@ -17,4 +24,4 @@ fi
 PYTHON=${PYTHON:-python3}
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -c constraints.txt -e ".[test]"
+.venv/bin/python -m pip install -q -c constraints.txt -e ".$EXTRAS"

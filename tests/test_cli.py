@@ -1,6 +1,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import trimesh
@@ -74,3 +75,25 @@ def test_importing_chrepair_leaves_the_thread_policy_to_the_program():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.split("\n")[:2] == ["None", "PASSIVE [1]"]
+
+
+def test_repair_reports_its_stages_as_json_lines_and_warns_of_a_tiny_print(tmp_path):
+    # the sample is 1.7 units across: read as mm, it would print 1.7 mm tall
+    out = tmp_path / "out"
+    (out).mkdir()
+    (out / "replica.stl").write_text("left by an earlier run")
+    proc = subprocess.run([sys.executable, "-m", "chrepair", "repair", "samples/spot-fragments", "-o", str(out), "--jsonl", "--log-file", str(tmp_path / "log.txt")],
+                          capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
+    assert proc.returncode == 0, proc.stderr
+    events = [json.loads(line) for line in proc.stdout.splitlines()]
+    assert [e["stage"] for e in events if e["event"] == "stage"] == ["load", "merge", "detect", "align", "union", "check", "export"]
+    result = events[-1]
+    assert result["event"] == "result" and result["verdict"] == "repaired" and result["exit_code"] == 0
+    assert any("only 1.7" in w and "--units" in w for w in result["warnings"])
+    assert "only 1.7" in proc.stderr and "detect:" in (tmp_path / "log.txt").read_text()
+    assert (out / "replica.stl").read_bytes()[:5] != b"left "
+
+
+def test_version():
+    proc = subprocess.run([sys.executable, "-m", "chrepair", "--version"], capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout.startswith("chrepair 0.")

@@ -157,6 +157,12 @@ def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_pat
     assert report.merge["skipped"]  # a watertight input keeps its exact surface
     assert report.scale_to_output == 10.0
     Vr, Fr = load_mesh(tmp_path / "out" / "replica.ply")
+    # one unit in the report, mm, whatever the input's; glTF in metres
+    data = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert data["units"] == "mm" and data["volumes"]["replica"] == pytest.approx(M.signed_volume(Vr, Fr), rel=1e-6)
+    assert data["areas"]["replica"] == pytest.approx(M.surface_area(Vr, Fr), rel=1e-6)
+    Vg, _ = load_mesh(tmp_path / "out" / "overlay.glb")
+    assert np.ptp(Vg, axis=0) == pytest.approx(np.ptp(Vr, axis=0) / 1000.0, rel=1e-5)
     Vr = Vr / 10.0  # written in mm
     diag = M.bbox_diagonal(V)
     rep_share, rep_mean = _surface_share_within(V, F, Vr, Fr, 0.01 * diag)
@@ -232,25 +238,6 @@ def test_point_cloud_with_normals_is_merged_watertight(tmp_path, mesh_path):
 def test_check_command_on_an_open_mesh(mesh_path, tmp_path):
     proc = subprocess.run([sys.executable, "-m", "chrepair", "check", str(mesh_path("teapot.obj"))], capture_output=True, text=True)
     assert proc.returncode == 4 and "open_edges" in proc.stdout and "printable = False" in proc.stdout
-
-
-def test_batch_one_bad_object_does_not_stop_the_others(tmp_path, mesh_path):
-    from chrepair.batch import discover_objects, run_batch
-
-    scans = tmp_path / "scans"
-    scans.mkdir()
-    V, F = load_mesh(mesh_path("spot.obj"))
-    Vc, Fc, _ = damage.cut_halfspace(V, F, [0.9, 0.0, -0.43], 0.2)
-    trimesh.Trimesh(Vc, Fc).export(scans / "a-spot-cut.ply")
-    (scans / "b-broken.obj").write_text("this is not an obj\n")
-    objects = discover_objects(scans)
-    assert [o.name for o in objects] == ["a-spot-cut.ply", "b-broken.obj"]
-    results = run_batch(objects, tmp_path / "out", workers=2)
-    assert [r["status"] for r in results] == ["ok", "failed"]
-    assert "b-broken.obj" in results[1]["error"]
-    assert (tmp_path / "out" / "a-spot-cut" / "replica.stl").exists()
-    assert not (tmp_path / "out" / "b-broken" / "replica.stl").exists()
-    assert json.loads((tmp_path / "out" / "batch.json").read_text())[0]["status"] == "ok"
 
 
 def test_an_input_too_large_for_the_memory_is_refused_before_any_work(tmp_path, monkeypatch, capsys):

@@ -1,0 +1,125 @@
+"""Run one object's repair in a process of its own, under a time and a memory limit.
+
+:func:`run_isolated` is what a batch runs per object, on this machine (from
+a thread that only waits) or on a Dask worker: it starts
+``python -m chrepair.batch.worker``, watches its run time and resident
+memory, kills it past a limit or on cancellation, and turns whatever
+happened (a status, a crash, a kill) into one JSON-ready status.
+"""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from .._threads import POLICY_ENVIRONMENT
+from ..io import write_text_atomic
+
+#: how often the worker's memory and run time are looked at (seconds)
+POLL_SECONDS = 0.2
+LOG_TAIL_LINES = 12
+
+
+def _memory_kb(pid):
+    """Resident and peak resident memory of ``pid`` in kB (``/proc``), or (0, 0) once it is gone."""
+    rss = hwm = 0
+    try:
+        with open(f"/proc/{pid}/status") as fh:
+            for line in fh:
+                if line.startswith("VmRSS:"):
+                    rss = int(line.split()[1])
+                elif line.startswith("VmHWM:"):
+                    hwm = int(line.split()[1])
+    except (OSError, ValueError):
+        pass
+    return rss, hwm
+
+
+def _log_tail(path):
+    try:
+        lines = Path(path).read_text(errors="replace").strip().splitlines()
+    except OSError:
+        return ""
+    return "\n".join(lines[-LOG_TAIL_LINES:])
+
+
+def _failure(job, kind, error, seconds, peak_kb, log=""):
+    return {
+        "name": job["name"], "object": job["object"], "state": "cancelled" if kind == "cancelled" else "failed", "kind": kind,
+        "error": error, "verdict": None, "printable": False, "forced": False, "reasons": [], "plane": None, "fitness": None,
+        "added_share": None, "volume_mm3": None, "size_mm": None, "parts": None, "warnings": [], "files": [],
+        "seconds": seconds, "peak_rss_mb": peak_kb / 1024, "log": log,
+    }
+
+
+def run_isolated(job, cancel=None):
+    """Repair ``job["object"]`` in a new process; the status of the object (never raises).
+
+    Parameters
+    ----------
+    job : dict
+        ``name``, ``object`` (path), ``workdir`` (an empty folder of its own:
+        the worker writes ``out/``, ``status.json`` and ``worker.log`` there),
+        ``options`` (fields of :class:`chrepair.repair.RepairOptions`),
+        ``time_limit`` (seconds or None), ``memory_limit`` (bytes or None).
+    cancel : threading.Event, optional
+        Set: the worker is killed and the status is ``cancelled``.
+
+    Returns
+    -------
+    dict
+        ``state`` is ``repaired``, ``refused``, ``failed`` or ``cancelled``;
+        ``kind`` says why it failed (``bad-input``, ``not-printable``,
+        ``error``, ``crash``, ``timeout``, ``memory``), ``error`` how.
+    """
+    workdir = Path(job["workdir"])
+    workdir.mkdir(parents=True, exist_ok=True)
+    job_file = workdir / "job.json"
+    write_text_atomic(job_file, json.dumps(job | {"parent_pid": os.getpid()}) + "\n")
+    env = os.environ.copy()
+    for key, value in POLICY_ENVIRONMENT.items():
+        env.setdefault(key, value)
+    log_path = workdir / "worker.log"
+    t0 = time.monotonic()
+    peak_kb, stopped = 0, None
+    with open(log_path, "wb") as log:
+        # a session of its own: a Ctrl-C at the terminal reaches the batch, which decides
+        proc = subprocess.Popen([sys.executable, "-m", "chrepair.batch.worker", str(job_file)], stdin=subprocess.DEVNULL,
+                                stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        while True:
+            try:
+                proc.wait(timeout=POLL_SECONDS)
+                break
+            except subprocess.TimeoutExpired:
+                pass
+            rss_kb, hwm_kb = _memory_kb(proc.pid)
+            peak_kb = max(peak_kb, hwm_kb, rss_kb)
+            elapsed = time.monotonic() - t0
+            if job.get("memory_limit") and rss_kb * 1024 > job["memory_limit"]:
+                stopped = ("memory", f"stopped at {rss_kb / 2**20:.2f} GB resident memory: over the limit of {job['memory_limit'] / 2**30:.2f} GB")
+            elif job.get("time_limit") and elapsed > job["time_limit"]:
+                stopped = ("timeout", f"stopped after {elapsed:.0f} s: over the time limit of {job['time_limit']:g} s")
+            elif cancel is not None and cancel.is_set():
+                stopped = ("cancelled", "cancelled by an interrupt before it finished")
+            if stopped:
+                proc.kill()
+                proc.wait()
+                break
+    seconds = time.monotonic() - t0
+    if stopped:
+        return _failure(job, stopped[0], stopped[1], seconds, peak_kb)
+    status_path = workdir / "status.json"
+    if proc.returncode == 0 and status_path.exists():
+        status = json.loads(status_path.read_text())
+        status["seconds"] = seconds
+        status["peak_rss_mb"] = max(status.get("peak_rss_mb") or 0, peak_kb / 1024)
+        return status
+    if proc.returncode < 0:
+        sig = signal.Signals(-proc.returncode).name
+        hint = " (the kernel's out-of-memory killer, or an operator)" if sig == "SIGKILL" else ""
+        error = f"the worker process was killed by {sig}{hint}"
+    else:
+        error = f"the worker process exited with code {proc.returncode} without a result"
+    return _failure(job, "crash", error, seconds, peak_kb, _log_tail(log_path))

@@ -1,0 +1,92 @@
+"""The process that repairs one object of a batch: ``python -m chrepair.batch.worker JOB.json``.
+
+It reads the job (object, options, its work folder), repairs the object
+into ``<work folder>/out`` and writes ``<work folder>/status.json``; it dies
+with the process that started it.  Only paths and JSON cross: the status is
+the only result.
+"""
+import ctypes
+import json
+import os
+import resource
+import signal
+import sys
+import time
+from pathlib import Path
+
+PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent(parent_pid):
+    """Have the kernel kill this process when its parent dies (Linux), so that a killed batch leaves no orphans."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent_pid:  # the parent died before the call
+        os._exit(1)
+
+
+def status_of_report(report, name, obj):
+    """The JSON status of a finished repair (``report`` a :class:`chrepair.repair.RepairReport`)."""
+    verdict = report.verdict
+    printable = bool(verdict.get("printable"))
+    plane = report.planes[0] if report.planes else None
+    alignment = report.alignments[0] if report.alignments else None
+    areas, check = report.areas, report.check
+    return {
+        "name": name, "object": str(obj),
+        "state": "repaired" if printable else "failed",
+        "kind": "" if printable else "not-printable",
+        "verdict": verdict["verdict"], "printable": printable, "forced": verdict["forced"],
+        "reasons": [{"rule": r["rule"], "message": r["message"]} for r in verdict["reasons"]],
+        "error": "" if printable else "; ".join(r["message"] for r in verdict["reasons"]) or "the replica is not printable",
+        "plane": None if plane is None else {k: plane[k] for k in ("normal", "offset", "score", "inlier_fraction", "mirror_error")},
+        "fitness": None if alignment is None else alignment.get("fitness"),
+        "added_share": areas["added"] / areas["replica"] if areas.get("replica") else None,
+        "volume_mm3": report.volumes.get("replica"), "size_mm": check.get("size"), "parts": check.get("parts"),
+        "warnings": list(report.warnings), "files": list(report.files),
+    }
+
+
+def repair_object(name, obj, outdir, options_dict):
+    """Repair one object into ``outdir``; the JSON status (never raises)."""
+    from ..errors import MeshError
+    from ..repair import RepairOptions, RepairRefused, repair
+
+    base = {"name": name, "object": str(obj), "verdict": None, "printable": False, "forced": False, "reasons": [], "plane": None,
+            "fitness": None, "added_share": None, "volume_mm3": None, "size_mm": None, "parts": None, "warnings": [], "files": []}
+    try:
+        report = repair([obj], outdir, RepairOptions(**options_dict))
+    except MeshError as exc:
+        return base | {"state": "failed", "kind": "bad-input", "error": str(exc)}
+    except RepairRefused as exc:
+        status = status_of_report(exc.report, name, obj)
+        return status | {"state": "refused", "kind": "refused", "printable": False, "files": ["report.json"],
+                         "error": "; ".join(r["message"] for r in exc.report.verdict["reasons"])}
+    except Exception as exc:  # recorded, not raised: one bad object never stops the batch
+        return base | {"state": "failed", "kind": "error", "error": f"{type(exc).__name__}: {exc}"}
+    return status_of_report(report, name, obj)
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    job_path = Path(argv[0])
+    job = json.loads(job_path.read_text())
+    _die_with_parent(job["parent_pid"])
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the batch decides what an interrupt does to its workers
+
+    from .._threads import configure_process
+    from ..io import write_text_atomic
+
+    configure_process()
+    t0 = time.perf_counter()
+    status = repair_object(job["name"], job["object"], Path(job["workdir"]) / "out", job["options"])
+    status["seconds"] = time.perf_counter() - t0
+    status["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    write_text_atomic(Path(job["workdir"]) / "status.json", json.dumps(status, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
