@@ -97,3 +97,37 @@ def test_repair_reports_its_stages_as_json_lines_and_warns_of_a_tiny_print(tmp_p
 def test_version():
     proc = subprocess.run([sys.executable, "-m", "chrepair", "--version"], capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.startswith("chrepair 0.")
+
+
+def test_a_terminal_gets_a_progress_bar_and_quiet_prints_nothing(tmp_path):
+    import os
+    import pty
+
+    repo = Path(__file__).resolve().parents[1]
+    import fcntl
+    import struct
+    import termios
+
+    controller, terminal = pty.openpty()
+    fcntl.ioctl(terminal, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # a terminal of 100 columns
+    proc = subprocess.Popen([sys.executable, "-m", "chrepair", "repair", "samples/spot-fragments", "-o", str(tmp_path / "a")],
+                            stdout=subprocess.PIPE, stderr=terminal, cwd=repo)
+    os.close(terminal)
+    chunks = []
+    while True:
+        try:
+            data = os.read(controller, 4096)
+        except OSError:  # the terminal closed: the program ended
+            break
+        if not data:
+            break
+        chunks.append(data)
+    proc.wait()
+    os.close(controller)
+    shown = b"".join(chunks).decode(errors="replace")
+    assert proc.returncode == 0
+    assert "repair: 100%" in shown and "7/7" in shown and "\r" in shown  # one bar redrawn in place, not 7 lines
+    assert "merge:" not in shown
+    quiet = subprocess.run([sys.executable, "-m", "chrepair", "repair", "samples/spot-fragments", "-o", str(tmp_path / "b"), "-q"],
+                           capture_output=True, text=True, cwd=repo)
+    assert quiet.returncode == 0 and quiet.stdout == "" and quiet.stderr == ""
