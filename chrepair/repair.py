@@ -28,7 +28,8 @@ from .merge import merge
 from .planes import reflection_matrix
 from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence
 from .union import UnionError, compose_replica, replaceable_faces
-from .verdict import REFUSED, REPAIRED, Reason, Thresholds, Verdict, addition_reasons, alignment_reasons, plane_reasons, print_reasons, separate_objects
+from .verdict import (REFUSED, REPAIRED, Reason, Thresholds, Verdict, addition_reasons, alignment_reasons, plane_reasons, print_reasons, rival_reasons,
+                      separate_objects)
 
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
 #: edges shorter than this (bbox diagonals) are collapsed in the written replica: seam slivers
@@ -210,6 +211,8 @@ def _choose_planes(V, F, options, timings, invented=None):
     reasons = []
     for p in planes:
         reasons += plane_reasons({"score": p.score, "inlier_fraction": p.inlier_fraction}, options.thresholds)
+    if rule == "best":  # with several planes asked for, a second symmetry is no rival
+        reasons += rival_reasons(planes[0].score, result.stats.get("rival"), options.thresholds)
     return planes, reasons
 
 

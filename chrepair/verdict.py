@@ -42,12 +42,16 @@ class Thresholds:
         Components of the merged input holding at least this share of its
         volume are separate objects (a piece a cut detached from the rest,
         5 % of an armadillo, is not; two copies of an object, 50 % each, are).
+    min_rival_gap : float
+        The best plane's mirror score must exceed that of any refined plane
+        more than 20° from it (the detector's ``stats["rival"]``) by this much.
     """
 
     min_score: float = 0.6
     min_overlap: float = 0.25
     min_fitness: float = 0.2
     min_part_share: float = 0.2
+    min_rival_gap: float = 0.05
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -133,6 +137,21 @@ def plane_reasons(evidence, thresholds, hand_given=False):
         reasons.append(Reason(rule, f"{what}: it maps {evidence['inlier_fraction']:.0%} of the surface onto the surface (< {thresholds.min_overlap:.0%})",
                               evidence["inlier_fraction"], thresholds.min_overlap))
     return reasons
+
+
+def rival_reasons(best_score, rival, thresholds):
+    """Reasons to refuse when another plane, far from the best, agrees with the data almost as well.
+
+    ``rival``: ``{"score", "angle"}`` of the best refined plane more than 20°
+    from the best one, or None.  A body of revolution broken on one side is
+    symmetric about many planes through its axis; which one the object had is
+    then not in the data.
+    """
+    if rival is None or not best_score - rival["score"] < thresholds.min_rival_gap:
+        return []
+    return [Reason("ambiguous-plane", f"a plane {rival['angle']:.0f}° from the best one maps the surface onto itself almost as well "
+                   f"(mirror score {rival['score']:.3f} against {best_score:.3f}, a gap < {thresholds.min_rival_gap}): "
+                   "the data do not tell which is the object's symmetry", best_score - rival["score"], thresholds.min_rival_gap)]
 
 
 def alignment_reasons(alignment, thresholds):

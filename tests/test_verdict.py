@@ -11,7 +11,7 @@ from chrepair import damage
 from chrepair import mesh as M
 from chrepair.io import load_mesh
 from chrepair.repair import OUTPUT_FILES, RepairOptions, RepairRefused, repair
-from chrepair.verdict import Thresholds, addition_reasons, alignment_reasons, plane_reasons, separate_objects
+from chrepair.verdict import Thresholds, addition_reasons, alignment_reasons, plane_reasons, rival_reasons, separate_objects
 
 
 def _refused(inputs, out, options=None):
@@ -111,6 +111,20 @@ def test_the_rules_on_their_own():
     assert [r.rule for r in separate_objects(both.vertices, both.faces, Thresholds(min_part_share=0.04))] == ["separate-objects"]
     with pytest.raises(ValueError, match="min_score"):
         Thresholds(min_score=1.5)
+    assert rival_reasons(0.80, None, th) == [] and rival_reasons(0.80, {"score": 0.70, "angle": 80.0}, th) == []
+    assert [r.rule for r in rival_reasons(0.80, {"score": 0.79, "angle": 76.0}, th)] == ["ambiguous-plane"]
+
+
+def test_a_body_of_revolution_broken_on_one_side_is_refused_as_ambiguous(mesh_path, reference_planes, tmp_path):
+    # the teapot without its spout side: planes through its axis 76 deg apart score 0.798 and 0.787
+    # (the wrong one first); the symmetric cases' right planes lead their rivals by 0.094 or more
+    V, F = load_mesh(mesh_path("teapot.obj"))
+    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, reference_planes["teapot.obj"], 40))
+    src = tmp_path / "teapot-broken.ply"
+    trimesh.Trimesh(*cases["broken-half-15"], process=False).export(src)
+    report = _refused([src], tmp_path / "out")
+    reasons = report["verdict"]["reasons"]
+    assert [r["rule"] for r in reasons] == ["ambiguous-plane"] and reasons[0]["value"] < 0.05
 
 
 def test_a_mesh_without_symmetry_is_refused_for_weak_mirror_agreement(mesh_path, tmp_path):

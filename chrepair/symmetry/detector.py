@@ -106,6 +106,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
     except NoSymmetry as exc:
         timings["total"] = time.perf_counter() - t_start
         return SymmetryResult([], str(exc), timings, stats, param_dict)
+    stats["rival"] = found[0].pop("rival", None)
     planes = _reported_planes(found, cand, samples, V, Vn, center, scale, params)
     timings["total"] = time.perf_counter() - t_start
     return SymmetryResult(planes, None, timings, stats, param_dict)

@@ -26,6 +26,9 @@ from .voting import plane_support, vote
 #: screening on every 4th: both only need to reach a basin, the polish follows.
 MULTISTART_SAMPLE_STRIDE = 8
 SCREEN_SAMPLE_STRIDE = 4
+#: A refined plane farther than this (degrees) from the best is another
+#: symmetry, not a variant of it: its score is reported as the rival's.
+RIVAL_ANGLE = 20.0
 
 
 @dataclasses.dataclass
@@ -189,7 +192,10 @@ def select_planes(cand, samples, scorer, rule, params):
     list of dict
         Per selected plane (best score first): candidate index ``c``, refined
         ``n``, ``d``, ``refined``, ``weight`` (vote), ``score``, ``error``
-        and ``overlap`` (mirror error and inlier share), ``merged``.
+        and ``overlap`` (mirror error and inlier share), ``merged``; the
+        first also ``rival``: ``score`` and ``angle`` of the best refined
+        plane more than :data:`RIVAL_ANGLE` from it (another symmetry the
+        data may support as well), or None.
 
     Raises
     ------
@@ -211,8 +217,12 @@ def select_planes(cand, samples, scorer, rule, params):
     keep, sizes = merge_planes(np.array([f["n"] for f in found]), np.array([f["d"] for f in found]), scores, params.merge_angle, params.merge_offset)
     found = [dict(found[k], merged=s) for k, s in zip(keep, sizes)]
     top = max(f["score"] for f in found)
-    found = [f for f in found if f["score"] >= params.all_ratio * top] if rule == "all" else [max(found, key=lambda f: f["score"])]
+    best = max(found, key=lambda f: f["score"])
+    rivals = [f for f in found if plane_angle_deg(f["n"], best["n"]) > RIVAL_ANGLE]
+    rival = max(rivals, key=lambda f: f["score"]) if rivals else None
+    found = [f for f in found if f["score"] >= params.all_ratio * top] if rule == "all" else [best]
     found.sort(key=lambda f: -f["score"])
     if top <= 0:
         raise NoSymmetry("no refined plane received a vote")
+    found[0] = dict(found[0], rival=None if rival is None else {"score": float(rival["score"]), "angle": float(plane_angle_deg(rival["n"], best["n"]))})
     return found
