@@ -135,8 +135,11 @@ def _nice_length(target):
     return max(m * power for m in (1.0, 2.0, 5.0) if m * power <= target)
 
 
-def _label(image, title, mm_per_pixel, column_width):
-    """The picture with a title band (object name, before / after) and a legend band (colours, a scale bar in mm)."""
+LEGEND = ((GREY, "input surface"), (ADDED, "added by the repair"))
+
+
+def _label(image, title, mm_per_pixel, column_width, headings=("before", "after"), legend=LEGEND):
+    """The picture with a title band (object name, column headings) and a legend band (colours, a scale bar in mm)."""
     from PIL import Image, ImageDraw, ImageFont
 
     h, w, _ = image.shape
@@ -149,12 +152,12 @@ def _label(image, title, mm_per_pixel, column_width):
     ink = (40, 40, 40)
     if title:
         draw.text((8, 8), title, font=font, fill=ink)
-    for k, text in enumerate(("before", "after")):
+    for k, text in enumerate(headings):
         x = k * (column_width + 8) + column_width // 2
         draw.text((x, 8), text, font=font, fill=ink, anchor="ma")
     y = h + band + 9
     x = 8
-    for color, text in ((GREY, "input surface"), (ADDED, "added by the repair")):
+    for color, text in legend:
         draw.rectangle([x, y, x + 16, y + 16], fill=tuple(int(round(c * 255)) for c in color), outline=ink)
         draw.text((x + 22, y), text, font=small, fill=ink)
         x += 30 + int(draw.textlength(text, font=small))
@@ -200,6 +203,28 @@ def write_before_after(path, before, after, after_added, size=(640, 640), view_d
         gap = np.full((size[1], 8, 3), 255, np.uint8)
         rows.append(np.concatenate([left, gap, right], axis=1))
     image = _label(np.concatenate(rows, axis=0), title, 1.0 / pixels_per_unit(size, bounds[1]), size[0])
+    with atomic_path(path) as tmp:
+        write_png(tmp, image)
+
+
+def write_input_picture(path, V, F, title=None, size=(640, 640)):
+    """PNG: the input alone from the two viewpoints of :func:`write_before_after`, labelled (for a refused repair).
+
+    Parameters
+    ----------
+    V : (n, 3) float
+        In millimetres (the scale bar says so).
+    F : (m, 3) int
+    title : str, optional
+    """
+    from .render import pixels_per_unit, render, write_png
+
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    bounds = (0.5 * (lo + hi), 0.5 * float(np.linalg.norm(hi - lo)))
+    views = [render(V, F, np.tile(GREY, (len(F), 1)), vd, size, bounds) for vd in ((-1.0, -0.4, -1.0), (1.0, -0.4, 1.0))]
+    gap = np.full((size[1], 8, 3), 255, np.uint8)
+    image = _label(np.concatenate([views[0], gap, views[1]], axis=1), title, 1.0 / pixels_per_unit(size, bounds[1]), size[0],
+                   headings=("input", "input, other side"), legend=LEGEND[:1])
     with atomic_path(path) as tmp:
         write_png(tmp, image)
 

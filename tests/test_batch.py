@@ -155,6 +155,8 @@ def test_faults_are_recorded_per_object_and_a_rerun_completes_only_what_is_missi
     records = {r["name"]: r for r in json.loads((out / "summary.json").read_text())["objects"]}
     assert records["a-good-ply"]["state"] == "repaired" and (out / "a-good-ply" / "replica.stl").exists()
     assert records["sphere-stl"]["state"] == "refused" and records["sphere-stl"]["reasons"]
+    assert sorted(records["sphere-stl"]["files"]) == ["input.png", "report.json"]  # what was refused, to look at
+    assert 'src="sphere-stl/input.png"' in (out / "index.html").read_text()
     assert (records["truncated-ply"]["kind"], records["nan-obj"]["kind"]) == ("bad-input", "bad-input")
     assert "truncated.ply" in records["truncated-ply"]["error"] and "non-finite" in records["nan-obj"]["error"]
     assert records["victim-ply"]["kind"] == "crash" and "SIGSEGV" in records["victim-ply"]["error"]

@@ -95,8 +95,11 @@ def _page(outroot, ordered, counts):
     for r in ordered:
         row = _row(r)
         name = r["name"]
-        picture = outroot / name / "before_after.png"
-        thumb = f'<img src="{e(name)}/before_after.png" alt="{e(name)} before and after" loading="lazy">' if picture.exists() else ""
+        thumb = ""
+        for picture, alt in (("before_after.png", "before and after"), ("input.png", "the input (refused)")):
+            if (outroot / name / picture).exists():
+                thumb = f'<img src="{e(name)}/{picture}" alt="{e(name)}: {alt}" loading="lazy">'
+                break
         view = ""
         if (outroot / name / "overlay.glb").exists():
             view = (f'<button type="button" class="view" data-name="{e(name)}" '

@@ -49,6 +49,20 @@ def status_of_report(report, name, obj):
     }
 
 
+def _input_picture(obj, outdir, scale, name):
+    """``input.png`` of a refused object, so that the review page shows what was refused; the files written."""
+    from .. import export
+    from .. import mesh as _mesh
+    from ..io import load_inputs
+
+    meshes = [(f.V * scale, f.F) for f in load_inputs([obj]) if f.is_mesh]
+    if not meshes:  # point clouds: nothing to render
+        return []
+    V, F = _mesh.concatenate(meshes)
+    export.write_input_picture(Path(outdir) / "input.png", V, F, title=f"{name}: refused, no replica")
+    return ["input.png"]
+
+
 def repair_object(name, obj, outdir, options_dict):
     """Repair one object into ``outdir``; the JSON status (never raises)."""
     from ..errors import MeshError
@@ -62,7 +76,12 @@ def repair_object(name, obj, outdir, options_dict):
         return base | {"state": "failed", "kind": "bad-input", "error": str(exc)}
     except RepairRefused as exc:
         status = status_of_report(exc.report, name, obj)
-        return status | {"state": "refused", "kind": "refused", "printable": False, "files": ["report.json"],
+        files = ["report.json"]
+        try:
+            files += _input_picture(obj, outdir, exc.report.scale_to_output, name)
+        except Exception as picture_error:  # the verdict stands without its picture; the record says why it is missing
+            status["warnings"].append(f"input.png not written: {type(picture_error).__name__}: {picture_error}")
+        return status | {"state": "refused", "kind": "refused", "printable": False, "files": files,
                          "error": "; ".join(r["message"] for r in exc.report.verdict["reasons"])}
     except Exception as exc:  # recorded, not raised: one bad object never stops the batch
         return base | {"state": "failed", "kind": "error", "error": f"{type(exc).__name__}: {exc}"}
