@@ -83,8 +83,6 @@ def _console(args):
 
 
 def _repair_options(args):
-    from .repair import RepairOptions
-
     return dict(planes=args.planes, plane=args.plane, depth=args.depth, force_merge=args.force_merge, drop_fracture=not args.keep_fracture,
                 units=args.units, scale=args.scale, force=args.force)
 

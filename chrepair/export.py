@@ -136,6 +136,8 @@ def _nice_length(target):
 
 
 LEGEND = ((GREY, "input surface"), (ADDED, "added by the repair"))
+#: the pictures' two oblique viewpoints (directions the camera looks along)
+VIEW_DIRS = ((-1.0, -0.4, -1.0), (1.0, -0.4, 1.0))
 
 
 def _label(image, title, mm_per_pixel, column_width, headings=("before", "after"), legend=LEGEND):
@@ -194,7 +196,7 @@ def write_before_after(path, before, after, after_added, size=(640, 640), view_d
     lo, hi = allV.min(axis=0), allV.max(axis=0)
     bounds = (0.5 * (lo + hi), 0.5 * float(np.linalg.norm(hi - lo)))
     if view_dirs is None:
-        view_dirs = [(-1.0, -0.4, -1.0), (1.0, -0.4, 1.0)]
+        view_dirs = VIEW_DIRS
     rows = []
     for vd in view_dirs:
         left = render(Vb, Fb, np.tile(GREY, (len(Fb), 1)), vd, size, bounds)
@@ -221,7 +223,7 @@ def write_input_picture(path, V, F, title=None, size=(640, 640)):
 
     lo, hi = V.min(axis=0), V.max(axis=0)
     bounds = (0.5 * (lo + hi), 0.5 * float(np.linalg.norm(hi - lo)))
-    views = [render(V, F, np.tile(GREY, (len(F), 1)), vd, size, bounds) for vd in ((-1.0, -0.4, -1.0), (1.0, -0.4, 1.0))]
+    views = [render(V, F, np.tile(GREY, (len(F), 1)), vd, size, bounds) for vd in VIEW_DIRS]
     gap = np.full((size[1], 8, 3), 255, np.uint8)
     image = _label(np.concatenate([views[0], gap, views[1]], axis=1), title, 1.0 / pixels_per_unit(size, bounds[1]), size[0],
                    headings=("input", "input, other side"), legend=LEGEND[:1])

@@ -376,8 +376,7 @@ class _Run:
         self.report.verdict = Verdict(REFUSED, self.overridden + [r.to_dict() for r in reasons]).to_dict()
         self.timings["total"] = time.perf_counter() - self.t_start
         if self.outdir is not None:
-            for name in OUTPUT_FILES:  # a replica left by an earlier run would contradict this report
-                (Path(self.outdir) / name).unlink(missing_ok=True)
+            _remove_outputs(Path(self.outdir))  # a replica left by an earlier run would contradict this report
             write_text_atomic(Path(self.outdir) / "report.json", json.dumps(self.report.to_dict(), indent=1) + "\n")
             self.report.files = ["report.json"]
         raise RepairRefused(self.report)
@@ -491,17 +490,22 @@ def _checked_replica(V, F, scale, diag, union_info):
     return Vmm, F, check, warnings
 
 
+def _remove_outputs(out):
+    """Remove what an earlier repair wrote into ``out``: ``report.json`` first, so the folder never looks finished meanwhile."""
+    for name in ("report.json",) + REPLICA_OUTPUTS:
+        (out / name).unlink(missing_ok=True)
+
+
 def _write_outputs(out, before, replica, added, deviation_mm, outputs=REPLICA_OUTPUTS, title=None):
     """The files named in ``outputs`` (all but ``report.json``), each atomically, the picture first.
 
-    Whatever an earlier repair left in ``out`` is removed first, ``report.json``
-    before the rest, so that the folder never mixes old and new outputs nor
-    looks finished before this report is written.
+    Whatever an earlier repair left in ``out`` is removed first
+    (:func:`_remove_outputs`), so that the folder never mixes old and new
+    outputs nor looks finished before this report is written.
     """
     Vmm, F = replica
     out.mkdir(parents=True, exist_ok=True)
-    for name in ("report.json",) + REPLICA_OUTPUTS:
-        (out / name).unlink(missing_ok=True)
+    _remove_outputs(out)
     if "before_after.png" in outputs:
         _export.write_before_after(out / "before_after.png", before, (Vmm, F), added, title=title)
     if "replica.stl" in outputs:

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from .._threads import POLICY_ENVIRONMENT
 from ..io import write_text_atomic
+from .worker import blank_status
 
 #: how often the worker's memory and run time are looked at (seconds)
 POLL_SECONDS = 0.2
@@ -46,10 +47,8 @@ def _log_tail(path):
 
 
 def _failure(job, kind, error, seconds, peak_kb, log=""):
-    return {
-        "name": job["name"], "object": job["object"], "state": "cancelled" if kind == "cancelled" else "failed", "kind": kind,
-        "error": error, "verdict": None, "printable": False, "forced": False, "reasons": [], "plane": None, "fitness": None,
-        "added_share": None, "volume_mm3": None, "size_mm": None, "parts": None, "warnings": [], "files": [],
+    return blank_status(job["name"], job["object"]) | {
+        "state": "cancelled" if kind == "cancelled" else "failed", "kind": kind, "error": error,
         "seconds": seconds, "peak_rss_mb": peak_kb / 1024, "log": log,
     }
 

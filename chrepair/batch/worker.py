@@ -27,6 +27,12 @@ def _die_with_parent(parent_pid):
         os._exit(1)
 
 
+def blank_status(name, obj):
+    """The fields of an object's status that only a finished repair fills in, empty."""
+    return {"name": name, "object": str(obj), "verdict": None, "printable": False, "forced": False, "reasons": [], "plane": None,
+            "fitness": None, "added_share": None, "volume_mm3": None, "size_mm": None, "parts": None, "warnings": [], "files": []}
+
+
 def status_of_report(report, name, obj):
     """The JSON status of a finished repair (``report`` a :class:`chrepair.repair.RepairReport`)."""
     verdict = report.verdict
@@ -68,8 +74,7 @@ def repair_object(name, obj, outdir, options_dict):
     from ..errors import MeshError
     from ..repair import RepairOptions, RepairRefused, repair
 
-    base = {"name": name, "object": str(obj), "verdict": None, "printable": False, "forced": False, "reasons": [], "plane": None,
-            "fitness": None, "added_share": None, "volume_mm3": None, "size_mm": None, "parts": None, "warnings": [], "files": []}
+    base = blank_status(name, obj)
     try:
         report = repair([obj], outdir, RepairOptions(**options_dict))
     except MeshError as exc:
