@@ -8,7 +8,9 @@ union's simplification folds it back); then quadric decimation to the exact
 face count.  Each mesh is cut 25 % by a half-space 15 deg from its
 reference plane (the detection benchmark's broken half) and written as
 binary PLY.  Every run is a fresh process (:data:`CHILD`) that reads the file, detects or repairs it with the default
-options and reports the stage timings and its peak resident memory; the
+options and reports the stage timings and its peak resident memory (its
+own peak plus its largest child's: the detector's helper process, the
+seam remeshing; an upper bound of their sum); the
 table gives the median stage times and min / median / max of the total over
 ``--runs`` runs.  ``--compare CHECKOUT`` times the ``chrepair`` of another
 checkout too (``git worktree add /tmp/prev HEAD~1``), alternating with this
@@ -110,7 +112,8 @@ else:
     except RepairError as exc:
         row["timings"], row["verdict"] = {"total": time.perf_counter() - t0}, f"{type(exc).__name__}: {exc}"[:200]
 row["wall"] = time.perf_counter() - t0
-row["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+# with the largest child's peak (the detector's helper, the remeshing): an upper bound of their sum
+row["peak_rss_mb"] = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss + resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) / 1024.0
 print(json.dumps(row))
 """
 

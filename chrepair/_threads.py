@@ -7,7 +7,9 @@ batch worker processes, the test suite and the benchmarks call
 :func:`configure_process` first.  A program that uses chrepair as a library
 keeps its own policy; :func:`single_blas_thread` still limits BLAS where the
 spectrum needs it.  k-d tree queries use one thread unless
-``CHREPAIR_QUERY_WORKERS`` says otherwise.
+``CHREPAIR_QUERY_WORKERS`` says otherwise; a detection uses two processes
+on a machine with two cores or more unless ``CHREPAIR_DETECT_PROCESSES``
+says otherwise.
 """
 import contextlib
 import os
@@ -69,3 +71,24 @@ def query_workers():
     if workers < 1:
         raise ValueError(f"CHREPAIR_QUERY_WORKERS must be at least 1, got {workers}")
     return workers
+
+
+def detect_processes():
+    """Processes a symmetry detection uses: ``CHREPAIR_DETECT_PROCESSES`` (1 or 2), default 2 with two cores or more.
+
+    A batch that runs as many repairs at once as there are cores sets it to
+    1 in its workers: the cores are busy already.
+    """
+    value = os.environ.get("CHREPAIR_DETECT_PROCESSES")
+    if value is None:
+        return 2 if usable_cores() >= 2 else 1
+    if value not in ("1", "2"):
+        raise ValueError(f"CHREPAIR_DETECT_PROCESSES must be 1 or 2, got {value!r}")
+    return int(value)
+
+
+def usable_cores():
+    """Cores this process may run on (its CPU affinity where the system has one)."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0))
+    return os.cpu_count() or 1

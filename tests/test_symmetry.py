@@ -443,3 +443,51 @@ def test_a_mesh_above_the_face_bound_is_detected_on_its_decimation(mesh_path, re
     assert bounded.stats["detected_faces"] < len(F) and bounded.stats["faces"] == len(F)
     ref = reference_planes["cow.obj"]
     assert plane_errors(full.planes[0], ref, V)[0] < 1.0 and plane_errors(bounded.planes[0], ref, V)[0] < 1.0
+
+
+def test_two_processes_find_the_same_planes_as_one_bit_for_bit(mesh_path, reference_planes, monkeypatch):
+    # the helper process votes, registers and refines part of the candidates:
+    # the same functions on the same arrays, so the split changes nothing
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "spot.obj", 25, "broken-half-15")
+    results = {}
+    for processes in ("1", "2"):
+        monkeypatch.setenv("CHREPAIR_DETECT_PROCESSES", processes)
+        res = detect_symmetry(Vc, Fc, rule="all")
+        results[processes] = ([p.to_dict() for p in res.planes], {k: v for k, v in res.stats.items()})
+    assert results["1"] == results["2"]
+    assert plane_errors(detect_symmetry(Vc, Fc).planes[0], ref, V)[0] < 1.0
+
+
+def test_helper_process_errors_and_death_are_raised_and_it_does_not_outlive_the_detection():
+    import os
+    import time
+
+    from chrepair.symmetry.helper import Helper, HelperError
+
+    with Helper(2) as helper:
+        pid = helper._proc.pid
+        failing = helper.submit(math.sqrt, -1.0)
+        assert helper.map(math.hypot, [3.0, 5.0, 8.0, 7.0], 4.0) == [5.0, math.hypot(5.0, 4.0), math.hypot(8.0, 4.0), math.hypot(7.0, 4.0)]
+        with pytest.raises(ValueError, match="math domain error"):  # its own type, raised here
+            failing.result()
+        import importlib
+
+        with pytest.raises(HelperError, match="does not pickle"):  # a module cannot come back
+            helper.submit(importlib.import_module, "math").result()
+        assert helper.submit(math.hypot, 6.0, 8.0).result() == 10.0  # and the helper works on
+        dead = helper.submit(os._exit, 3)
+        with pytest.raises(HelperError, match="died"):
+            dead.result()
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)
+    # a helper left with work pending is stopped at once, not waited for
+    helper = Helper(2).__enter__()
+    pid = helper._proc.pid
+    helper.submit(time.sleep, 30.0)
+    t0 = time.monotonic()
+    helper.close()
+    assert time.monotonic() - t0 < 2.0
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)
+    with pytest.raises(ValueError, match="processes must be 1 or 2"):
+        Helper(3)

@@ -6,6 +6,7 @@ a thread that only waits) or on a Dask worker: it starts
 memory, kills it past a limit or on cancellation, and turns whatever
 happened (a status, a crash, a kill) into one JSON-ready status.
 """
+import glob
 import json
 import os
 import signal
@@ -24,17 +25,29 @@ LOG_TAIL_LINES = 12
 
 
 def _memory_kb(pid):
-    """Resident and peak resident memory of ``pid`` in kB (``/proc``), or (0, 0) once it is gone."""
+    """Resident memory of the session ``pid`` leads (the worker and the processes it started) and the worker's own peak, in kB.
+
+    From ``/proc``; (0, 0) once the worker is gone.  The worker starts its
+    own helpers (the detector's second process, MeshLab's remeshing), and
+    they count against the object's memory limit too.
+    """
     rss = hwm = 0
-    try:
-        with open(f"/proc/{pid}/status") as fh:
-            for line in fh:
-                if line.startswith("VmRSS:"):
-                    rss = int(line.split()[1])
-                elif line.startswith("VmHWM:"):
-                    hwm = int(line.split()[1])
-    except (OSError, ValueError):
-        pass
+    for status in glob.glob("/proc/[0-9]*/status"):
+        try:
+            with open(status) as fh:
+                text = fh.read()
+            if status != f"/proc/{pid}/status":
+                with open(status[: -len("status")] + "stat") as fh:
+                    # the session id is the 6th field, after the parenthesised command name
+                    if int(fh.read().rsplit(")", 1)[1].split()[3]) != pid:
+                        continue
+        except (OSError, ValueError, IndexError):
+            continue
+        for line in text.splitlines():
+            if line.startswith("VmRSS:"):
+                rss += int(line.split()[1])
+            elif line.startswith("VmHWM:") and status == f"/proc/{pid}/status":
+                hwm = int(line.split()[1])
     return rss, hwm
 
 
@@ -62,7 +75,9 @@ def run_isolated(job, cancel=None):
         ``name``, ``object`` (path), ``workdir`` (an empty folder of its own:
         the worker writes ``out/``, ``status.json`` and ``worker.log`` there),
         ``options`` (fields of :class:`chrepair.repair.RepairOptions`),
-        ``time_limit`` (seconds or None), ``memory_limit`` (bytes or None).
+        ``time_limit`` (seconds or None), ``memory_limit`` (bytes or None),
+        ``detect_processes`` (optional: ``CHREPAIR_DETECT_PROCESSES`` of
+        the worker unless the environment sets it).
     cancel : threading.Event, optional
         Set: the worker is killed and the status is ``cancelled``.
 
@@ -80,6 +95,8 @@ def run_isolated(job, cancel=None):
     env = os.environ.copy()
     for key, value in POLICY_ENVIRONMENT.items():
         env.setdefault(key, value)
+    if job.get("detect_processes"):
+        env.setdefault("CHREPAIR_DETECT_PROCESSES", str(job["detect_processes"]))
     log_path = workdir / "worker.log"
     t0 = time.monotonic()
     peak_kb, stopped = 0, None

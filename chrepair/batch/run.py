@@ -11,6 +11,7 @@ import time
 import uuid
 from pathlib import Path
 
+from .._threads import usable_cores
 from ..io import write_text_atomic
 from .isolate import run_isolated
 from .manifest import Manifest
@@ -182,6 +183,8 @@ def run_batch(objects, outroot, options_dict=None, batch=None, progress=None):
 
             available = available_memory()
             memory_limit = None if available is None else 0.9 * available / batch.workers
+        # a repair's detection uses a second process only where cores are left over
+        detect_processes = 1 if batch.scheduler else max(1, min(2, usable_cores() // batch.workers))
         names = object_names(objects)
         ohash = options_hash(options_dict)
         records, jobs, skipped = {}, [], 0
@@ -197,7 +200,8 @@ def run_batch(objects, outroot, options_dict=None, batch=None, progress=None):
                 continue
             workdir = outroot / WORK / name
             jobs.append({"name": name, "object": str(obj), "workdir": str(workdir), "options": options_dict,
-                         "time_limit": batch.time_limit, "memory_limit": memory_limit, "input_hash": ihash})
+                         "time_limit": batch.time_limit, "memory_limit": memory_limit, "input_hash": ihash,
+                         "detect_processes": detect_processes})
             records[name] = {"name": name, "object": str(obj), "state": "pending", "input_hash": ihash, "options_hash": ohash}
             manifest.objects[name] = records[name]
         manifest.save()

@@ -5,26 +5,14 @@ into ``<work folder>/out`` and writes ``<work folder>/status.json``; it dies
 with the process that started it.  Only paths and JSON cross: the status is
 the only result.
 """
-import ctypes
 import json
-import os
 import resource
 import signal
 import sys
 import time
 from pathlib import Path
 
-PR_SET_PDEATHSIG = 1
-
-
-def _die_with_parent(parent_pid):
-    """Have the kernel kill this process when its parent dies (Linux), so that a killed batch leaves no orphans."""
-    try:
-        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
-    except (OSError, AttributeError):
-        return
-    if os.getppid() != parent_pid:  # the parent died before the call
-        os._exit(1)
+from .._process import die_with_parent
 
 
 def blank_status(name, obj):
@@ -97,7 +85,7 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     job_path = Path(argv[0])
     job = json.loads(job_path.read_text())
-    _die_with_parent(job["parent_pid"])
+    die_with_parent(job["parent_pid"])
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the batch decides what an interrupt does to its workers
 
     from .._threads import configure_process

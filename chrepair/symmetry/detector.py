@@ -27,7 +27,8 @@ from . import features
 from .candidates import Candidates, SAMPLE_PAIR, candidate_planes, keypoints, pair_candidate_planes
 from .params import DetectorParams
 from .result import NoSymmetry, SymmetryPlane, SymmetryResult
-from .selection import build_scorer, select_planes
+from .helper import Helper
+from .selection import build_scorer, prepare_scorer, select_planes
 from .voting import plane_support, vote, vote_candidates
 
 #: A mesh whose smallest principal extent is below this share of its largest is flat (a sheet).
@@ -96,13 +97,18 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
     stats["detected_faces"] = int(len(F))
     try:
         center, scale, Vn, Fn = _normalized(V, F)
-        cand, samples = _voted_candidates(Vn, Fn, params, stats, timings)
-        t0 = time.perf_counter()
-        try:
-            scorer = build_scorer(Vn, Fn, cand.extreme_points, params, stats, (center, scale), invented)
-            found = select_planes(cand, samples, scorer, rule, params)
-        finally:
-            timings["refinement"] = time.perf_counter() - t0
+        with Helper() as helper:
+            extreme = features.hull_points(Vn)
+            # the score's samples do not depend on the spectrum: the helper draws them meanwhile
+            prepared = helper.submit(prepare_scorer, Vn, Fn, extreme, params, (center, scale), invented)
+            cand, samples = _voted_candidates(Vn, Fn, extreme, params, stats, timings, helper)
+            t0 = time.perf_counter()
+            try:
+                scorer, scorer_stats, multistart = prepared.result()
+                stats.update(scorer_stats)
+                found = select_planes(cand, samples, scorer, rule, params, helper, multistart)
+            finally:
+                timings["refinement"] = time.perf_counter() - t0
     except NoSymmetry as exc:
         timings["total"] = time.perf_counter() - t_start
         return SymmetryResult([], str(exc), timings, stats, param_dict)
@@ -202,7 +208,7 @@ def _normalized(V, F):
     return center, scale, Vn, Fn
 
 
-def _voted_candidates(Vn, Fn, params, stats, timings):
+def _voted_candidates(Vn, Fn, extreme, params, stats, timings, helper):
     """Steps 1-4 on the normalised mesh: the candidates with their votes, and the voting samples."""
     t0 = time.perf_counter()
     Vp, Fp = features.proxy_mesh(Vn, Fn, params.proxy_vertices)
@@ -222,28 +228,38 @@ def _voted_candidates(Vn, Fn, params, stats, timings):
         raise NoSymmetry(f"no keypoint pair has similar features (|dH| <= beta = {params.beta})")
     stats["voting_samples"] = int((mean_curv > params.delta).sum())
     samples = features.voting_samples(Vp, Fp, H, mean_curv, params.delta)
-    extreme = features.hull_points(Vn)
     timings["keypoints"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    weights, supports = vote_candidates(samples, extreme, normals, offsets, params, stats)
-    cand = Candidates(normals, offsets, weights, supports, pairs, Vp[kp], len(normals), extreme)
     ab = params.ablation
-    if ab.pair_candidates > 0:
-        pn, pd, _ = pair_candidate_planes(samples, params.beta, math.cos(math.radians(ab.pair_normal_angle)), ab.pair_candidates)
-        pw, ps = np.zeros(len(pn)), np.zeros(len(pn))
-        for c in range(len(pn)):
-            if ab.rescore > 0:
-                # re-scoring ranks them by mirror score: the vote of a reported one is taken later
-                ps[c] = plane_support(extreme, pn[c], pd[c])
-            else:
-                pw[c], ps[c] = vote(samples, extreme, pn[c], pd[c], params)
+    pair_later = helper.submit(sample_pair_candidates, samples, extreme, params) if ab.pair_candidates > 0 else None
+    weights, supports = vote_candidates(samples, extreme, normals, offsets, params, stats, helper)
+    cand = Candidates(normals, offsets, weights, supports, pairs, Vp[kp], len(normals), extreme)
+    if pair_later is not None:
+        pn, pd, pw, ps = pair_later.result(steal=True)
         cand.extend(pn, pd, pw, ps, SAMPLE_PAIR)
         stats["pair_candidates"] = len(pn)
     timings["voting"] = time.perf_counter() - t0
     if cand.weights.max() <= 0:
         raise NoSymmetry("no candidate plane received a vote")
     return cand, samples
+
+
+def sample_pair_candidates(samples, extreme, params):
+    """The sample-pair candidates (:func:`.candidates.pair_candidate_planes`): normals, offsets, votes and supports.
+
+    With re-scoring they are ranked by mirror score, so only their supports
+    are computed here (the vote of a reported one is taken later).
+    """
+    ab = params.ablation
+    pn, pd, _ = pair_candidate_planes(samples, params.beta, math.cos(math.radians(ab.pair_normal_angle)), ab.pair_candidates)
+    pw, ps = np.zeros(len(pn)), np.zeros(len(pn))
+    for c in range(len(pn)):
+        if ab.rescore > 0:
+            ps[c] = plane_support(extreme, pn[c], pd[c])
+        else:
+            pw[c], ps[c] = vote(samples, extreme, pn[c], pd[c], params)
+    return pn, pd, pw, ps
 
 
 def _reported_planes(found, cand, samples, V, Vn, center, scale, params):

@@ -90,6 +90,10 @@ class VotingSamples:
     def __post_init__(self):
         self.tree = cKDTree(self.X)
 
+    def __reduce__(self):
+        # pickles as its arrays: the helper process builds its own tree
+        return VotingSamples, (self.X, self.N, self.H, self.spacing)
+
     def thinned(self, factor):
         """One sample per cell of a grid ``factor`` spacings wide (spacing scaled to match)."""
         cell = np.floor(self.X / (factor * self.spacing)).astype(np.int64)

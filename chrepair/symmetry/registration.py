@@ -66,6 +66,7 @@ class MirrorRegistration:
         self.P = np.asarray(P, float)
         self.N = np.asarray(N, float)
         self.tree = cKDTree(self.P)
+        self._hull_points, self._hull_margin = hull_points, hull_margin
         self.hull = None
         if hull_points is not None:
             # the hull shrunk by about hull_margin: its points moved toward the centroid
@@ -77,6 +78,10 @@ class MirrorRegistration:
                 self.hull = Delaunay(shrunk)
             except Exception:  # qhull's own errors on flat or degenerate input: no hull test
                 self.hull = None
+
+    def __reduce__(self):
+        # pickles as its arrays: the helper process builds its own tree and hull
+        return MirrorRegistration, (self.P, self.N, self._hull_points, self._hull_margin)
 
     def residuals(self, n, d, rows=None, bound=np.inf):
         """Reflected samples (``rows`` of them, default all), their normals, nearest-sample distances and indices.

@@ -17,6 +17,7 @@ from .. import mesh as _mesh
 from ..planes import merge_planes, plane_angle_deg, plane_offset_error
 from .candidates import MULTI_START, multistart_planes
 from .caps import cap_masks
+from .helper import Helper
 from .registration import MirrorRegistration
 from .result import NoSymmetry
 from .revolution import body_of_revolution
@@ -96,12 +97,34 @@ def build_scorer(Vn, Fn, extreme, params, stats, frame, invented=None):
     return Scorer(registration, rows, ab)
 
 
-def rescored_pool(cand, scorer, params):
+def prepare_scorer(Vn, Fn, extreme, params, frame, invented=None):
+    """:func:`build_scorer` and the multi-start planes registered on its samples: what needs no spectrum.
+
+    Returns
+    -------
+    scorer : Scorer
+    stats : dict
+        What :func:`build_scorer` reports.
+    multistart : ((s, 3) float, (s,) float)
+        The multi-start planes (none without re-scoring).
+    """
+    stats = {}
+    scorer = build_scorer(Vn, Fn, extreme, params, stats, frame, invented)
+    ab = params.ablation
+    found_n, found_d = np.zeros((0, 3)), np.zeros(0)
+    if ab.rescore > 0 and ab.multistart > 0:
+        P, Np = scorer.registration.P, scorer.registration.N
+        coarse = MirrorRegistration(P[::MULTISTART_SAMPLE_STRIDE], Np[::MULTISTART_SAMPLE_STRIDE])
+        found_n, found_d = multistart_planes(coarse, P.mean(axis=0), ab.multistart, ab.multistart_iterations, ab.refine_scale_start)
+    return scorer, stats, (found_n, found_d)
+
+
+def rescored_pool(cand, scorer, params, helper=None, multistart=None):
     """The candidates to refine, re-scored order, and the coarse planes each starts from.
 
     The pool is the ``rescore_pool`` heaviest distinct keypoint candidates,
     the sample-pair candidates and (appended to ``cand``) the multi-start
-    planes.  When it holds more than ``rescore``, each is registered coarsely
+    planes ``multistart`` (from :func:`prepare_scorer`).  When it holds more than ``rescore``, each is registered coarsely
     and screened by the score of its coarse plane; near-duplicates are
     merged, and the ``rescore`` best remain.
 
@@ -113,6 +136,7 @@ def rescored_pool(cand, scorer, params):
         Candidate index -> ``(n, d)`` its refinement starts from (a coarse
         registration's result); the others start from their voted plane.
     """
+    helper = helper or Helper(1)
     ab = params.ablation
     registration = scorer.registration
     n_kp = cand.n_keypoint
@@ -120,10 +144,8 @@ def rescored_pool(cand, scorer, params):
     keep, _ = merge_planes(cand.normals[kp_voted], cand.offsets[kp_voted], cand.weights[kp_voted], params.merge_angle, params.merge_offset)
     pool = np.concatenate([kp_voted[keep][: ab.rescore_pool], np.arange(n_kp, len(cand.normals))]).astype(int)
     starts = {}
-    if ab.multistart > 0:
-        P, Np = registration.P, registration.N
-        coarse = MirrorRegistration(P[::MULTISTART_SAMPLE_STRIDE], Np[::MULTISTART_SAMPLE_STRIDE])
-        found_n, found_d = multistart_planes(coarse, P.mean(axis=0), ab.multistart, ab.multistart_iterations, ab.refine_scale_start)
+    if multistart is not None and len(multistart[0]):
+        found_n, found_d = multistart
         supports = [plane_support(cand.extreme_points, n, d) for n, d in zip(found_n, found_d)]
         added = cand.extend(found_n, found_d, np.zeros(len(found_n)), supports, MULTI_START)
         for c in added:
@@ -131,19 +153,35 @@ def rescored_pool(cand, scorer, params):
         pool = np.concatenate([pool, added])
     if len(pool) <= ab.rescore:
         return pool, starts
+    coarse = None
     if ab.screen_refine > 0:
         coarse = MirrorRegistration(registration.P[::SCREEN_SAMPLE_STRIDE], registration.N[::SCREEN_SAMPLE_STRIDE])
-        for c in pool:
-            if c not in starts:
-                starts[c] = coarse.refine(cand.normals[c], cand.offsets[c], ab.screen_refine, scale_start=ab.refine_scale_start)
-    planes = [starts.get(c, (cand.normals[c], cand.offsets[c])) for c in pool]
-    screen = np.array([scorer(n, d) for n, d in planes])
+    items = [(starts.get(c, (cand.normals[c], cand.offsets[c])), c in starts) for c in pool]
+    screened = helper.map(screened_start, items, coarse, scorer, ab)
+    for c, (plane, _) in zip(pool, screened):
+        if coarse is not None:
+            starts[int(c)] = plane
+    planes = [plane for plane, _ in screened]
+    screen = np.array([score for _, score in screened])
     if starts:
         # coarse registration makes candidates converge onto one another:
         # keep the best of each group, so the refined ones differ
         distinct, _ = merge_planes(np.array([n for n, _ in planes]), np.array([d for _, d in planes]), screen, params.merge_angle, params.merge_offset)
         pool, screen = pool[distinct], screen[distinct]
     return pool[np.argsort(-screen, kind="stable")[: ab.rescore]], starts
+
+
+def screened_start(item, coarse, scorer, ablation):
+    """The plane a pooled candidate's refinement starts from, and its score.
+
+    ``item`` is ``((n, d), registered)``: a plane not yet registered is
+    registered on ``coarse`` first (``screen_refine`` iterations) when
+    ``coarse`` is given.
+    """
+    (n, d), registered = item
+    if coarse is not None and not registered:
+        n, d = coarse.refine(n, d, ablation.screen_refine, scale_start=ablation.refine_scale_start)
+    return (n, d), scorer(n, d)
 
 
 def paper_pool(cand, rule, params):
@@ -184,8 +222,27 @@ def refine_plane(registration, n0, d0, params, registered=False):
     return n1, d1, refined
 
 
-def select_planes(cand, samples, scorer, rule, params):
+def refined_candidate(item, scorer, samples, extreme, params):
+    """One pooled candidate refined and measured: the dict :func:`select_planes` lists.
+
+    ``item`` is ``(c, n0, d0, registered, voted_weight)``.
+    """
+    c, n0, d0, registered, voted_weight = item
+    registration = scorer.registration
+    rescore = params.ablation.rescore > 0
+    n1, d1, refined = refine_plane(registration, n0, d0, params, registered=registered)
+    err, overlap = registration.mirror_error(n1, d1)
+    weight = vote(samples, extreme, n1, d1, params)[0] if rescore else voted_weight
+    score = scorer(n1, d1) if rescore else weight
+    return {"c": c, "n": n1, "d": d1, "refined": refined, "weight": float(weight), "score": float(score), "error": err, "overlap": overlap}
+
+
+def select_planes(cand, samples, scorer, rule, params, helper=None, multistart=None):
     """Refine the pooled candidates and apply the selection rule.
+
+    ``helper`` (a :class:`~.helper.Helper`) splits the coarse registrations
+    and the refinements between two processes; ``multistart``: the planes
+    of :func:`prepare_scorer`.
 
     Returns
     -------
@@ -202,16 +259,11 @@ def select_planes(cand, samples, scorer, rule, params):
     NoSymmetry
         When no refined plane scores above zero.
     """
+    helper = helper or Helper(1)
     rescore = params.ablation.rescore > 0
-    pool, starts = rescored_pool(cand, scorer, params) if rescore else (paper_pool(cand, rule, params), {})
-    registration = scorer.registration
-    found = []
-    for c in pool:
-        n1, d1, refined = refine_plane(registration, *starts.get(c, (cand.normals[c], cand.offsets[c])), params, registered=c in starts)
-        err, overlap = registration.mirror_error(n1, d1)
-        weight = vote(samples, cand.extreme_points, n1, d1, params)[0] if rescore else cand.weights[c]
-        score = scorer(n1, d1) if rescore else weight
-        found.append({"c": int(c), "n": n1, "d": d1, "refined": refined, "weight": float(weight), "score": float(score), "error": err, "overlap": overlap})
+    pool, starts = rescored_pool(cand, scorer, params, helper, multistart) if rescore else (paper_pool(cand, rule, params), {})
+    items = [(int(c), *starts.get(c, (cand.normals[c], cand.offsets[c])), c in starts, float(cand.weights[c])) for c in pool]
+    found = helper.map(refined_candidate, items, scorer, samples, cand.extreme_points, params)
     # refined planes may converge onto one another: merge, then apply the rule
     scores = np.array([f["score"] for f in found])
     keep, sizes = merge_planes(np.array([f["n"] for f in found]), np.array([f["d"] for f in found]), scores, params.merge_angle, params.merge_offset)

@@ -12,8 +12,12 @@ import math
 import numpy as np
 from scipy.spatial import cKDTree
 
-#: Candidates per block of the screening's matrix product (bounds its memory).
+from .helper import Helper
+
+#: Candidates per block of the screening's matrix product (bounds its memory) ...
 SCREEN_BLOCK = 256
+#: ... and per part of a block one process screens (a share of the work).
+SCREEN_PART = 32
 #: Samples within this many spacings beyond the plane support count as inside it:
 #: the support's bounding planes pass through extreme vertices, and on shapes
 #: whose curvature sits on the extremes (a box's edges) a strict bound would
@@ -196,7 +200,7 @@ def vote_brute_force(samples, extreme_points, n, d, params):
     return float(_pair_weights(samples, n, q, r, dist, lateral_sq, params, cos_min).sum()), support
 
 
-def vote_candidates(samples, extreme_points, normals, offsets, params, stats):
+def vote_candidates(samples, extreme_points, normals, offsets, params, stats, helper=None):
     """Votes and supports of every candidate plane.
 
     With ``Ablation.screen_stride > 1`` and more than ``screen_keep``
@@ -206,10 +210,17 @@ def vote_candidates(samples, extreme_points, normals, offsets, params, stats):
     and those within ``screen_ratio`` of the best are then voted exactly.  The
     others keep their estimate (they are never reported).
 
+    Parameters
+    ----------
+    helper : chrepair.symmetry.helper.Helper, optional
+        Shares the screening and the exact votes with a helper process; the
+        votes do not depend on which process took which.
+
     Returns
     -------
     weights, supports : (c,) float
     """
+    helper = helper or Helper(1)
     ab = params.ablation
     weights = np.zeros(len(normals))
     supports = np.zeros(len(normals))
@@ -218,17 +229,36 @@ def vote_candidates(samples, extreme_points, normals, offsets, params, stats):
         coarse = samples.thinned(ab.screen_stride)
         # the estimate's ball (the "mirror" weights' radius; the "paper" weights have none)
         screen_params = dataclasses.replace(params, ablation=dataclasses.replace(ab, mirror_radius=ab.screen_radius))
-        for lo in range(0, len(normals), SCREEN_BLOCK):
-            block = slice(lo, lo + SCREEN_BLOCK)
-            dist_block = coarse.X @ normals[block].T + offsets[block]
-            ext = extreme_points @ normals[block].T + offsets[block]
-            supports[block] = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))
-            for k, c in enumerate(range(lo, min(lo + SCREEN_BLOCK, len(normals)))):
-                weights[c] = _vote_core(coarse, normals[c], dist_block[:, k], supports[c], screen_params)
+        parts = [(block, (lo, min(lo + SCREEN_PART, block[1])))
+                 for block in ((b, min(b + SCREEN_BLOCK, len(normals))) for b in range(0, len(normals), SCREEN_BLOCK))
+                 for lo in range(block[0], block[1], SCREEN_PART)]
+        for (_, (lo, hi)), (w, s) in zip(parts, helper.map(screen_part, parts, coarse, extreme_points, normals, offsets, screen_params)):
+            weights[lo:hi], supports[lo:hi] = w, s
         order = np.argsort(-weights)
         near_top = np.flatnonzero(weights >= ab.screen_ratio * weights.max())
         exact = np.union1d(order[: ab.screen_keep], near_top)
         stats["screened_candidates"] = int(len(exact))
-    for c in exact:
-        weights[c], supports[c] = vote(samples, extreme_points, normals[c], offsets[c], params)
+    votes = helper.map(exact_vote, exact, samples, extreme_points, normals, offsets, params)
+    for c, (w, s) in zip(exact, votes):
+        weights[c], supports[c] = w, s
     return weights, supports
+
+
+def screen_part(part, coarse, extreme_points, normals, offsets, params):
+    """Estimated votes and supports of the candidates ``lo:hi`` of ``part = ((block_lo, block_hi), (lo, hi))``.
+
+    The distances come from the matrix product of the whole block, as
+    when the block is screened at once, so the estimates do not depend on
+    how the blocks are cut into parts.
+    """
+    (block_lo, block_hi), (lo, hi) = part
+    dist_block = coarse.X @ normals[block_lo:block_hi].T + offsets[block_lo:block_hi]
+    ext = extreme_points @ normals[block_lo:block_hi].T + offsets[block_lo:block_hi]
+    supports = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))[lo - block_lo:hi - block_lo]
+    weights = np.array([_vote_core(coarse, normals[c], dist_block[:, c - block_lo], supports[c - lo], params) for c in range(lo, hi)])
+    return weights, supports
+
+
+def exact_vote(c, samples, extreme_points, normals, offsets, params):
+    """:func:`vote` of candidate ``c``."""
+    return vote(samples, extreme_points, normals[c], offsets[c], params)

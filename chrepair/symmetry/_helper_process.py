@@ -1,0 +1,58 @@
+"""The detector's helper process: ``python -m chrepair.symmetry._helper_process PARENT_PID``.
+
+Reads requests ``(module, function, args)`` from standard input (an 8-byte
+length, then the pickle), runs them in order and writes ``("ok", result)``
+, ``("raise", exception)`` or ``("error", message)`` (an
+exception that does not pickle) to standard output the same way; exits at the end
+of its input.  Started by :class:`chrepair.symmetry.helper.Helper`.
+"""
+import importlib
+import pickle
+import signal
+import sys
+import traceback
+
+from .._process import die_with_parent
+from .._threads import configure_process
+from .helper import _HEADER
+
+
+def _read_exact(stream, size):
+    data = stream.read(size)
+    return data if len(data) == size else None
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    die_with_parent(int(argv[0]))
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the detecting process decides what an interrupt does
+    configure_process()
+    source, sink = sys.stdin.buffer, sys.stdout.buffer
+    while True:
+        head = _read_exact(source, _HEADER.size)
+        if head is None:
+            return 0
+        body = _read_exact(source, _HEADER.unpack(head)[0])
+        if body is None:
+            return 0
+        trace = ""
+        try:
+            module, name, args = pickle.loads(body)
+            fn = importlib.import_module(module)
+            for part in name.split("."):
+                fn = getattr(fn, part)
+            reply = ("ok", fn(*args))
+        except Exception as exc:  # the detecting process raises it
+            reply, trace = ("raise", exc), traceback.format_exc()
+        try:
+            payload = pickle.dumps(reply, protocol=pickle.HIGHEST_PROTOCOL)
+        except Exception as exc:  # a result or an exception that does not pickle: what it was, as text
+            what = f"{type(reply[1]).__name__}: {reply[1]}\n{trace}" if reply[0] == "raise" else f"its result does not pickle ({exc})"
+            payload = pickle.dumps(("error", what), protocol=pickle.HIGHEST_PROTOCOL)
+        sink.write(_HEADER.pack(len(payload)))
+        sink.write(payload)
+        sink.flush()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
