@@ -290,7 +290,7 @@ def repair(inputs, outdir, options=None, progress=None):
     run.judge(addition_reasons(_parts(O_V, O_F), _parts(V, F)))
 
     t0 = time.perf_counter()
-    Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info)
+    Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
     V = Vmm / scale  # the replica as written, in input units
     added = _distance_to_real(merged, V[F].mean(axis=1)) > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
@@ -408,8 +408,10 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
     if size < SMALL_PRINT_MM:
         run.report.warnings.append(f"the printed replica is only {size:.3g} mm across: if the scan is not in millimetres, give --units or --scale")
     input_crossing = None
-    if check.self_intersecting_faces:  # is it the input's own defect?
-        input_crossing = int(_backends.self_intersecting_mask(*_mesh.weld(O_V, O_F)).sum())
+    if check.self_intersecting_faces:  # is it the input's own defect? (the seam cleaning tested the input)
+        input_crossing = run.report.union.get("seams", {}).get("original_crossing")
+        if input_crossing is None:
+            input_crossing = int(_backends.self_intersecting_mask(*_mesh.weld(O_V, O_F)).sum())
         run.report.check["input_self_intersecting_faces"] = input_crossing
     reasons = print_reasons(check, input_crossing, min_wall)
     printable = check.printable and not reasons
@@ -450,7 +452,7 @@ def _aligned_reflections(O_V, O_F, planes):
     return reflections, alignments
 
 
-def _checked_replica(V, F, scale, diag, union_info):
+def _checked_replica(V, F, scale, diag, union_info, original):
     """The replica in output units as written (float32), its check and the warnings of that check.
 
     The replica must be a valid closed solid as computed (float64), or
@@ -459,7 +461,8 @@ def _checked_replica(V, F, scale, diag, union_info):
     ``SHORT_EDGE`` (seam slivers, or both ends rounded to one position) are
     collapsed, distinct vertices that share a position are moved apart by
     1e-6 of the diagonal, and faces that cross their neighbours are remeshed
-    locally (:mod:`chrepair.seams`).  The written geometry is checked and
+    locally (:mod:`chrepair.seams`), but not those the input ``original =
+    (V, F)`` crosses itself with.  The written geometry is checked and
     reported; its defects are warnings and make the replica not printable.
     """
     solid, fields = is_solid(V * scale, F)
@@ -469,7 +472,7 @@ def _checked_replica(V, F, scale, diag, union_info):
     Vmm, F, collapsed = _mesh.collapse_short_edges(Vmm, F, SHORT_EDGE * diag * scale)
     Vmm, F, rounded_apart = _mesh.separate_coincident_vertices(Vmm, F, 1e-6 * diag * scale)
     Vmm = Vmm.astype(np.float32).astype(np.float64)
-    Vmm, F, seams = clean_seams(Vmm, F, diag * scale)
+    Vmm, F, seams = clean_seams(Vmm, F, diag * scale, original=(original[0] * scale, original[1]))
     union_info["seams"] = seams.to_dict()
     union_info["short_edges_collapsed"] = int(collapsed)
     union_info["coincident_after_rounding_separated"] = int(rounded_apart)
@@ -482,11 +485,14 @@ def _checked_replica(V, F, scale, diag, union_info):
             f"{check.open_edges} open, {check.non_manifold_edges} non-manifold and {check.reversed_facets} "
             "inconsistently wound edges/facets (sliver triangles); the float64 replica is a valid solid"
         )
-    if check.self_intersecting_faces:
+    if check.self_intersecting_faces > seams.inherited:
         warnings.append(
-            f"{check.self_intersecting_faces} of {check.faces} faces ({check.self_intersecting_faces / check.faces:.2%}) "
+            f"{check.self_intersecting_faces - seams.inherited} of {check.faces} faces "
+            f"({(check.self_intersecting_faces - seams.inherited) / check.faces:.2%}) "
             "are flagged as self-intersecting (sliver triangles along the seams between the object and its mirror image)"
         )
+    if seams.inherited:
+        warnings.append(f"{seams.inherited} faces of the replica cross each other where the input already did (left as scanned)")
     return Vmm, F, check, warnings
 
 

@@ -9,10 +9,15 @@ are remeshed isotropically (MeshLab's explicit remeshing, held within a
 small distance of the surface), and the mesh is tested again; up to three
 rounds, each wider, and a round that would leave the mesh not closed and
 2-manifold, or crossing itself no less, is not kept.
+
+Faces that cross because the input already crossed itself there (a scan's
+own defect, kept as it is where the replica is the input surface) are not
+seams: they are left alone, and counted apart.
 """
 import dataclasses
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from . import backends as _backends
 from . import mesh as _mesh
@@ -20,6 +25,9 @@ from . import mesh as _mesh
 #: per round: rings of faces around the flagged ones remeshed with them, and the largest
 #: distance (bbox diagonals) the remeshed surface may move from the original
 ROUNDS = ((3, 1e-4), (5, 3e-4), (7, 3e-4))
+#: a crossing face whose centroid lies this close (bbox diagonals) to the centroid of a
+#: crossing face of the original is the original's (float32 rounding moves it by ~1e-7)
+INHERITED_DISTANCE = 1e-5
 
 
 @dataclasses.dataclass
@@ -29,12 +37,14 @@ class SeamReport:
     crossing_before: int
     crossing_after: int
     rounds: int
+    inherited: int = 0
+    original_crossing: object = None
 
     def to_dict(self):
         return dataclasses.asdict(self)
 
 
-def clean_seams(V, F, diag):
+def clean_seams(V, F, diag, original=None):
     """Remesh the self-intersecting faces of a closed mesh (and rings around them) until none is left.
 
     Each round (:data:`ROUNDS`) remeshes a wider neighbourhood, a little more
@@ -48,12 +58,21 @@ def clean_seams(V, F, diag):
     F : (m, 3) int
     diag : float
         The object's bounding-box diagonal, in the units of ``V``.
+    original : ((k, 3) float, (l, 3) int), optional
+        The surface the replica keeps where nothing was missing (the
+        merged input), in the units of ``V``.  When the replica crosses
+        itself, the original is tested too (once), and crossing faces that
+        are its own (:data:`INHERITED_DISTANCE`) are neither remeshed nor
+        counted as seams.
 
     Returns
     -------
     V, F : arrays
         Welded by position; coordinates rounded to float32.
     report : SeamReport
+        ``crossing_before`` / ``crossing_after``: every crossing face, the
+        inherited ones (``inherited``, after) included; ``original_crossing``:
+        the original's own count, when it was tested.
 
     Example
     -------
@@ -66,18 +85,36 @@ def clean_seams(V, F, diag):
     V, F = _mesh.weld(V, F)
     crossing = _backends.self_intersecting_mask(V, F)
     before = int(crossing.sum())
+    inherited_tree, original_crossing = None, None
+    if before and original is not None:
+        V0, F0 = _mesh.weld(*original)
+        crossing0 = _backends.self_intersecting_mask(V0, F0)
+        original_crossing = int(crossing0.sum())
+        if original_crossing:
+            inherited_tree = cKDTree(V0[F0[crossing0]].mean(axis=1))
+
+    def seams_of(V, F, crossing):
+        if inherited_tree is None:
+            return crossing
+        near = inherited_tree.query(V[F[crossing]].mean(axis=1), distance_upper_bound=INHERITED_DISTANCE * diag)[0]
+        seam = crossing.copy()
+        seam[np.flatnonzero(crossing)[np.isfinite(near)]] = False
+        return seam
+
+    seam = seams_of(V, F, crossing)
     rounds = 0
     for rings, max_distance in ROUNDS:
-        if not crossing.any():
+        if not seam.any():
             break
         edges = _mesh.edges_unique(F)
         target = float(np.median(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1)))
-        V2, F2 = _backends.remesh_faces(V, F, crossing, rings, 0.5 * target, max_distance * diag)
+        V2, F2 = _backends.remesh_faces(V, F, seam, rings, 0.5 * target, max_distance * diag)
         V2, F2 = _mesh.weld(V2.astype(np.float32).astype(np.float64), F2)
         rounds += 1
         if _mesh.EdgeTable(F2).counts() != (0, 0, 0):
             continue  # the remeshing broke the surface: this round is not kept
         crossing2 = _backends.self_intersecting_mask(V2, F2)
-        if crossing2.sum() < crossing.sum():
-            V, F, crossing = V2, F2, crossing2
-    return V, F, SeamReport(before, int(crossing.sum()), rounds)
+        seam2 = seams_of(V2, F2, crossing2)
+        if seam2.sum() < seam.sum():
+            V, F, crossing, seam = V2, F2, crossing2, seam2
+    return V, F, SeamReport(before, int(crossing.sum()), rounds, int(crossing.sum() - seam.sum()), original_crossing)
