@@ -8,9 +8,10 @@ union's simplification folds it back); then quadric decimation to the exact
 face count.  Each mesh is cut 25 % by a half-space 15 deg from its
 reference plane (the detection benchmark's broken half) and written as
 binary PLY.  Every run is a fresh process (:data:`CHILD`) that reads the file, detects or repairs it with the default
-options and reports the stage timings and its peak resident memory (its
-own peak plus its largest child's: the detector's helper process, the
-seam remeshing; an upper bound of their sum); the
+options and reports the stage timings and its peak resident memory: the
+largest sum, sampled every 50 ms, of its own and its children's (the
+detector's helper process, the seam remeshing), or its own peak when
+larger; the
 table gives the median stage times and min / median / max of the total over
 ``--runs`` runs.  ``--compare CHECKOUT`` times the ``chrepair`` of another
 checkout too (``git worktree add /tmp/prev HEAD~1``), alternating with this
@@ -87,7 +88,7 @@ def make_input(meshes_dir, name, faces, ref, work, noise):
 #: with the checkout to time (argv: checkout, input, detect|repair, outdir).
 #: It imports chrepair only, so another checkout's chrepair can be timed.
 CHILD = r"""
-import json, resource, sys, time
+import glob, json, os, sys, threading, time
 sys.path.insert(0, sys.argv[1])
 from pathlib import Path
 from chrepair import _threads
@@ -95,6 +96,30 @@ _threads.configure_process()
 from chrepair.io import load_mesh
 from chrepair.repair import RepairError, RepairRefused, repair
 from chrepair.symmetry import detect_symmetry
+
+def rss_kb(status):
+    with open(status) as fh:
+        text = fh.read()
+    fields = dict(line.split(":", 1) for line in text.splitlines() if ":" in line)
+    return int(fields["PPid"].strip()), int(fields.get("VmRSS", "0 kB").split()[0]), int(fields.get("VmHWM", "0 kB").split()[0])
+
+peak = [0]
+def sample():
+    # this process and its children (the detector's helper, the seam remeshing), summed
+    me = os.getpid()
+    while True:
+        total = 0
+        for status in glob.glob("/proc/[0-9]*/status"):
+            try:
+                ppid, rss, _ = rss_kb(status)
+            except (OSError, KeyError, ValueError):
+                continue
+            if ppid == me or status == f"/proc/{me}/status":
+                total += rss
+        peak[0] = max(peak[0], total)
+        time.sleep(0.05)
+
+threading.Thread(target=sample, daemon=True).start()
 path, what, out = sys.argv[2], sys.argv[3], sys.argv[4]
 V, F = load_mesh(path)
 row = {"faces": int(len(F)), "vertices": int(len(V))}
@@ -112,8 +137,7 @@ else:
     except RepairError as exc:
         row["timings"], row["verdict"] = {"total": time.perf_counter() - t0}, f"{type(exc).__name__}: {exc}"[:200]
 row["wall"] = time.perf_counter() - t0
-# with the largest child's peak (the detector's helper, the remeshing): an upper bound of their sum
-row["peak_rss_mb"] = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss + resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) / 1024.0
+row["peak_rss_mb"] = max(peak[0], rss_kb(f"/proc/{os.getpid()}/status")[2]) / 1024.0
 print(json.dumps(row))
 """
 

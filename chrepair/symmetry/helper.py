@@ -232,6 +232,8 @@ class Helper:
         if body is None:
             raise HelperError(f"the detector's helper process died (exit status {self._proc.poll()})")
         status, value = pickle.loads(body)
+        if pending.done:
+            return  # done here meanwhile: the helper's copy is dropped
         if status == "ok":
             pending._value = value
         elif status == "raise":
