@@ -32,23 +32,24 @@ def _memory_kb(pid):
     they count against the object's memory limit too.
     """
     rss = hwm = 0
-    for status in glob.glob("/proc/[0-9]*/status"):
+    for stat in glob.glob("/proc/[0-9]*/stat"):
         try:
-            with open(status) as fh:
-                text = fh.read()
-            if status != f"/proc/{pid}/status":
-                with open(status[: -len("status")] + "stat") as fh:
-                    # the session id is the 6th field, after the parenthesised command name
-                    if int(fh.read().rsplit(")", 1)[1].split()[3]) != pid:
-                        continue
+            with open(stat) as fh:
+                # after the parenthesised command name: state is field 3, the session 6, rss (pages) 24
+                fields = fh.read().rsplit(")", 1)[1].split()
+            if int(fields[3]) == pid:
+                rss += int(fields[21]) * _PAGE_KB
         except (OSError, ValueError, IndexError):
             continue
-        for line in text.splitlines():
-            if line.startswith("VmRSS:"):
-                rss += int(line.split()[1])
-            elif line.startswith("VmHWM:") and status == f"/proc/{pid}/status":
-                hwm = int(line.split()[1])
+    try:
+        with open(f"/proc/{pid}/status") as fh:
+            hwm = next((int(line.split()[1]) for line in fh if line.startswith("VmHWM:")), 0)
+    except (OSError, ValueError):
+        pass
     return rss, hwm
+
+
+_PAGE_KB = os.sysconf("SC_PAGE_SIZE") // 1024
 
 
 def _log_tail(path):
