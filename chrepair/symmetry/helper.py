@@ -175,7 +175,8 @@ class Helper:
         items = list(items)
         if self._proc is None:
             return [fn(x, *args) for x in items]
-        context = self.submit(_set_context, args)
+        # its reply is not waited for: that would wait for all the helper had queued before it
+        self.submit(_set_context, args)
         results = [None] * len(items)
         queued = collections.deque()
         taken = 0
@@ -200,7 +201,6 @@ class Helper:
                 if not pending.done:
                     pending._value, pending.done = fn(items[k], *args), True
             results[k] = pending.result()
-        context.result()
         return results
 
     def _started(self, pending):
