@@ -408,10 +408,8 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
     if size < SMALL_PRINT_MM:
         run.report.warnings.append(f"the printed replica is only {size:.3g} mm across: if the scan is not in millimetres, give --units or --scale")
     input_crossing = None
-    if check.self_intersecting_faces:  # is it the input's own defect? (the seam cleaning tested the input)
-        input_crossing = run.report.union.get("seams", {}).get("original_crossing")
-        if input_crossing is None:
-            input_crossing = int(_backends.self_intersecting_mask(*_mesh.weld(O_V, O_F)).sum())
+    if check.self_intersecting_faces:  # is it the input's own defect? (the seam cleaning tested the input whenever the replica crosses)
+        input_crossing = run.report.union["seams"]["original_crossing"]
         run.report.check["input_self_intersecting_faces"] = input_crossing
     reasons = print_reasons(check, input_crossing, min_wall)
     printable = check.printable and not reasons

@@ -14,12 +14,7 @@ import traceback
 
 from .._process import die_with_parent
 from .._threads import configure_process
-from .helper import _HEADER
-
-
-def _read_exact(stream, size):
-    data = stream.read(size)
-    return data if len(data) == size else None
+from .helper import _HEADER, _read_exact
 
 
 def main(argv=None):

@@ -158,10 +158,9 @@ def rescored_pool(cand, scorer, params, helper=None, multistart=None):
         coarse = MirrorRegistration(registration.P[::SCREEN_SAMPLE_STRIDE], registration.N[::SCREEN_SAMPLE_STRIDE])
     items = [(starts.get(c, (cand.normals[c], cand.offsets[c])), c in starts) for c in pool]
     screened = helper.map(screened_start, items, coarse, scorer, ab)
-    for c, (plane, _) in zip(pool, screened):
-        if coarse is not None:
-            starts[int(c)] = plane
     planes = [plane for plane, _ in screened]
+    if coarse is not None:
+        starts.update(zip(pool.tolist(), planes))
     screen = np.array([score for _, score in screened])
     if starts:
         # coarse registration makes candidates converge onto one another:
