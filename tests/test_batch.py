@@ -19,6 +19,7 @@ import pytest
 import trimesh
 
 from chrepair import damage
+from chrepair.batch.isolate import worker_environment
 from chrepair.batch.manifest import VOLATILE
 from chrepair.io import load_mesh
 
@@ -199,6 +200,13 @@ def test_a_dask_cluster_gives_the_outputs_of_the_local_pool(collection, uninterr
     distributed = pytest.importorskip("dask.distributed", reason="the test set-up installs dask[distributed]")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         proc = chrepair("batch", collection, "-o", tmp_path / "out", "--scheduler", cluster.scheduler_address)
+        with distributed.Client(cluster) as client:
+            worker_env = client.submit(lambda: dict(os.environ), pure=False).result()
+            repair_env = client.submit(worker_environment, {"detect_processes": 1}, pure=False).result()
+    # the nanny's settings for its task threads slow a repair 12-25 %: not passed on to the repair's process
+    assert worker_env.get("MALLOC_TRIM_THRESHOLD_") == "65536" and worker_env.get("OMP_NUM_THREADS") == "1"
+    assert "MALLOC_TRIM_THRESHOLD_" not in repair_env and (repair_env.get("OMP_NUM_THREADS") != "1" or os.environ.get("OMP_NUM_THREADS") == "1")
+    assert repair_env["OPENBLAS_NUM_THREADS"] == "1" and repair_env["CHREPAIR_DETECT_PROCESSES"] == "1"
     assert proc.returncode == 0, proc.stderr
     assert stable_manifest(tmp_path / "out") == stable_manifest(uninterrupted)
     assert output_bytes(tmp_path / "out") == output_bytes(uninterrupted)

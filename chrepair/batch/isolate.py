@@ -67,6 +67,57 @@ def _failure(job, kind, error, seconds, peak_kb, log=""):
     }
 
 
+def _in_dask_worker():
+    if "distributed" not in sys.modules:  # a Dask worker has imported it; a local batch never does
+        return False
+    from distributed import get_worker
+
+    try:
+        get_worker()
+    except ValueError:
+        return False
+    return True
+
+
+def worker_environment(job, environ=None):
+    """The environment of an object's worker process.
+
+    The batch's thread policy (:data:`chrepair._threads.POLICY_ENVIRONMENT`)
+    where the user has not set a variable, and the job's detection
+    processes.  On a Dask worker the nanny's settings for its own task
+    threads (``MALLOC_TRIM_THRESHOLD_=65536``, one OpenMP thread) are not
+    passed on: the repair runs in a process of its own, and with them it ran
+    12-25 % slower than in the local pool (``docs/benchmarks.md``, batch
+    throughput).  A value other than Dask's default was set by the user (in
+    the cluster's configuration or environment) and is kept.
+
+    Parameters
+    ----------
+    job : dict
+        ``detect_processes`` (optional).
+    environ : mapping, optional
+        The environment to start from (default ``os.environ``).
+
+    Returns
+    -------
+    dict of str to str
+    """
+    env = dict(os.environ if environ is None else environ)
+    if _in_dask_worker():
+        for key, value in DASK_NANNY_DEFAULTS.items():
+            if env.get(key) == value:
+                del env[key]
+    for key, value in POLICY_ENVIRONMENT.items():
+        env.setdefault(key, value)
+    if job.get("detect_processes"):
+        env.setdefault("CHREPAIR_DETECT_PROCESSES", str(job["detect_processes"]))
+    return env
+
+
+#: what Dask's nanny sets in its workers by default (``distributed.nanny.pre-spawn-environ``)
+DASK_NANNY_DEFAULTS = {"MALLOC_TRIM_THRESHOLD_": "65536", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
 def run_isolated(job, cancel=None):
     """Repair ``job["object"]`` in a new process; the status of the object (never raises).
 
@@ -93,11 +144,7 @@ def run_isolated(job, cancel=None):
     workdir.mkdir(parents=True, exist_ok=True)
     job_file = workdir / "job.json"
     write_text_atomic(job_file, json.dumps(job | {"parent_pid": os.getpid()}) + "\n")
-    env = os.environ.copy()
-    for key, value in POLICY_ENVIRONMENT.items():
-        env.setdefault(key, value)
-    if job.get("detect_processes"):
-        env.setdefault("CHREPAIR_DETECT_PROCESSES", str(job["detect_processes"]))
+    env = worker_environment(job)
     log_path = workdir / "worker.log"
     t0 = time.monotonic()
     peak_kb, stopped = 0, None
