@@ -132,6 +132,7 @@ def detect_row(name, level, kind, V, Vc, Fc, ref, params, invented=None):
         row["angle"], row["offset"] = plane_errors(p.n, p.d, ref["normal"], ref["offset"], V)
         row["voted_angle"], row["voted_offset"] = plane_errors(p.voted_normal, p.voted_offset, ref["normal"], ref["offset"], V)
         row["plane"] = {k: v for k, v in p.to_dict().items() if k != "keypoints"}
+        row["rival"] = res.stats.get("rival")
     else:
         row["angle"] = row["offset"] = float("inf")
         row["reason"] = res.reason

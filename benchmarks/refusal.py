@@ -7,7 +7,8 @@ Cases (from the shared meshes, :mod:`chrepair.damage`):
   is expected; a refusal is a miss, an accepted plane more than 5 deg or 2 %
   of the diagonal off is a *wrong plane accepted*, the worst outcome;
 - ``not-symmetric``: the meshes planes.json lists as not symmetric, complete
-  and cut: a refusal is expected;
+  and with 25 and 40 % cut away (every cut of :func:`chrepair.damage.damage_cases`
+  about a plane through the centre): a refusal is expected;
 - ``two-objects``: two copies of a mesh side by side in one input: refused;
 - ``hand-plane``: each symmetric mesh with a plane given by hand 15, 30 and
   60 deg off its reference plane: refused;
@@ -38,7 +39,7 @@ from chrepair import mesh as _mesh
 from chrepair.io import load_mesh
 from chrepair.planes import plane_errors
 from chrepair.repair import RepairOptions, RepairRefused, repair
-from chrepair.verdict import Thresholds, alignment_reasons, plane_reasons
+from chrepair.verdict import Thresholds, alignment_reasons, plane_reasons, rival_reasons
 
 from . import common
 
@@ -79,14 +80,14 @@ def hand_plane_cases(meshes_dir, refs, names, angles=(15.0, 30.0, 60.0)):
             yield "hand-plane", name, f"{angle:.0f}deg-off", (V, V, F), ref, (*n.tolist(), -float(n @ p))
 
 
-def other_cases(meshes_dir, not_symmetric, pairs):
+def other_cases(meshes_dir, not_symmetric, pairs, levels=(0, 25, 40)):
     for name in not_symmetric:
         V, F = load_mesh(meshes_dir / name)
+        # the cuts of the symmetric cases, about an arbitrary plane through the centre
         ref = {"normal": [1.0, 0.0, 0.0], "offset": float(-V[:, 0].mean())}
-        for level in (0, 25):
+        for level in levels:
             for kind, Vc, Fc in damage.damage_cases(V, F, ref, level):
-                if kind in ("complete", "sphere-a"):
-                    yield "not-symmetric", name, f"{level}%-{kind}", (V, Vc, Fc), None, None
+                yield "not-symmetric", name, f"{level}%-{kind}", (V, Vc, Fc), None, None
     for name in pairs:
         V, F = load_mesh(meshes_dir / name)
         shift = np.array([1.2 * (V[:, 0].max() - V[:, 0].min()), 0.0, 0.0])
@@ -116,6 +117,8 @@ def run_case(group, name, kind, meshes, ref, hand_plane, work):
         row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"])
         if ref is not None:
             row["angle"], row["offset"] = plane_errors(p["normal"], p["offset"], ref["normal"], ref["offset"], V)
+    if report.rival is not None:
+        row["rival_score"], row["rival_angle"] = report.rival["score"], report.rival["angle"]
     if report.alignments:
         al = report.alignments[0]
         row["fitness"] = al["fitness"] if al["accepted"] else al["plain_fitness"]
@@ -139,6 +142,8 @@ def decide(row, th):
     if "score" in row:
         found = plane_reasons({"score": row["score"], "inlier_fraction": row["overlap"]}, th, hand_given=row["group"] == "hand-plane")
         reasons += sorted({r.rule for r in found})
+        if "rival_score" in row:  # rows recorded before the report named the rival have none
+            reasons += [r.rule for r in rival_reasons(row["score"], {"score": row["rival_score"], "angle": row["rival_angle"]}, th)]
     if "fitness" in row:  # the fitness recorded is already that of what was applied
         reasons += [r.rule for r in alignment_reasons({"fitness": row["fitness"], "plain_fitness": row["fitness"], "accepted": True}, th)]
     return reasons

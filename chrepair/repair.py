@@ -143,6 +143,8 @@ class RepairReport:
     outdir: str
     verdict: dict = dataclasses.field(default_factory=dict)
     planes: list = dataclasses.field(default_factory=list)
+    #: ``score`` and ``angle`` (degrees) of the best refined plane more than 20 deg from the chosen one (None: none, or a plane given by hand)
+    rival: dict = None
     alignments: list = dataclasses.field(default_factory=list)
     regions: list = dataclasses.field(default_factory=list)
     merge: dict = dataclasses.field(default_factory=dict)
@@ -179,7 +181,7 @@ def _versions():
 
 
 def _choose_planes(V, F, options, timings, invented=None):
-    """The planes to mirror across, and the refusal reasons their evidence gives.
+    """The planes to mirror across, the refusal reasons their evidence gives, and the best plane's rival.
 
     A plane given by hand is measured like a detected one (its mirror score
     and overlap on the data), so the same rules decide whether the data
@@ -198,22 +200,23 @@ def _choose_planes(V, F, options, timings, invented=None):
         p = SymmetryPlane((n / length).tolist(), float(options.plane[3]) / length, float("nan"), float("nan"), [], (n / length).tolist(),
                           float(options.plane[3]) / length, mirror_error=evidence["mirror_error"], inlier_fraction=evidence["inlier_fraction"],
                           score=evidence["score"], source="given")
-        return [p], plane_reasons(evidence, options.thresholds, hand_given=True)
+        return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
     t0 = time.perf_counter()
     result = detect_symmetry(V, F, rule=rule, params=DetectorParams(), invented=invented)
     timings["detect"] = time.perf_counter() - t0
     if not result.planes:
-        return [], [Reason("no-symmetry", f"no symmetry found: {result.reason}")]
+        return [], [Reason("no-symmetry", f"no symmetry found: {result.reason}")], None
     planes = result.planes
     if isinstance(options.planes, int):
         planes = planes[: max(1, options.planes)]
     reasons = []
     for p in planes:
         reasons += plane_reasons({"score": p.score, "inlier_fraction": p.inlier_fraction}, options.thresholds)
+    rival = result.stats.get("rival")
     if rule == "best":  # with several planes asked for, a second symmetry is no rival
-        reasons += rival_reasons(planes[0].score, result.stats.get("rival"), options.thresholds)
-    return planes, reasons
+        reasons += rival_reasons(planes[0].score, rival, options.thresholds)
+    return planes, reasons, rival
 
 
 def repair(inputs, outdir, options=None, progress=None):
@@ -268,7 +271,7 @@ def repair(inputs, outdir, options=None, progress=None):
 
     # Poisson's bridges over missing parts are not data: the detector leaves them out
     invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag)
-    planes, reasons = _choose_planes(O_V, O_F, options, run.timings, None if merged.skipped else invented)
+    planes, reasons, run.report.rival = _choose_planes(O_V, O_F, options, run.timings, None if merged.skipped else invented)
     run.notify("detect")
     run.report.planes = [p.to_dict() for p in planes]
     run.judge(reasons, final=not planes)

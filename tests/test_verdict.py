@@ -125,6 +125,8 @@ def test_a_body_of_revolution_broken_on_one_side_is_refused_as_ambiguous(mesh_pa
     report = _refused([src], tmp_path / "out")
     reasons = report["verdict"]["reasons"]
     assert [r["rule"] for r in reasons] == ["ambiguous-plane"] and reasons[0]["value"] < 0.05
+    # the report names the rival the rule weighed
+    assert report["rival"]["angle"] > 20 and report["planes"][0]["score"] - report["rival"]["score"] == pytest.approx(reasons[0]["value"])
 
 
 def test_a_mesh_without_symmetry_is_refused_for_weak_mirror_agreement(mesh_path, tmp_path):
