@@ -175,18 +175,19 @@ def print_tables(rows, th, sweep):
     for group, s in summary(rows, th).items():
         print(f"| {group} | {s['cases']} | {s['refused']} | {s['accepted']} | {s['accepted_wrong']} |")
     print("\nPer case")
-    print("| group | mesh | case | score | overlap | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| group | mesh | case | score | overlap | lead over rival | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         f = lambda k, fmt: format(r[k], fmt) if isinstance(r.get(k), float) else "-"  # noqa: E731
         verdict = ",".join(decide(r, th)) or "repaired"
-        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('overlap', '.3f')} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
+        lead = format(r["score"] - r["rival_score"], ".3f") if "rival_score" in r else "-"
+        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
               f"| {f('added_share', '.3f')} | {f('mirrored_share', '.3f')} | {','.join(r.get('forced_reasons', [])) or r.get('error', '')} | {verdict} |")
     if sweep:
         print("\nSweep: symmetric refused / wrong accepted, not-symmetric accepted, hand planes accepted")
         print("| min_score | min_overlap | min_fitness | symmetric refused | wrong accepted | not-symmetric accepted | hand planes accepted |")
         print("|---|---|---|---|---|---|---|")
-        for s in (0.4, 0.5, 0.55, 0.6, 0.65, 0.7):
+        for s in (0.5, 0.55, 0.6, 0.62, 0.65, 0.67, 0.68, 0.7):
             for o in (0.15, 0.25, 0.35):
                 for fit in (0.1, 0.2, 0.3):
                     t = Thresholds(min_score=s, min_overlap=o, min_fitness=fit)

@@ -31,7 +31,8 @@ class Thresholds:
     ----------
     min_score : float
         The plane's mirror score (the detector's consistency score with
-        Tukey-weighted matches) must reach this.
+        Tukey-weighted matches) must reach this: above the best planes of
+        the non-symmetric meshes, cut or not (up to 0.667).
     min_overlap : float
         Share of the surface the plane maps onto the surface within 1 % of
         the diagonal (``inlier_fraction``).
@@ -47,7 +48,7 @@ class Thresholds:
         more than 20° from it (the detector's ``stats["rival"]``) by this much.
     """
 
-    min_score: float = 0.6
+    min_score: float = 0.67
     min_overlap: float = 0.25
     min_fitness: float = 0.2
     min_part_share: float = 0.2

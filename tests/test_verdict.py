@@ -86,9 +86,11 @@ def test_a_refusal_removes_the_replica_an_earlier_run_left(mesh_path, tmp_path):
 @pytest.mark.parametrize("name", ["spot.obj", "armadillo.obj"])
 def test_nothing_is_invented_on_a_complete_mesh(mesh_path, name):
     # spot is symmetric; the armadillo's pose is not, and its mirror image bulges out of it in five
-    # places (up to 9.5 % of the diagonal) over original surface: asymmetry, never mirrored in
+    # places (up to 9.5 % of the diagonal) over original surface: asymmetry, never mirrored in.
+    # The armadillo's plane scores 0.652, below the default limit (refused); at 0.6 it is repaired,
+    # and still nothing may be added
     V, F = load_mesh(mesh_path(name))
-    report = repair([mesh_path(name)], None)
+    report = repair([mesh_path(name)], None, RepairOptions(thresholds=Thresholds(min_score=0.6)))
     assert report.verdict == {"verdict": "repaired", "reasons": [], "forced": False, "printable": True}
     assert report.regions == [[]] and report.areas["added"] == 0.0
     assert report.volumes["replica"] == pytest.approx(M.signed_volume(V, F), rel=1e-6)
@@ -127,6 +129,19 @@ def test_a_body_of_revolution_broken_on_one_side_is_refused_as_ambiguous(mesh_pa
     assert [r["rule"] for r in reasons] == ["ambiguous-plane"] and reasons[0]["value"] < 0.05
     # the report names the rival the rule weighed
     assert report["rival"]["angle"] > 20 and report["planes"][0]["score"] - report["rival"]["score"] == pytest.approx(reasons[0]["value"])
+
+
+def test_what_is_left_of_a_cut_non_symmetric_object_is_refused_though_it_maps_onto_itself(mesh_path, tmp_path):
+    # the fandisk with 25 % cut away across x: its best plane scores 0.615, which the old limit of
+    # 0.6 accepted (24 % of the replica mirrored in); non-symmetric cuts score up to 0.667
+    V, F = load_mesh(mesh_path("fandisk.obj"))
+    ref = {"normal": [1.0, 0.0, 0.0], "offset": float(-V[:, 0].mean())}
+    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, ref, 25))
+    src = tmp_path / "fandisk-cut.ply"
+    trimesh.Trimesh(*cases["oblique-90"], process=False).export(src)
+    report = _refused([src], tmp_path / "out")
+    (reason,) = report["verdict"]["reasons"]
+    assert reason["rule"] == "weak-mirror-agreement" and 0.6 < reason["value"] < Thresholds().min_score
 
 
 def test_a_mesh_without_symmetry_is_refused_for_weak_mirror_agreement(mesh_path, tmp_path):
