@@ -274,9 +274,7 @@ def _run_on_dask(jobs, scheduler, cancel, finish):
     from dask.distributed import Client
 
     with Client(scheduler, set_as_default=False) as client:
-        # in the batch's order (largest inputs first), which the scheduler follows only by priority
-        futures = {client.submit(run_isolated, job, key=f"chrepair-{job['name']}-{uuid.uuid4().hex[:8]}", pure=False, priority=len(jobs) - i): job
-                   for i, job in enumerate(jobs)}
+        futures = {client.submit(run_isolated, job, key=f"chrepair-{job['name']}-{uuid.uuid4().hex[:8]}", pure=False): job for job in jobs}
 
         def on_cancel(pending):
             client.cancel(pending)  # a worker that has started an object lets it finish; its result is ignored
