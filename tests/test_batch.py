@@ -203,7 +203,7 @@ def test_a_dask_cluster_gives_the_outputs_of_the_local_pool(collection, uninterr
         with distributed.Client(cluster) as client:
             worker_env = client.submit(lambda: dict(os.environ), pure=False).result()
             repair_env = client.submit(worker_environment, {"detect_processes": 1}, pure=False).result()
-    # the nanny's settings for its task threads slow a repair 12-25 %: not passed on to the repair's process
+    # the nanny's settings for its task threads slow a repair 9-20 %: not passed on to the repair's process
     assert worker_env.get("MALLOC_TRIM_THRESHOLD_") == "65536" and worker_env.get("OMP_NUM_THREADS") == "1"
     assert "MALLOC_TRIM_THRESHOLD_" not in repair_env and (repair_env.get("OMP_NUM_THREADS") != "1" or os.environ.get("OMP_NUM_THREADS") == "1")
     assert repair_env["OPENBLAS_NUM_THREADS"] == "1" and repair_env["CHREPAIR_DETECT_PROCESSES"] == "1"

@@ -67,6 +67,10 @@ def _failure(job, kind, error, seconds, peak_kb, log=""):
     }
 
 
+#: what Dask's nanny sets in its workers by default (``distributed.nanny.pre-spawn-environ``)
+DASK_NANNY_DEFAULTS = {"MALLOC_TRIM_THRESHOLD_": "65536", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
 def _in_dask_worker():
     if "distributed" not in sys.modules:  # a Dask worker has imported it; a local batch never does
         return False
@@ -87,8 +91,7 @@ def worker_environment(job, environ=None):
     processes.  On a Dask worker the nanny's settings for its own task
     threads (``MALLOC_TRIM_THRESHOLD_=65536``, one OpenMP thread) are not
     passed on: the repair runs in a process of its own, and with them it ran
-    12-25 % slower than in the local pool (``docs/benchmarks.md``, batch
-    throughput).  A value other than Dask's default was set by the user (in
+    9-20 % slower (``docs/benchmarks.md``, batch throughput).  A value other than Dask's default was set by the user (in
     the cluster's configuration or environment) and is kept.
 
     Parameters
@@ -112,10 +115,6 @@ def worker_environment(job, environ=None):
     if job.get("detect_processes"):
         env.setdefault("CHREPAIR_DETECT_PROCESSES", str(job["detect_processes"]))
     return env
-
-
-#: what Dask's nanny sets in its workers by default (``distributed.nanny.pre-spawn-environ``)
-DASK_NANNY_DEFAULTS = {"MALLOC_TRIM_THRESHOLD_": "65536", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 
 def run_isolated(job, cancel=None):
