@@ -83,7 +83,7 @@ def _in_dask_worker():
     return True
 
 
-def worker_environment(job, environ=None):
+def worker_environment(job):
     """The environment of an object's worker process.
 
     The batch's thread policy (:data:`chrepair._threads.POLICY_ENVIRONMENT`)
@@ -91,21 +91,20 @@ def worker_environment(job, environ=None):
     processes.  On a Dask worker the nanny's settings for its own task
     threads (``MALLOC_TRIM_THRESHOLD_=65536``, one OpenMP thread) are not
     passed on: the repair runs in a process of its own, and with them it ran
-    9-20 % slower (``docs/benchmarks.md``, batch throughput).  A value other than Dask's default was set by the user (in
-    the cluster's configuration or environment) and is kept.
+    9-20 % slower (``docs/benchmarks.md``, batch throughput).  A value other
+    than Dask's default was set by the user (in the cluster's configuration
+    or environment) and is kept.
 
     Parameters
     ----------
     job : dict
         ``detect_processes`` (optional).
-    environ : mapping, optional
-        The environment to start from (default ``os.environ``).
 
     Returns
     -------
     dict of str to str
     """
-    env = dict(os.environ if environ is None else environ)
+    env = dict(os.environ)
     if _in_dask_worker():
         for key, value in DASK_NANNY_DEFAULTS.items():
             if env.get(key) == value:
