@@ -32,3 +32,13 @@ def mesh_path():
     return get
 
 
+
+
+@pytest.fixture(scope="session")
+def sample_run(tmp_path_factory):
+    """The bundled sample repaired by the API: its output folder and report."""
+    from chrepair.repair import repair
+
+    out = tmp_path_factory.mktemp("sample")
+    report = repair([REPO / "samples" / "spot-fragments"], out)
+    return out, report

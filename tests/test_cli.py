@@ -7,6 +7,7 @@ import numpy as np
 import trimesh
 
 from chrepair.cli import EXIT_BAD_INPUT, EXIT_NO_SYMMETRY, EXIT_OK, main
+from chrepair.repair import OUTPUT_FILES
 
 
 def _run(*args):
@@ -99,7 +100,7 @@ def test_version():
     assert proc.returncode == 0 and proc.stdout.startswith("chrepair 0.")
 
 
-def test_a_terminal_gets_a_progress_bar_and_quiet_prints_nothing(tmp_path):
+def test_a_terminal_gets_a_progress_bar(tmp_path):
     import os
     import pty
 
@@ -128,6 +129,15 @@ def test_a_terminal_gets_a_progress_bar_and_quiet_prints_nothing(tmp_path):
     assert proc.returncode == 0
     assert "repair: 100%" in shown and "7/7" in shown and "\r" in shown  # one bar redrawn in place, not 7 lines
     assert "merge:" not in shown
+
+
+def test_quiet_prints_nothing_and_a_rerun_gives_byte_identical_outputs(sample_run, tmp_path):
+    # Poisson, the ICP and the ray-casting scene run on one thread; the 3MF's zip has fixed time stamps
+    out, _ = sample_run
+    repo = Path(__file__).resolve().parents[1]
     quiet = subprocess.run([sys.executable, "-m", "chrepair", "repair", "samples/spot-fragments", "-o", str(tmp_path / "b"), "-q"],
                            capture_output=True, text=True, cwd=repo)
     assert quiet.returncode == 0 and quiet.stdout == "" and quiet.stderr == ""
+    for name in OUTPUT_FILES:
+        if name != "report.json":  # it holds the timings
+            assert (tmp_path / "b" / name).read_bytes() == (out / name).read_bytes(), name

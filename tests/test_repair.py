@@ -30,13 +30,6 @@ def _surface_share_within(V_from, F_from, V_to, F_to, tol, count=30000):
     return float((d <= tol).mean()), float(d.mean())
 
 
-@pytest.fixture(scope="module")
-def sample_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("sample")
-    report = repair([SAMPLE], out)
-    return out, report
-
-
 def test_sample_replica_is_watertight_manifold_and_one_part(sample_run):
     out, report = sample_run
     V, F = load_mesh(out / "replica.stl", clean=False)
@@ -173,15 +166,6 @@ def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_pat
     kept = P @ np.asarray(region["normal"]) <= region["offset"] - 0.01 * diag
     _, _, d = backends.closest_on_surface(Vr, Fr, P[kept], signed=False)
     assert (d <= 0.0025 * diag).mean() > 0.97
-
-
-def test_the_same_input_gives_byte_identical_outputs(sample_run, tmp_path):
-    # Poisson, the ICP and the ray-casting scene run on one thread; the 3MF's zip has fixed time stamps
-    out, _ = sample_run
-    repair([SAMPLE], tmp_path / "again")
-    for name in OUTPUT_FILES:
-        if name != "report.json":  # it holds the timings
-            assert (tmp_path / "again" / name).read_bytes() == (out / name).read_bytes(), name
 
 
 def test_no_symmetry_found_writes_no_replica(tmp_path):

@@ -75,7 +75,7 @@ class MirrorRegistration:
             r = np.linalg.norm(X - c, axis=1)
             shrunk = c + (X - c) * np.clip(1.0 - hull_margin / np.maximum(r, 1e-300), 0.0, 1.0)[:, None]
             try:
-                # joggled: the hull points of a body of revolution are cospherical, and the flat
+                # joggled: the hull points of a smooth or turned object are often cospherical, and the flat
                 # simplices of an exact triangulation make point location fall back to a brute-force search
                 self.hull = Delaunay(shrunk, qhull_options="QJ")
             except Exception:  # qhull's own errors on flat or degenerate input: no hull test
