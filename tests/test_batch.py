@@ -139,45 +139,47 @@ def test_faults_are_recorded_per_object_and_a_rerun_completes_only_what_is_missi
     scans.mkdir()
     spot_cut(mesh_path, scans / "a-good.ply", [0.9, 0.0, -0.43], 0.2)
     spot_cut(mesh_path, scans / "victim.ply", [0.8, 0.3, -0.5], 0.15)
-    spot_cut(mesh_path, scans / "z-hung.ply", [0.8, 0.3, -0.5], 0.15)
     full = (scans / "a-good.ply").read_bytes()
     (scans / "truncated.ply").write_bytes(full[: len(full) // 3])
     (scans / "nan.obj").write_text("v nan 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n")
     trimesh.creation.icosphere(subdivisions=4).export(scans / "sphere.stl")
     out = tmp_path / "out"
 
-    # a native crash (SIGSEGV) and a worker that hangs (SIGSTOP: it never finishes, as in a deadlocked
-    # native call) beside objects that work; the time limit is 2.4x what a good object takes alone here
-    proc = start("batch", scans, "-o", out, "--workers", 2, "--time-limit", 45)
-    killed = _kill_worker_of(out, "victim-ply", signal.SIGSEGV, timeout=60)
-    hung = _kill_worker_of(out, "z-hung-ply", signal.SIGSTOP, timeout=60)
+    proc = start("batch", scans, "-o", out, "--workers", 2)
+    killed = _kill_worker_of(out, "victim-ply", signal.SIGSEGV, timeout=60)  # a native crash
     stdout, stderr = proc.communicate(timeout=300)
-    assert killed and hung
+    assert killed
     assert proc.returncode == 4, stderr
     records = {r["name"]: r for r in json.loads((out / "summary.json").read_text())["objects"]}
-    assert records["a-good-ply"]["state"] == "repaired" and (out / "a-good-ply" / "replica.stl").exists(), records["a-good-ply"]
+    assert records["a-good-ply"]["state"] == "repaired" and (out / "a-good-ply" / "replica.stl").exists()
     assert records["sphere-stl"]["state"] == "refused" and records["sphere-stl"]["reasons"]
     assert sorted(records["sphere-stl"]["files"]) == ["input.png", "report.json"]  # what was refused, to look at
     assert 'src="sphere-stl/input.png"' in (out / "index.html").read_text()
     assert (records["truncated-ply"]["kind"], records["nan-obj"]["kind"]) == ("bad-input", "bad-input")
     assert "truncated.ply" in records["truncated-ply"]["error"] and "non-finite" in records["nan-obj"]["error"]
     assert records["victim-ply"]["kind"] == "crash" and "SIGSEGV" in records["victim-ply"]["error"]
-    assert records["z-hung-ply"]["kind"] == "timeout" and "time limit of 45 s" in records["z-hung-ply"]["error"]
-    assert 45 <= records["z-hung-ply"]["seconds"] < 50
-    assert not (out / "victim-ply").exists() and not (out / "z-hung-ply").exists()  # nothing half-written
+    assert not (out / "victim-ply").exists()  # nothing half-written
     good_mtime = (out / "a-good-ply" / "report.json").stat().st_mtime_ns
     # the review order puts failures first
-    assert [r["state"] for r in json.loads((out / "summary.json").read_text())["objects"]][:4] == ["failed"] * 4
+    assert [r["state"] for r in json.loads((out / "summary.json").read_text())["objects"]][:3] == ["failed"] * 3
 
-    # a plain rerun keeps everything; --retry-failed redoes only the failures (the crashed and the hung one
-    # now complete)
-    proc = chrepair("batch", scans, "-o", out, "--workers", 2, "--time-limit", 45)
-    assert proc.stderr.count("(finished before, inputs") == 6, proc.stderr
+    # a plain rerun keeps everything; --retry-failed redoes only the failures (the crashed one now completes)
+    proc = chrepair("batch", scans, "-o", out, "--workers", 2)
+    assert proc.stderr.count("(finished before, inputs") == 5, proc.stderr
     proc = chrepair("batch", scans, "-o", out, "--workers", 2, "--retry-failed")
     records = {r["name"]: r for r in json.loads((out / "summary.json").read_text())["objects"]}
-    assert records["victim-ply"]["state"] == "repaired" and records["z-hung-ply"]["state"] == "repaired"
+    assert records["victim-ply"]["state"] == "repaired"
     assert proc.stderr.count("(finished before, inputs") == 2  # the repaired and the refused object
     assert (out / "a-good-ply" / "report.json").stat().st_mtime_ns == good_mtime
+
+
+def test_an_object_over_its_time_limit_is_stopped_and_recorded(collection, tmp_path):
+    # a repair of spot takes 12 s or more here
+    proc = chrepair("run", "pipelines/batch-repair.toml", collection / "vase.ply", "-o", tmp_path / "out", "--time-limit", 3)
+    assert proc.returncode == 4, proc.stderr
+    record = json.loads((tmp_path / "out" / "summary.json").read_text())["objects"][0]
+    assert record["kind"] == "timeout" and "over the time limit of 3 s" in record["error"] and 3 <= record["seconds"] < 5
+    assert not (tmp_path / "out" / "vase-ply").exists()  # nothing half-written
 
 
 def _kill_worker_of(out, name, sig, timeout):

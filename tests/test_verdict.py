@@ -1,5 +1,6 @@
 """Each refusal rule, end to end, and the rule that nothing is invented on a complete mesh."""
 import json
+import shutil
 import subprocess
 import sys
 
@@ -76,11 +77,13 @@ def test_an_alignment_below_the_fitness_limit_is_refused(mesh_path, tmp_path):
     assert reason["rule"] == "alignment-maps-too-little" and reason["value"] < 0.99 and report["alignments"]
 
 
-def test_a_refusal_removes_the_replica_an_earlier_run_left(mesh_path, tmp_path):
+def test_a_refusal_removes_the_replica_an_earlier_run_left(sample_run, tmp_path):
     out = tmp_path / "out"
-    repair([mesh_path("spot.obj")], out)
+    shutil.copytree(sample_run[0], out)
     assert (out / "replica.stl").exists()
-    _refused([mesh_path("spot.obj")], out, RepairOptions(thresholds=Thresholds(min_fitness=0.99)))
+    sphere = tmp_path / "sphere.stl"
+    trimesh.creation.icosphere(subdivisions=4).export(sphere)
+    _refused([sphere], out)
 
 
 @pytest.mark.parametrize("name", ["spot.obj", "armadillo.obj"])
