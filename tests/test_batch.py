@@ -262,16 +262,19 @@ def test_recipes_choose_the_outputs_and_a_bad_key_is_refused_by_name(collection,
     assert proc.returncode == 2 and "nozzle" in proc.stderr
     assert not (tmp_path / "x").exists()
 
-    proc = chrepair("run", "pipelines/overlay-export.toml", collection / "vase.ply", "-o", tmp_path / "overlays")
-    assert proc.returncode == 0, proc.stderr
-    written = sorted(p.name for p in (tmp_path / "overlays" / "vase-ply").iterdir())
-    assert written == ["before_after.png", "deviation.ply", "overlay.glb", "overlay.ply", "report.json"]
-
+    # the two recipes run at once, as two batches in two folders may
+    overlays = start("run", "pipelines/overlay-export.toml", collection / "vase.ply", "-o", tmp_path / "overlays")
     # a printer that cannot make walls thinner than 5 mm: spot (1.7 mm across) is not printable on it
     recipe = tmp_path / "coarse-printer.toml"
     recipe.write_text((REPO / "pipelines" / "print-prep.toml").read_text().replace("min_wall = 0.8", "min_wall = 5.0"))
-    proc = chrepair("run", recipe, collection / "vase.ply", "-o", tmp_path / "print")
-    assert proc.returncode == 4, proc.stderr
+    printing = start("run", recipe, collection / "vase.ply", "-o", tmp_path / "print")
+    stderr = overlays.communicate(timeout=600)[1]
+    assert overlays.returncode == 0, stderr
+    written = sorted(p.name for p in (tmp_path / "overlays" / "vase-ply").iterdir())
+    assert written == ["before_after.png", "deviation.ply", "overlay.glb", "overlay.ply", "report.json"]
+
+    stderr = printing.communicate(timeout=600)[1]
+    assert printing.returncode == 4, stderr
     record = json.loads((tmp_path / "print" / "summary.json").read_text())["objects"][0]
     assert record["kind"] == "not-printable" and [r["rule"] for r in record["reasons"]] == ["thin-wall"]
     assert sorted(p.name for p in (tmp_path / "print" / "vase-ply").iterdir()) == ["before_after.png", "replica.3mf", "replica.stl", "report.json"]
