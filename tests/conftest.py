@@ -32,8 +32,6 @@ def mesh_path():
     return get
 
 
-
-
 @pytest.fixture(scope="session")
 def sample_run(tmp_path_factory):
     """The bundled sample repaired by the API: its output folder and report."""
