@@ -7,6 +7,7 @@ exception that does not pickle) to standard output the same way; exits at the en
 of its input.  Started by :class:`chrepair.symmetry.helper.Helper`.
 """
 import importlib
+import os
 import pickle
 import signal
 import sys
@@ -25,11 +26,11 @@ def main(argv=None):
     source, sink = sys.stdin.buffer, sys.stdout.buffer
     while True:
         head = _read_exact(source, _HEADER.size)
-        if head is None:
-            return 0
-        body = _read_exact(source, _HEADER.unpack(head)[0])
+        body = None if head is None else _read_exact(source, _HEADER.unpack(head)[0])
         if body is None:
-            return 0
+            # every reply is written and flushed: the interpreter's teardown (0.3-0.4 s with
+            # scipy loaded) would only keep the detecting process waiting in Helper.close
+            os._exit(0)
         trace = ""
         try:
             module, name, args = pickle.loads(body)
