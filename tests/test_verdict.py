@@ -4,14 +4,13 @@ import shutil
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 import trimesh
 
 from chrepair import damage
 from chrepair import mesh as M
 from chrepair.io import load_mesh
-from chrepair.repair import OUTPUT_FILES, RepairOptions, RepairRefused, repair
+from chrepair.repair import RepairOptions, RepairRefused, repair
 from chrepair.verdict import Thresholds, addition_reasons, alignment_reasons, plane_reasons, rival_reasons, separate_objects
 
 

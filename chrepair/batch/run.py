@@ -12,7 +12,6 @@ import uuid
 from pathlib import Path
 
 from .._threads import usable_cores
-from ..io import write_text_atomic
 from .isolate import run_isolated
 from .manifest import Manifest
 from .objects import input_hash, object_names, options_hash
