@@ -89,6 +89,24 @@ class VotingSamples:
 
     def __post_init__(self):
         self.tree = cKDTree(self.X)
+        self._grids = {}
+
+    def grid(self, radius):
+        """The samples' cell grid for pair searches within ``radius`` (:func:`.kernels.cell_grid`), built once per radius.
+
+        Returns ``(origin, dims, order, start, cell)``; cells are ``radius / 2`` wide, or
+        wider where that would make far more cells than samples (a few
+        samples far apart).
+        """
+        if radius not in self._grids:
+            from .kernels import cell_grid
+
+            extent = np.ptp(self.X, axis=0)
+            cell = 0.5 * radius
+            while np.prod(extent / cell + 1.0) > 64 * len(self.X) + 4096:
+                cell *= 2.0
+            self._grids[radius] = (*cell_grid(np.ascontiguousarray(self.X, dtype=float), cell), cell)
+        return self._grids[radius]
 
     def __reduce__(self):
         # pickles as its arrays: the helper process builds its own tree

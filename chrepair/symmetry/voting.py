@@ -12,6 +12,7 @@ import math
 import numpy as np
 from scipy.spatial import cKDTree
 
+from . import kernels
 from .helper import Helper
 
 #: Candidates per block of the screening's matrix product (bounds its memory) ...
@@ -138,9 +139,9 @@ def _vote_core(samples, n, dist, support, params):
     cos_min = _orientation_cos_min(params)
     a = dist[pos]
     radius = _query_radius(a, params, samples, cos_min, support) * (1 + 1e-9) + 1e-12
-    reflected = samples.X[pos] - 2.0 * a[:, None] * n[None, :]
     if params.ablation.weights == "mirror":
-        return _mirror_vote(samples, n, dist, inside, pos, reflected, radius[0], params, cos_min)
+        return _mirror_vote(samples, n, dist, inside, pos, radius[0], params, cos_min)
+    reflected = samples.X[pos] - 2.0 * a[:, None] * n[None, :]
     hits = samples.tree.query_ball_point(reflected, radius, return_sorted=False)
     counts = np.fromiter((len(h) for h in hits), dtype=np.int64, count=len(hits))
     if counts.sum() == 0:
@@ -155,31 +156,21 @@ def _vote_core(samples, n, dist, support, params):
     return float(_pair_weights(samples, n, q, r, dist, lateral_sq, params, cos_min).sum())
 
 
-def _mirror_vote(samples, n, dist, inside, pos, reflected, radius, params, cos_min):
-    """The vote with the ``"mirror"`` weights: :func:`_pair_weights`'s tests and weights on the pairs of one ball query.
+def _mirror_vote(samples, n, dist, inside, pos, radius, params, cos_min):
+    """The vote with the ``"mirror"`` weights: :func:`_pair_weights`'s tests and weights on the pairs within ``radius``.
 
-    One radius for all, so a tree-to-tree query finds the pairs in C.  The
-    tests are applied cheapest first on ever fewer pairs; the pairs found
-    are on both sides (``q`` above the plane, ``r`` below), and
+    One radius for all, so the pairs are found by scanning a cell grid of
+    the samples around each reflection (:mod:`.kernels`, compiled); the
+    pairs found are on both sides (``q`` above the plane, ``r`` below), and
     ``|r - q'|^2 = dd^2 + lateral^2`` with ``dd = (r - q') . n``, so the
     distance and lateral Gaussians are one ``exp(-|r - q'|^2 / sigma^2)``.
     """
-    found = cKDTree(reflected).sparse_distance_matrix(samples.tree, radius, output_type="ndarray")
-    q, r, gap = pos[found["i"]], found["j"].astype(np.int64), found["v"]
+    origin, dims, order, start, cell = samples.grid(radius)
     side = np.sign(samples.N @ n)
-    keep = inside[r] & (dist[r] < 0) & (side[q] != side[r])
-    q, r, gap = q[keep], r[keep], gap[keep]
-    dH = samples.H[q] - samples.H[r]
-    a, b = dist[q], dist[r]
-    dd = a + b
-    keep = (np.abs(dH) <= params.rho) & (np.abs(dd) <= params.theta)
-    dH, a, b, dd, gap = dH[keep], a[keep], b[keep], dd[keep], gap[keep]
-    lateral_sq = np.maximum(gap**2 - dd**2, 0.0)
-    along = a - b
     sigma = samples.spacing
-    ok = along / np.maximum(np.sqrt(along**2 + lateral_sq), 1e-300) >= cos_min
-    ok &= dd**2 + lateral_sq <= (params.ablation.mirror_radius * sigma) ** 2
-    return float(np.exp(-(dd[ok] ** 2 + lateral_sq[ok]) / sigma**2 - dH[ok] ** 2).sum())
+    return float(kernels.mirror_vote_sum(samples.X, side, samples.H, dist, inside, pos, np.ascontiguousarray(n, dtype=float), float(radius),
+                                         origin, dims, order, start, cell, float(params.rho), float(params.theta), float(cos_min),
+                                         float((params.ablation.mirror_radius * sigma) ** 2), float(sigma)))
 
 
 def vote_brute_force(samples, extreme_points, n, d, params):

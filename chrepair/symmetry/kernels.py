@@ -1,0 +1,154 @@
+"""Compiled inner loops of the vote (numba): a cell grid over the samples and the mirror-weight sum.
+
+A candidate's vote sums a weight over the pairs of samples ``(q, r)`` where
+``r`` lies within a fixed radius of the reflection of ``q``.  A k-d tree
+query per candidate spent most of the vote in building the tree of the
+reflected samples and in handing the pairs back to numpy; here the samples
+are sorted once into a grid of cubic cells and each reflected sample scans
+the cells around it, applying the tests as it goes.  The pairs and the tests
+are those of :func:`chrepair.symmetry.voting.vote_brute_force`; only the
+order of the sum differs (results equal to about 1e-14).
+
+Compiled functions are cached on disk by numba (next to this file, or in the
+user's cache directory when that is not writable).
+"""
+import math
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True, nogil=True)
+def cell_grid(X, cell):
+    """Sort points into a grid of cubic cells ``cell`` wide.
+
+    Parameters
+    ----------
+    X : (k, 3) float
+        Points.
+    cell : float
+        Cell width (> 0).
+
+    Returns
+    -------
+    origin : (3,) float
+        Lower corner of cell (0, 0, 0).
+    dims : (3,) int
+        Cells along each axis.
+    order : (k,) int
+        Point indices sorted by cell (row-major, z fastest).
+    start : (prod(dims) + 1,) int
+        ``order[start[c]:start[c + 1]]`` are the points of cell ``c``.
+    """
+    origin = np.empty(3)
+    dims = np.empty(3, np.int64)
+    for a in range(3):
+        lo = X[:, a].min()
+        origin[a] = lo - 1e-9 * max(1.0, abs(lo))
+        dims[a] = int((X[:, a].max() - origin[a]) / cell) + 1
+    k = X.shape[0]
+    key = np.empty(k, np.int64)
+    for i in range(k):
+        cx = int((X[i, 0] - origin[0]) / cell)
+        cy = int((X[i, 1] - origin[1]) / cell)
+        cz = int((X[i, 2] - origin[2]) / cell)
+        key[i] = (cx * dims[1] + cy) * dims[2] + cz
+    order = np.argsort(key, kind="mergesort")
+    start = np.zeros(dims[0] * dims[1] * dims[2] + 1, np.int64)
+    for i in range(k):
+        start[key[i] + 1] += 1
+    for c in range(len(start) - 1):
+        start[c + 1] += start[c]
+    return origin, dims, order, start
+
+
+@numba.njit(cache=True, nogil=True)
+def mirror_vote_sum(X, side, H, dist, inside, pos, n, radius, origin, dims, order, start, cell, rho, theta, cos_min, max_sq, sigma):
+    """Sum of the ``"mirror"`` weights over the pairs that pass the vote's tests.
+
+    Parameters
+    ----------
+    X : (k, 3) float
+        Samples.
+    side : (k,) float
+        Sign of each sample's normal along ``n``.
+    H : (k,) float
+        Feature values.
+    dist : (k,) float
+        Signed distances to the plane.
+    inside : (k,) bool
+        Samples inside the plane support.
+    pos : (p,) int
+        The samples ``q`` above the plane and inside the support.
+    n : (3,) float
+        Unit plane normal.
+    radius : float
+        Ball around each reflection that holds every partner ``r``.
+    origin, dims, order, start, cell
+        :func:`cell_grid` of ``X`` with ``cell <= radius``.
+    rho, theta, cos_min, max_sq, sigma : float
+        The tests' limits and the weights' scale (:func:`chrepair.symmetry.voting._mirror_vote`).
+
+    Returns
+    -------
+    float
+    """
+    k = X.shape[0]
+    # the samples in cell order: the scan reads them contiguously
+    Xs = np.empty((k, 3))
+    ds = np.empty(k)
+    Hs = np.empty(k)
+    ss = np.empty(k)
+    below = np.empty(k, np.bool_)
+    for j in range(k):
+        r = order[j]
+        Xs[j, 0] = X[r, 0]
+        Xs[j, 1] = X[r, 1]
+        Xs[j, 2] = X[r, 2]
+        ds[j] = dist[r]
+        Hs[j] = H[r]
+        ss[j] = side[r]
+        below[j] = inside[r] and dist[r] < 0.0
+    reach = int(math.ceil(radius / cell))
+    r2 = radius * radius
+    inv_s2 = 1.0 / (sigma * sigma)
+    total = 0.0
+    for t in range(pos.shape[0]):
+        q = pos[t]
+        a = dist[q]
+        hq = H[q]
+        sq = side[q]
+        px = X[q, 0] - 2.0 * a * n[0]
+        py = X[q, 1] - 2.0 * a * n[1]
+        pz = X[q, 2] - 2.0 * a * n[2]
+        cx = int(math.floor((px - origin[0]) / cell))
+        cy = int(math.floor((py - origin[1]) / cell))
+        cz = int(math.floor((pz - origin[2]) / cell))
+        z0 = max(cz - reach, 0)
+        z1 = min(cz + reach + 1, dims[2])
+        if z0 >= z1:
+            continue
+        for ix in range(max(cx - reach, 0), min(cx + reach + 1, dims[0])):
+            for iy in range(max(cy - reach, 0), min(cy + reach + 1, dims[1])):
+                base = (ix * dims[1] + iy) * dims[2]
+                for j in range(start[base + z0], start[base + z1]):
+                    ex = Xs[j, 0] - px
+                    ey = Xs[j, 1] - py
+                    ez = Xs[j, 2] - pz
+                    gap_sq = ex * ex + ey * ey + ez * ez
+                    if gap_sq > r2 or not below[j] or ss[j] == sq:
+                        continue
+                    b = ds[j]
+                    dH = hq - Hs[j]
+                    dd = a + b
+                    if abs(dH) > rho or abs(dd) > theta:
+                        continue
+                    lateral_sq = max(gap_sq - dd * dd, 0.0)
+                    along = a - b
+                    if along / max(math.sqrt(along * along + lateral_sq), 1e-300) < cos_min:
+                        continue
+                    e = dd * dd + lateral_sq
+                    if e > max_sq:
+                        continue
+                    total += math.exp(-e * inv_s2 - dH * dH)
+    return total
