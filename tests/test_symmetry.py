@@ -103,6 +103,24 @@ def test_fast_vote_equals_brute_force_all_pairs(mesh_path, reference_planes, wei
     assert votes[0] == max(votes) > 0
 
 
+def test_vote_grid_stays_small_for_clusters_far_apart_and_equals_brute_force():
+    # two mirror-image clusters of samples with a spacing 1e-5 of their distance: cells of half
+    # the vote's radius would number ~1e14; the grid widens its cells and the vote stays exact
+    rng = np.random.default_rng(3)
+    left = rng.normal(scale=2e-4, size=(300, 3)) + [-0.5, 0.0, 0.0]
+    X = np.vstack([left, left * [-1.0, 1.0, 1.0]])
+    N = np.vstack([np.tile([-1.0, 0.0, 0.0], (300, 1)), np.tile([1.0, 0.0, 0.0], (300, 1))])
+    samples = VotingSamples(X, N, np.full(600, 0.5), 1e-5)
+    params = DetectorParams()
+    radius = params.ablation.mirror_radius * samples.spacing
+    origin, dims, order, start, cell = samples.grid(radius)
+    assert np.prod(dims) <= 64 * len(X) + 4096 and cell > 0.5 * radius
+    assert sorted(order.tolist()) == list(range(len(X)))
+    fast, _ = vote(samples, X, np.array([1.0, 0.0, 0.0]), 0.0, params)
+    slow, _ = vote_brute_force(samples, X, np.array([1.0, 0.0, 0.0]), 0.0, params)
+    assert fast > 0 and math.isclose(fast, slow, rel_tol=1e-9)
+
+
 def test_plane_support_of_a_box_is_the_smaller_extent_on_either_side():
     corners = np.array([[x, y, z] for x in (-1.0, 3.0) for y in (0.0, 2.0) for z in (-5.0, 5.0)])
     # x = 0.5: 1.5 to the left, 2.5 to the right
