@@ -85,7 +85,8 @@ def mirror_vote_sum(X, side, H, dist, inside, pos, n, radius, origin, dims, orde
     radius : float
         Ball around each reflection that holds every partner ``r``.
     origin, dims, order, start, cell
-        :func:`cell_grid` of ``X`` with ``cell <= radius``.
+        :func:`cell_grid` of ``X``; cells of any width (the scan reaches
+        ``ceil(radius / cell)`` cells each way).
     rho, theta, cos_min, max_sq, sigma : float
         The tests' limits and the weights' scale (:func:`chrepair.symmetry.voting._mirror_vote`).
 
