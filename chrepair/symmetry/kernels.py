@@ -9,16 +9,41 @@ the cells around it, applying the tests as it goes.  The pairs and the tests
 are those of :func:`chrepair.symmetry.voting.vote_brute_force`; only the
 order of the sum differs (results equal to about 1e-14).
 
-Compiled functions are cached on disk by numba (next to this file, or in the
-user's cache directory when that is not writable).
+Compiled functions are cached on disk by numba: next to this file, or in the
+user's cache directory when that is not writable, or (a read-only install
+with no writable home, where numba itself would refuse to load the module)
+in a folder of this user's in the system's temporary directory; only when
+none is writable are they compiled in every process, with a warning.
 """
 import math
+import os
+import tempfile
+import warnings
 
 import numba
 import numpy as np
 
 
-@numba.njit(cache=True, nogil=True)
+def _compiled(func):
+    """``numba.njit(cache=True, nogil=True)`` with a cache folder wherever one can be written."""
+    try:
+        return numba.njit(cache=True, nogil=True)(func)
+    except RuntimeError as exc:
+        if "no locator available" not in str(exc):
+            raise
+    folder = os.path.join(tempfile.gettempdir(), f"chrepair-numba-{os.getuid() if hasattr(os, 'getuid') else 'user'}")
+    try:
+        os.makedirs(folder, mode=0o700, exist_ok=True)
+        tempfile.TemporaryFile(dir=folder).close()
+        numba.config.CACHE_DIR = folder
+        return numba.njit(cache=True, nogil=True)(func)
+    except (OSError, RuntimeError):
+        warnings.warn(f"chrepair: no writable folder to cache the compiled vote in; {func.__name__} is compiled in every process (a few seconds)",
+                      RuntimeWarning, stacklevel=2)
+        return numba.njit(nogil=True)(func)
+
+
+@_compiled
 def cell_grid(X, cell):
     """Sort points into a grid of cubic cells ``cell`` wide.
 
@@ -62,7 +87,7 @@ def cell_grid(X, cell):
     return origin, dims, order, start
 
 
-@numba.njit(cache=True, nogil=True)
+@_compiled
 def mirror_vote_sum(X, side, H, dist, inside, pos, n, radius, origin, dims, order, start, cell, rho, theta, cos_min, max_sq, sigma):
     """Sum of the ``"mirror"`` weights over the pairs that pass the vote's tests.
 
