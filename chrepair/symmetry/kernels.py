@@ -34,6 +34,10 @@ def _compiled(func):
     folder = os.path.join(tempfile.gettempdir(), f"chrepair-numba-{os.getuid() if hasattr(os, 'getuid') else 'user'}")
     try:
         os.makedirs(folder, mode=0o700, exist_ok=True)
+        # cached machine code is loaded from here: only from a real folder of this user's that no one else can write
+        info = os.lstat(folder)
+        if os.path.islink(folder) or (hasattr(os, "getuid") and info.st_uid != os.getuid()) or info.st_mode & 0o022:
+            raise OSError(f"{folder} is not a private folder of this user's")
         tempfile.TemporaryFile(dir=folder).close()
         numba.config.CACHE_DIR = folder
         return numba.njit(cache=True, nogil=True)(func)
