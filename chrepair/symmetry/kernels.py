@@ -2,10 +2,10 @@
 
 A candidate's vote sums a weight over the pairs of samples ``(q, r)`` where
 ``r`` lies within a fixed radius of the reflection of ``q``.  A k-d tree
-query per candidate spent most of the vote in building the tree of the
-reflected samples and in handing the pairs back to numpy; here the samples
-are sorted once into a grid of cubic cells and each reflected sample scans
-the cells around it, applying the tests as it goes.  The pairs and the tests
+pair search per candidate (the reflected samples' tree against the
+samples') cost most of the vote, with the pairs then filtered in numpy;
+here the samples are sorted once into a grid of cubic cells and each
+reflected sample scans the cells around it, applying the tests as it goes.  The pairs and the tests
 are those of :func:`chrepair.symmetry.voting.vote_brute_force`; only the
 order of the sum differs (results equal to about 1e-14).
 
