@@ -6,8 +6,7 @@ chrepair changes nothing: the command line (:func:`chrepair.cli.main`), the
 batch worker processes, the test suite and the benchmarks call
 :func:`configure_process` first.  A program that uses chrepair as a library
 keeps its own policy; :func:`single_blas_thread` still limits BLAS where the
-spectrum needs it.  k-d tree queries use one thread unless
-``CHREPAIR_QUERY_WORKERS`` says otherwise; a detection uses two processes
+spectrum needs it.  A detection uses two processes
 on a machine with two cores or more unless ``CHREPAIR_DETECT_PROCESSES``
 says otherwise.
 """
@@ -51,26 +50,6 @@ def single_blas_thread():
 
     with threadpool_limits(limits=1):
         yield
-
-
-def query_workers():
-    """Threads for a k-d tree query: ``CHREPAIR_QUERY_WORKERS``, default 1.
-
-    The detector's queries are small (1000-8000 points): measured here,
-    starting the threads cost more than the second core gave back (2000
-    reflected samples: 0.76 ms with one worker, 1.12 ms with two; 8000:
-    3.9 ms against 5.9 ms).
-    """
-    value = os.environ.get("CHREPAIR_QUERY_WORKERS")
-    if value is None:
-        return 1
-    try:
-        workers = int(value)
-    except ValueError:
-        raise ValueError(f"CHREPAIR_QUERY_WORKERS must be an integer, got {value!r}") from None
-    if workers < 1:
-        raise ValueError(f"CHREPAIR_QUERY_WORKERS must be at least 1, got {workers}")
-    return workers
 
 
 def detect_processes():

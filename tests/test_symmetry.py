@@ -121,6 +121,39 @@ def test_vote_grid_stays_small_for_clusters_far_apart_and_equals_brute_force():
     assert fast > 0 and math.isclose(fast, slow, rel_tol=1e-9)
 
 
+@pytest.mark.parametrize("case", ["surface", "flat", "clusters"])
+def test_registration_nearest_samples_equal_a_kd_tree_bit_for_bit(case):
+    # the registration's grid search must return what cKDTree returns: the same distances to the
+    # last bit and the same samples, bounded or not, for queries near the samples, far from them
+    # and outside their box
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(5)
+    if case == "surface":
+        P = rng.normal(size=(3000, 3))
+        P /= np.linalg.norm(P, axis=1)[:, None] * [1.0, 2.0, 3.0]  # an ellipsoid's surface
+    elif case == "flat":
+        P = np.column_stack([rng.random((2000, 2)), np.zeros(2000)])  # no thickness at all
+    else:
+        P = np.vstack([rng.normal(scale=1e-4, size=(500, 3)) + c for c in ([-1.0, 0, 0], [1.0, 0, 0], [0, 3.0, 0])])
+    registration = MirrorRegistration(P, np.tile([0.0, 0.0, 1.0], (len(P), 1)))
+    tree = cKDTree(P)
+    near = far = 0
+    for n, d in (([1.0, 0.0, 0.0], 0.0), ([0.3, 0.9, 0.1], 0.2), ([0.0, 0.1, 1.0], -1.5)):
+        n = np.asarray(n) / np.linalg.norm(n)
+        for bound in (np.inf, 1.0, 0.05, 0.002):
+            Pr, _, dist, idx = registration.residuals(n, d, bound=bound)
+            want, want_idx = tree.query(reflect_points(P, n, d), distance_upper_bound=bound)
+            assert np.array_equal(Pr, reflect_points(P, n, d))
+            np.testing.assert_array_equal(dist, want)
+            found = np.isfinite(want)
+            np.testing.assert_array_equal(idx[found], want_idx[found])
+            assert (idx[~found] == 0).all()
+            if bound == 0.05:
+                near, far = near + found.sum(), far + (~found).sum()
+    assert near > 0 and far > 0  # both the scan and the early answer are tested
+
+
 def test_plane_support_of_a_box_is_the_smaller_extent_on_either_side():
     corners = np.array([[x, y, z] for x in (-1.0, 3.0) for y in (0.0, 2.0) for z in (-5.0, 5.0)])
     # x = 0.5: 1.5 to the left, 2.5 to the right

@@ -1,4 +1,4 @@
-"""Compiled inner loops of the vote (numba): a cell grid over the samples and the mirror-weight sum.
+"""Compiled inner loops of the detector (numba): a cell grid over samples, the vote's mirror-weight sum, nearest samples.
 
 A candidate's vote sums a weight over the pairs of samples ``(q, r)`` where
 ``r`` lies within a fixed radius of the reflection of ``q``.  A k-d tree
@@ -7,7 +7,9 @@ samples') cost most of the vote, with the pairs then filtered in numpy;
 here the samples are sorted once into a grid of cubic cells and each
 reflected sample scans the cells around it, applying the tests as it goes.  The pairs and the tests
 are those of :func:`chrepair.symmetry.voting.vote_brute_force`; only the
-order of the sum differs (results equal to about 1e-14).
+order of the sum differs (results equal to about 1e-14).  The mirror
+registration's nearest-sample queries scan the same kind of grid
+(:func:`nearest_within`) and return a k-d tree's answers exactly.
 
 Compiled functions are cached on disk by numba: next to this file, or in the
 user's cache directory when that is not writable, or (a read-only install
@@ -182,3 +184,104 @@ def mirror_vote_sum(X, side, H, dist, inside, pos, n, radius, origin, dims, orde
                         continue
                     total += math.exp(-e * inv_s2 - dH * dH)
     return total
+
+
+@_compiled
+def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
+    """The nearest sample of each query point within ``bound``: what a k-d tree's bounded query returns.
+
+    The samples are sorted into a grid of cubic cells (:func:`cell_grid`);
+    ``empty`` holds, per cell, the distance from its centre to the nearest
+    occupied cell's centre, so a query knows a distance within which some
+    sample lies before it scans, and one farther than ``bound`` from every
+    sample is answered without a scan.  Columns of cells are scanned ring by
+    ring around the query, each over the height of the ball that may still
+    hold a nearer sample.  Squared distances are summed in the order x, y, z
+    and the root taken last, as scipy's ``cKDTree`` sums them, so the
+    distances are its distances bit for bit (a test compares them).
+
+    Parameters
+    ----------
+    Q : (q, 3) float
+        Query points.
+    Xs : (k, 3) float
+        The samples in cell order (``X[order]`` of :func:`cell_grid`).
+    bound : float
+        Only samples nearer than this count (``inf``: no bound).
+    origin, dims, start, cell
+        :func:`cell_grid` of the samples.
+    empty : (dims[0], dims[1], dims[2]) float
+        Distance (in cells) from each cell's centre to the nearest occupied
+        cell's centre (0 for an occupied one).
+
+    Returns
+    -------
+    dist : (q,) float
+        Distance to the nearest sample, ``inf`` when none is nearer than ``bound``.
+    pos : (q,) int
+        Its position in ``Xs``, ``k`` when there is none.
+    """
+    nq = Q.shape[0]
+    k = Xs.shape[0]
+    dist = np.empty(nq)
+    pos = np.empty(nq, np.int64)
+    diag = math.sqrt(3.0) * cell
+    for t in range(nq):
+        qx, qy, qz = Q[t, 0], Q[t, 1], Q[t, 2]
+        fx = min(max((qx - origin[0]) / cell, -1e9), 1e9)
+        fy = min(max((qy - origin[1]) / cell, -1e9), 1e9)
+        fz = min(max((qz - origin[2]) / cell, -1e9), 1e9)
+        cx, cy, cz = int(math.floor(fx)), int(math.floor(fy)), int(math.floor(fz))
+        # distance from the query to the grid's box, and the cell nearest it
+        ox = max(origin[0] - qx, 0.0, qx - (origin[0] + dims[0] * cell))
+        oy = max(origin[1] - qy, 0.0, qy - (origin[1] + dims[1] * cell))
+        oz = max(origin[2] - qz, 0.0, qz - (origin[2] + dims[2] * cell))
+        outside = math.sqrt(ox * ox + oy * oy + oz * oz)
+        gap = empty[min(max(cx, 0), dims[0] - 1), min(max(cy, 0), dims[1] - 1), min(max(cz, 0), dims[2] - 1)] * cell
+        lower = max(outside, gap - diag)
+        dist[t] = np.inf
+        pos[t] = k
+        if lower >= bound:
+            continue
+        # some sample lies within `reach` (an occupied cell's centre is `gap` from this one's): the ball to scan
+        reach = outside + gap + diag
+        best_sq = bound * bound if bound <= reach else reach * reach * (1.0 + 1e-9)
+        best = k
+        rho = 0
+        while True:
+            near = (rho - 1) * cell
+            if rho > 0 and near > 0.0 and near * near >= best_sq:
+                break
+            x0, x1 = cx - rho, cx + rho
+            for ix in range(max(x0, 0), min(x1, dims[0] - 1) + 1):
+                edge_x = ix == x0 or ix == x1
+                gx = max(origin[0] + ix * cell - qx, 0.0, qx - (origin[0] + (ix + 1) * cell))
+                y0, y1 = cy - rho, cy + rho
+                step = 1 if edge_x else 2 * rho
+                iy = y0
+                while iy <= y1:
+                    if 0 <= iy < dims[1]:
+                        gy = max(origin[1] + iy * cell - qy, 0.0, qy - (origin[1] + (iy + 1) * cell))
+                        g_sq = gx * gx + gy * gy
+                        if g_sq < best_sq:
+                            half = math.sqrt(best_sq - g_sq)
+                            z0 = max(int(math.floor(min(max((qz - half - origin[2]) / cell, -1e9), 1e9))), 0)
+                            z1 = min(int(math.floor(min(max((qz + half - origin[2]) / cell, -1e9), 1e9))), dims[2] - 1)
+                            if z0 <= z1:
+                                base = (ix * dims[1] + iy) * dims[2]
+                                for j in range(start[base + z0], start[base + z1 + 1]):
+                                    ex = qx - Xs[j, 0]
+                                    ey = qy - Xs[j, 1]
+                                    ez = qz - Xs[j, 2]
+                                    sq = ex * ex + ey * ey + ez * ez
+                                    if sq < best_sq:
+                                        best_sq = sq
+                                        best = j
+                    if step == 0:
+                        break
+                    iy += step
+            rho += 1
+        if best < k:
+            dist[t] = math.sqrt(best_sq)
+            pos[t] = best
+    return dist, pos
