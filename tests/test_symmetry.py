@@ -154,6 +154,31 @@ def test_registration_nearest_samples_equal_a_kd_tree_bit_for_bit(case):
     assert near > 0 and far > 0  # both the scan and the early answer are tested
 
 
+def test_nearest_samples_break_ties_as_the_kd_tree_and_match_it_on_the_direction_lattice():
+    from scipy.spatial import cKDTree
+
+    from chrepair.planes import hemisphere_directions
+    from chrepair.symmetry.nearest import NearestSamples
+
+    # a lattice queried at the centres of its cubes: eight samples exactly as near each time
+    X = np.array([[x, y, z] for x in range(5) for y in range(5) for z in range(5)], float)
+    Q = np.array([[x, y, z] for x in np.arange(-0.5, 5) for y in np.arange(0.5, 4) for z in np.arange(0.5, 4)])
+    for bound in (np.inf, 0.9, 0.8):
+        dist, idx = NearestSamples(X).query(Q, bound)
+        want, want_idx = cKDTree(X).query(Q, distance_upper_bound=bound)
+        np.testing.assert_array_equal(dist, want)
+        np.testing.assert_array_equal(idx, want_idx)
+    # the sample pairs' Hough directions: unit vectors against the hemisphere lattice
+    D = hemisphere_directions(4000)
+    m = np.random.default_rng(2).normal(size=(20000, 3))
+    m /= np.linalg.norm(m, axis=1)[:, None]
+    m[m[:, 2] < 0] *= -1.0
+    dist, idx = NearestSamples(D).query(m)
+    want, want_idx = cKDTree(D).query(m)
+    np.testing.assert_array_equal(dist, want)
+    np.testing.assert_array_equal(idx, want_idx)
+
+
 def test_plane_support_of_a_box_is_the_smaller_extent_on_either_side():
     corners = np.array([[x, y, z] for x in (-1.0, 3.0) for y in (0.0, 2.0) for z in (-5.0, 5.0)])
     # x = 0.5: 1.5 to the left, 2.5 to the right

@@ -8,12 +8,13 @@ join them (:func:`multistart_planes`); ``docs/algorithm.md`` §3 has the
 measurements.  :class:`Candidates` holds them all with their votes.
 """
 import dataclasses
+import functools
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from .. import mesh as _mesh
 from .. import planes as _planes
+from .nearest import NearestSamples
 
 #: ``Candidates.pairs`` of a sample-pair candidate and of a multi-start plane
 #: (keypoint candidates hold the indices of their two keypoints).
@@ -197,8 +198,7 @@ def pair_candidate_planes(samples, beta, cos_min, top, min_distance=0.02, max_pa
     flip = m[:, 2] < 0
     m[flip] *= -1.0
     d[flip] *= -1.0
-    grid = _planes.hemisphere_directions(directions)
-    _, cell_dir = cKDTree(grid).query(m, workers=1)
+    _, cell_dir = _direction_lattice(directions).query(m)
     cell_off = np.round(d / offset_bin).astype(np.int64)
     cell = cell_dir.astype(np.int64) * 1_000_003 + cell_off
     _, inverse, counts = np.unique(cell, return_inverse=True, return_counts=True)
@@ -211,6 +211,12 @@ def pair_candidate_planes(samples, beta, cos_min, top, min_distance=0.02, max_pa
     keep, _ = _planes.merge_planes(normals, offsets, counts[best].astype(float), PAIR_MERGE_ANGLE, 2.0 * offset_bin)
     keep = keep[:top]
     return normals[keep], offsets[keep], counts[best][keep]
+
+
+@functools.lru_cache(maxsize=4)
+def _direction_lattice(directions):
+    """The Hough grid's plane directions (:func:`chrepair.planes.hemisphere_directions`) ready for nearest queries."""
+    return NearestSamples(_planes.hemisphere_directions(directions))
 
 
 def multistart_planes(registration, centroid, count, iterations, scale_start):

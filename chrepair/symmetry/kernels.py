@@ -9,7 +9,8 @@ reflected sample scans the cells around it, applying the tests as it goes.  The 
 are those of :func:`chrepair.symmetry.voting.vote_brute_force`; only the
 order of the sum differs (results equal to about 1e-14).  The mirror
 registration's nearest-sample queries scan the same kind of grid
-(:func:`nearest_within`) and return a k-d tree's answers exactly.
+(:func:`nearest_within`, wrapped by :class:`.nearest.NearestSamples`) and
+return a k-d tree's answers exactly.
 
 Compiled functions are cached on disk by numba: next to this file, or in the
 user's cache directory when that is not writable, or (a read-only install
@@ -220,11 +221,15 @@ def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
         Distance to the nearest sample, ``inf`` when none is nearer than ``bound``.
     pos : (q,) int
         Its position in ``Xs``, ``k`` when there is none.
+    tied : (q,) bool
+        Another sample is exactly as near: which of them a k-d tree returns
+        depends on its traversal, so the caller asks one.
     """
     nq = Q.shape[0]
     k = Xs.shape[0]
     dist = np.empty(nq)
     pos = np.empty(nq, np.int64)
+    tied = np.zeros(nq, np.bool_)
     diag = math.sqrt(3.0) * cell
     for t in range(nq):
         qx, qy, qz = Q[t, 0], Q[t, 1], Q[t, 2]
@@ -247,6 +252,7 @@ def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
         reach = outside + gap + diag
         best_sq = bound * bound if bound <= reach else reach * reach * (1.0 + 1e-9)
         best = k
+        tie = False
         rho = 0
         while True:
             near = (rho - 1) * cell
@@ -277,6 +283,9 @@ def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
                                     if sq < best_sq:
                                         best_sq = sq
                                         best = j
+                                        tie = False
+                                    elif sq == best_sq and best < k:
+                                        tie = True
                     if step == 0:
                         break
                     iy += step
@@ -284,4 +293,5 @@ def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
         if best < k:
             dist[t] = math.sqrt(best_sq)
             pos[t] = best
-    return dist, pos
+            tied[t] = tie
+    return dist, pos, tied

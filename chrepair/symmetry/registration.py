@@ -6,10 +6,10 @@ one, so the detector scores and refines planes by how well they map the
 surface onto itself (``docs/algorithm.md`` §5, §6).
 """
 import numpy as np
-from scipy import ndimage
 from scipy.spatial import Delaunay, cKDTree
 
 from ..planes import reflect_points
+from .nearest import NearestSamples
 
 #: A reflected sample matches a sample whose normal agrees this well (cosine):
 #: a reflection that lands on the other side of a thin part does not count.
@@ -28,10 +28,6 @@ COARSE_MIN_SAMPLES = 4000
 MIN_WEIGHTED_MATCHES = 12
 #: The consistency score's hull is shrunk by this much (diagonals).
 HULL_MARGIN = 0.01
-#: The nearest-sample grid has about one cell per this many samples over the
-#: samples' bounding box, and at most GRID_MAX_CELLS_PER_AXIS along an axis.
-GRID_SAMPLES_PER_CELL = 2.0
-GRID_MAX_CELLS_PER_AXIS = 256
 
 
 class MirrorRegistration:
@@ -70,7 +66,7 @@ class MirrorRegistration:
         self.P = np.asarray(P, float)
         self.N = np.asarray(N, float)
         self.tree = cKDTree(self.P)
-        self._grid = None
+        self._nearest = None
         self._hull_points, self._hull_margin = hull_points, hull_margin
         self.hull = None
         if hull_points is not None:
@@ -90,46 +86,21 @@ class MirrorRegistration:
         # pickles as its arrays: the helper process builds its own tree and hull
         return MirrorRegistration, (self.P, self.N, self._hull_points, self._hull_margin)
 
-    def grid(self):
-        """The samples sorted into cells for :func:`.kernels.nearest_within`, built on first use.
-
-        Returns ``(Xs, origin, dims, start, cell, empty, order)``: the samples
-        in cell order, the :func:`.kernels.cell_grid` arrays, the distance of
-        each cell's centre to the nearest occupied cell's centre, and the
-        samples' order (``Xs = P[order]``).
-        """
-        if self._grid is None:
-            from .kernels import cell_grid
-
-            extent = np.ptp(self.P, axis=0)
-            cell = (np.prod(extent) * GRID_SAMPLES_PER_CELL / len(self.P)) ** (1.0 / 3.0)
-            cell = max(cell, float(extent.max()) / GRID_MAX_CELLS_PER_AXIS, 1e-12)
-            origin, dims, order, start = cell_grid(np.ascontiguousarray(self.P), cell)
-            occupied = (np.diff(start) > 0).reshape(tuple(dims))
-            empty = ndimage.distance_transform_edt(~occupied) if not occupied.all() else np.zeros(occupied.shape)
-            self._grid = (np.ascontiguousarray(self.P[order]), origin, dims, start, cell, empty, order)
-        return self._grid
-
     def residuals(self, n, d, rows=None, bound=np.inf):
         """Reflected samples (``rows`` of them, default all), their normals, nearest-sample distances and indices.
 
         With a finite ``bound``, samples with no sample nearer than it get
         distance ``inf`` and index 0 (the search then stops early: faster).
         The nearest samples are those of a k-d tree query, distances equal
-        bit for bit (:func:`.kernels.nearest_within`).
+        bit for bit (:class:`.nearest.NearestSamples`).
         """
-        from .kernels import nearest_within
-
         P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
         Pr = reflect_points(P, n, d)
         Nr = reflect_points(N, n, 0.0)  # a direction: the plane through the origin
-        if len(self.P) == 0:
-            return Pr, Nr, np.full(len(Pr), np.inf), np.zeros(len(Pr), np.int64)
-        Xs, origin, dims, start, cell, empty, order = self.grid()
-        dist, pos = nearest_within(Pr, Xs, float(bound), origin, dims, start, cell, empty)
-        idx = order[np.minimum(pos, len(order) - 1)]
-        if np.isfinite(bound):
-            idx = np.where(pos < len(order), idx, 0)
+        if self._nearest is None:
+            self._nearest = NearestSamples(self.P)
+        dist, idx = self._nearest.query(Pr, bound)
+        idx = np.where(idx < len(self.P), idx, 0)
         return Pr, Nr, dist, idx
 
     def mirror_error(self, n, d, inlier_distance=OVERLAP_DISTANCE):

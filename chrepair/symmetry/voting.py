@@ -243,11 +243,30 @@ def screen_part(part, coarse, extreme_points, normals, offsets, params):
     how the blocks are cut into parts.
     """
     (block_lo, block_hi), (lo, hi) = part
-    dist_block = coarse.X @ normals[block_lo:block_hi].T + offsets[block_lo:block_hi]
-    ext = extreme_points @ normals[block_lo:block_hi].T + offsets[block_lo:block_hi]
-    supports = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))[lo - block_lo:hi - block_lo]
+    dist_block, block_supports = _screen_block(coarse, extreme_points, normals, offsets, block_lo, block_hi)
+    supports = block_supports[lo - block_lo:hi - block_lo]
     weights = np.array([_vote_core(coarse, normals[c], dist_block[:, c - block_lo], supports[c - lo], params) for c in range(lo, hi)])
     return weights, supports
+
+
+#: The last block :func:`_screen_block` computed in this process, with the arrays it came from.
+_LAST_BLOCK = []
+
+
+def _screen_block(coarse, extreme_points, normals, offsets, block_lo, block_hi):
+    """Signed distances of the thinned samples to the planes ``block_lo:block_hi``, and their supports.
+
+    The parts of one block come one after another: the block's product is
+    kept until another block (or another detection's arrays) is asked for.
+    """
+    inputs = (coarse, extreme_points, normals, offsets, block_lo, block_hi)
+    if _LAST_BLOCK and all(a is b for a, b in zip(_LAST_BLOCK[0][:4], inputs[:4])) and _LAST_BLOCK[0][4:] == inputs[4:]:
+        return _LAST_BLOCK[1]
+    dist_block = coarse.X @ normals[block_lo:block_hi].T + offsets[block_lo:block_hi]
+    ext = extreme_points @ normals[block_lo:block_hi].T + offsets[block_lo:block_hi]
+    supports = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))
+    _LAST_BLOCK[:] = [inputs, (dist_block, supports)]
+    return dist_block, supports
 
 
 def exact_vote(c, samples, extreme_points, normals, offsets, params):
