@@ -163,7 +163,8 @@ def test_nearest_samples_break_ties_as_the_kd_tree_and_match_it_on_the_direction
     # a lattice queried at the centres of its cubes: eight samples exactly as near each time
     X = np.array([[x, y, z] for x in range(5) for y in range(5) for z in range(5)], float)
     Q = np.array([[x, y, z] for x in np.arange(-0.5, 5) for y in np.arange(0.5, 4) for z in np.arange(0.5, 4)])
-    for bound in (np.inf, 0.9, 0.8):
+    Q = np.vstack([Q, [[60.0, 2.3, 1.1], [-7.0, -9.0, 30.0], [2.2, 2.1, -40.0]]])  # far outside the samples' box
+    for bound in (np.inf, 60.0, 0.9, 0.8):
         dist, idx = NearestSamples(X).query(Q, bound)
         want, want_idx = cKDTree(X).query(Q, distance_upper_bound=bound)
         np.testing.assert_array_equal(dist, want)

@@ -253,7 +253,8 @@ def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
         best_sq = bound * bound if bound <= reach else reach * reach * (1.0 + 1e-9)
         best = k
         tie = False
-        rho = 0
+        # rings nearer than the grid's columns hold no cells: start at the first that reaches them
+        rho = max(-cx, cx - (dims[0] - 1), -cy, cy - (dims[1] - 1), 0)
         while True:
             near = (rho - 1) * cell
             if rho > 0 and near > 0.0 and near * near >= best_sq:

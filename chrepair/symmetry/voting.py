@@ -249,8 +249,9 @@ def screen_part(part, coarse, extreme_points, normals, offsets, params):
     return weights, supports
 
 
-#: The last block :func:`_screen_block` computed in this process, with the arrays it came from.
-_LAST_BLOCK = []
+#: The last block :func:`_screen_block` computed in this process, with the arrays it came from
+#: (one element, read and replaced whole).
+_LAST_BLOCK = [None]
 
 
 def _screen_block(coarse, extreme_points, normals, offsets, block_lo, block_hi):
@@ -260,12 +261,13 @@ def _screen_block(coarse, extreme_points, normals, offsets, block_lo, block_hi):
     kept until another block (or another detection's arrays) is asked for.
     """
     inputs = (coarse, extreme_points, normals, offsets, block_lo, block_hi)
-    if _LAST_BLOCK and all(a is b for a, b in zip(_LAST_BLOCK[0][:4], inputs[:4])) and _LAST_BLOCK[0][4:] == inputs[4:]:
-        return _LAST_BLOCK[1]
+    cached = _LAST_BLOCK[0]
+    if cached is not None and all(a is b for a, b in zip(cached[0][:4], inputs[:4])) and cached[0][4:] == inputs[4:]:
+        return cached[1]
     dist_block = coarse.X @ normals[block_lo:block_hi].T + offsets[block_lo:block_hi]
     ext = extreme_points @ normals[block_lo:block_hi].T + offsets[block_lo:block_hi]
     supports = np.minimum(np.abs(ext.max(axis=0)), np.abs(ext.min(axis=0)))
-    _LAST_BLOCK[:] = [inputs, (dist_block, supports)]
+    _LAST_BLOCK[0] = (inputs, (dist_block, supports))
     return dist_block, supports
 
 
