@@ -57,6 +57,13 @@ class NearestSamples:
         # pickles as its samples: a process that receives it sorts them again
         return NearestSamples, (self.X,)
 
+    @property
+    def tree(self):
+        """A ``cKDTree`` of the samples, built on first use (ties, and callers that need other queries)."""
+        if self._tree is None:
+            self._tree = cKDTree(self.X)
+        return self._tree
+
     def query(self, Q, bound=np.inf):
         """The nearest sample of each point of ``Q`` nearer than ``bound``, as ``cKDTree.query(Q, distance_upper_bound=bound)``.
 
@@ -82,7 +89,5 @@ class NearestSamples:
         dist, pos, tied = nearest_within(Q, self.sorted, float(bound), self.origin, self.dims, self.start, self.cell, self.empty)
         idx = np.where(pos < k, self.order[np.minimum(pos, k - 1)], k)
         if tied.any():
-            if self._tree is None:
-                self._tree = cKDTree(self.X)
-            dist[tied], idx[tied] = self._tree.query(Q[tied], distance_upper_bound=bound)
+            dist[tied], idx[tied] = self.tree.query(Q[tied], distance_upper_bound=bound)
         return dist, idx

@@ -6,7 +6,7 @@ one, so the detector scores and refines planes by how well they map the
 surface onto itself (``docs/algorithm.md`` §5, §6).
 """
 import numpy as np
-from scipy.spatial import Delaunay, cKDTree
+from scipy.spatial import Delaunay
 
 from ..planes import reflect_points
 from .nearest import NearestSamples
@@ -65,7 +65,6 @@ class MirrorRegistration:
     def __init__(self, P, N, hull_points=None, hull_margin=HULL_MARGIN):
         self.P = np.asarray(P, float)
         self.N = np.asarray(N, float)
-        self.tree = cKDTree(self.P)
         self._nearest = None
         self._hull_points, self._hull_margin = hull_points, hull_margin
         self.hull = None
@@ -83,8 +82,20 @@ class MirrorRegistration:
                 self.hull = None
 
     def __reduce__(self):
-        # pickles as its arrays: the helper process builds its own tree and hull
+        # pickles as its arrays: the helper process builds its own grid, tree and hull
         return MirrorRegistration, (self.P, self.N, self._hull_points, self._hull_margin)
+
+    @property
+    def nearest(self):
+        """The samples' :class:`.nearest.NearestSamples`, built on first use."""
+        if self._nearest is None:
+            self._nearest = NearestSamples(self.P)
+        return self._nearest
+
+    @property
+    def tree(self):
+        """A ``cKDTree`` of the samples (the body-of-revolution test's queries), built on first use."""
+        return self.nearest.tree
 
     def residuals(self, n, d, rows=None, bound=np.inf):
         """Reflected samples (``rows`` of them, default all), their normals, nearest-sample distances and indices.
@@ -97,9 +108,7 @@ class MirrorRegistration:
         P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
         Pr = reflect_points(P, n, d)
         Nr = reflect_points(N, n, 0.0)  # a direction: the plane through the origin
-        if self._nearest is None:
-            self._nearest = NearestSamples(self.P)
-        dist, idx = self._nearest.query(Pr, bound)
+        dist, idx = self.nearest.query(Pr, bound)
         idx = np.where(idx < len(self.P), idx, 0)
         return Pr, Nr, dist, idx
 

@@ -10,7 +10,6 @@ import dataclasses
 import math
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from . import kernels
 from .helper import Helper
