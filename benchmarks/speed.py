@@ -15,7 +15,10 @@ larger; the
 table gives the median stage times and min / median / max of the total over
 ``--runs`` runs.  ``--compare CHECKOUT`` times the ``chrepair`` of another
 checkout too (``git worktree add /tmp/prev HEAD~1``), alternating with this
-one run by run so the machine's drift hits both alike.  ``--plot`` writes
+one run by run so the machine's drift hits both alike.  A detection's
+helper process is started before the file is read, as ``chrepair detect``
+and the repair do (``--helper inside``: by the detection, as a bare
+``detect_symmetry`` call does).  ``--plot`` writes
 total time and peak memory against size on log-log axes (matplotlib, the
 ``bench`` extra).
 """
@@ -120,9 +123,15 @@ def sample():
         time.sleep(0.05)
 
 threading.Thread(target=sample, daemon=True).start()
-path, what, out = sys.argv[2], sys.argv[3], sys.argv[4]
+path, what, out, helper = sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5]
+try:
+    from chrepair.symmetry import start_helper
+except ImportError:  # a checkout from before the helper could be started ahead
+    start_helper = None
+if what == "detect" and helper == "ahead" and start_helper is not None:
+    start_helper()  # as `chrepair detect` does (the repair starts it itself)
 V, F = load_mesh(path)
-row = {"faces": int(len(F)), "vertices": int(len(V))}
+row = {"faces": int(len(F)), "vertices": int(len(V)), "helper": helper if start_helper is not None else "inside"}
 t0 = time.perf_counter()
 if what == "detect":
     res = detect_symmetry(V, F, source=path)
@@ -142,10 +151,10 @@ print(json.dumps(row))
 """
 
 
-def _child(path, what, out, timeout, code=None):
+def _child(path, what, out, timeout, code=None, helper="ahead"):
     """One run in a fresh process importing the ``chrepair`` of ``code`` (default: this checkout)."""
     out = Path(out).resolve()
-    cmd = [sys.executable, "-c", CHILD, str(Path(code or common.REPO).resolve()), str(Path(path).resolve()), what, str(out)]
+    cmd = [sys.executable, "-c", CHILD, str(Path(code or common.REPO).resolve()), str(Path(path).resolve()), what, str(out), helper]
     try:
         # run outside the repository, so the current directory does not put this chrepair first
         done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=out.parent)
@@ -220,6 +229,9 @@ def main(argv=None):
     parser.add_argument("--timeout", type=float, default=900.0, help="seconds per run")
     parser.add_argument("--work", default="bench-out/speed")
     parser.add_argument("--compare", metavar="CHECKOUT", help="also time the chrepair of this checkout (e.g. a git worktree of the previous commit), alternating run by run")
+    parser.add_argument("--helper", choices=("ahead", "inside"), default="ahead",
+                        help="detect: start the detection's helper process before the mesh is read, as `chrepair detect` does (ahead), "
+                             "or let the detection start it (inside)")
     parser.add_argument("--plot", help="write the log-log plot here (PNG)")
     parser.add_argument("--json", help="write all runs as JSON here")
     args = parser.parse_args(argv)
@@ -244,7 +256,7 @@ def main(argv=None):
             for _ in range(args.runs):
                 for label, code in codes:
                     if not by_code[label] or "error" not in by_code[label][-1]:
-                        by_code[label].append(_child(path, what, work / f"out-{path.stem}-{label}", args.timeout, code))
+                        by_code[label].append(_child(path, what, work / f"out-{path.stem}-{label}", args.timeout, code, args.helper))
             rows += [{"mesh": name, "faces": faces, "code": label, "runs": by_code[label]} for label, _ in codes]
         _table(rows, what)
         results[what] = rows

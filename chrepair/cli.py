@@ -26,9 +26,10 @@ EXIT_INTERRUPTED = 130
 def _detect(args):
     from .errors import MeshError
     from .io import load_mesh, write_text_atomic
-    from .symmetry import Ablation, DetectorParams, detect_symmetry
+    from .symmetry import Ablation, DetectorParams, detect_symmetry, start_helper
 
     try:
+        start_helper()  # its start-up runs while the mesh is read
         V, F = load_mesh(args.mesh)
         params = DetectorParams(proxy_vertices=args.proxy_vertices, ablation=Ablation(weights=args.weights))
         result = detect_symmetry(V, F, rule="all" if args.all else "best", params=params, source=args.mesh)

@@ -26,7 +26,7 @@ from .seams import clean_seams
 from .io import load_inputs, write_text_atomic
 from .merge import merge
 from .planes import reflection_matrix
-from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence
+from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence, start_helper, stop_helper
 from .union import UnionError, compose_replica, replaceable_faces
 from .verdict import (REFUSED, REPAIRED, Reason, Thresholds, Verdict, addition_reasons, alignment_reasons, plane_reasons, print_reasons, rival_reasons,
                       separate_objects)
@@ -255,6 +255,8 @@ def repair(inputs, outdir, options=None, progress=None):
     options = options or RepairOptions()
     scale = options.scale_to_mm()
     run = _Run(options, outdir, progress)
+    if options.plane is None:
+        start_helper()  # the detection's second process starts up while the inputs are read and merged
     t0 = time.perf_counter()
     fragments = load_inputs(inputs)
     _check_memory(fragments)
@@ -272,6 +274,7 @@ def repair(inputs, outdir, options=None, progress=None):
     # Poisson's bridges over missing parts are not data: the detector leaves them out
     invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag)
     planes, reasons, run.report.rival = _choose_planes(O_V, O_F, options, run.timings, None if merged.skipped else invented)
+    stop_helper()  # a repair detects once: the idle helper's memory goes back before the union and the check
     run.notify("detect")
     run.report.planes = [p.to_dict() for p in planes]
     run.judge(reasons, final=not planes)

@@ -524,23 +524,31 @@ def test_a_mesh_above_the_face_bound_is_detected_on_its_decimation(mesh_path, re
 
 def test_two_processes_find_the_same_planes_as_one_bit_for_bit(mesh_path, reference_planes, monkeypatch):
     # the helper process votes, registers and refines part of the candidates:
-    # the same functions on the same arrays, so the split changes nothing
+    # the same functions on the same arrays, so the split changes nothing;
+    # "2 again" takes the helper the first "2" left idle
+    from chrepair.symmetry.helper import _IDLE, stop_helper
+
     V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "spot.obj", 25, "broken-half-15")
-    results = {}
-    for processes in ("1", "2"):
-        monkeypatch.setenv("CHREPAIR_DETECT_PROCESSES", processes)
+    stop_helper()
+    results, pids = {}, {}
+    for processes in ("1", "2", "2 again"):
+        monkeypatch.setenv("CHREPAIR_DETECT_PROCESSES", processes.split()[0])
         res = detect_symmetry(Vc, Fc, rule="all")
         results[processes] = ([p.to_dict() for p in res.planes], {k: v for k, v in res.stats.items()})
-    assert results["1"] == results["2"]
+        pids[processes] = _IDLE._proc.pid if _IDLE._proc is not None else None
+    assert results["1"] == results["2"] == results["2 again"]
+    assert pids["1"] is None and pids["2"] is not None and pids["2 again"] == pids["2"]
     assert plane_errors(detect_symmetry(Vc, Fc).planes[0], ref, V)[0] < 1.0
 
 
-def test_helper_process_errors_and_death_are_raised_and_it_does_not_outlive_the_detection():
+def test_helper_process_errors_and_death_are_raised_and_only_a_clean_helper_is_kept():
     import os
+    import threading
     import time
 
-    from chrepair.symmetry.helper import Helper, HelperError
+    from chrepair.symmetry.helper import _IDLE, Helper, HelperError, start_helper, stop_helper
 
+    stop_helper()
     with Helper(2) as helper:
         pid = helper._proc.pid
         failing = helper.submit(math.sqrt, -1.0)
@@ -557,7 +565,47 @@ def test_helper_process_errors_and_death_are_raised_and_it_does_not_outlive_the_
             dead.result()
     with pytest.raises(ProcessLookupError):
         os.kill(pid, 0)
-    # a helper left with work pending is stopped at once, not waited for
+    assert _IDLE._proc is None
+    # a helper whose work is all done is kept, idle, and the next one takes it
+    with Helper(2) as helper:
+        pid = helper._proc.pid
+        assert helper.submit(abs, -1).result() == 1  # started up: the map's items are shared
+        assert helper.map(math.hypot, [3.0, 6.0, 7.0, 9.0], 4.0) == [math.hypot(x, 4.0) for x in (3.0, 6.0, 7.0, 9.0)]
+    os.kill(pid, 0)
+    with Helper(2) as helper:
+        assert helper._proc.pid == pid and helper.submit(abs, -2).result() == 2
+    stop_helper()
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)
+    # started ahead, it is taken; a forked child leaves its parent's alone
+    start_helper()
+    pid = _IDLE._proc.pid
+    child = os.fork()
+    if child == 0:
+        os._exit(0 if _IDLE.take() is None else 1)
+    assert os.waitstatus_to_exitcode(os.waitpid(child, 0)[1]) == 0
+    with Helper(2) as helper:
+        assert helper._proc.pid == pid and helper.submit(abs, -3).result() == 3
+    # one started by a thread that has ended was killed with that thread: a new one is started
+    stop_helper()
+    starter = threading.Thread(target=start_helper)
+    starter.start()
+    starter.join()
+    pid = _IDLE._proc.pid
+    with Helper(2) as helper:
+        assert helper._proc.pid != pid and helper.submit(abs, -4).result() == 4
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)
+    # nor one left by an exception (a reply may have been read in part)
+    with pytest.raises(KeyError):
+        with Helper(2) as helper:
+            pid = helper._proc.pid
+            assert helper.submit(abs, -5).result() == 5
+            raise KeyError("out of the block")
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)
+    assert _IDLE._proc is None
+    # a helper left with work pending is stopped at once, not waited for, and not kept
     helper = Helper(2).__enter__()
     pid = helper._proc.pid
     helper.submit(time.sleep, 30.0)
@@ -566,5 +614,6 @@ def test_helper_process_errors_and_death_are_raised_and_it_does_not_outlive_the_
     assert time.monotonic() - t0 < 2.0
     with pytest.raises(ProcessLookupError):
         os.kill(pid, 0)
+    assert _IDLE._proc is None
     with pytest.raises(ValueError, match="processes must be 1 or 2"):
         Helper(3)

@@ -13,10 +13,13 @@ it, is written down in ``docs/algorithm.md``.
 - :mod:`.caps`, :mod:`.revolution` -- samples set aside (cut caps, the
   rotational part of a body of revolution);
 - :mod:`.selection` -- which planes are refined and kept;
-- :mod:`.result` -- :class:`SymmetryPlane`, :class:`SymmetryResult`.
+- :mod:`.result` -- :class:`SymmetryPlane`, :class:`SymmetryResult`;
+- :mod:`.helper` -- the detection's second process (:func:`start_helper`
+  starts it ahead of a detection).
 """
 from .detector import detect_symmetry, plane_evidence
+from .helper import start_helper, stop_helper
 from .params import Ablation, DetectorParams
 from .result import SymmetryPlane, SymmetryResult
 
-__all__ = ["detect_symmetry", "plane_evidence", "Ablation", "DetectorParams", "SymmetryPlane", "SymmetryResult"]
+__all__ = ["detect_symmetry", "plane_evidence", "start_helper", "stop_helper", "Ablation", "DetectorParams", "SymmetryPlane", "SymmetryResult"]

@@ -23,6 +23,7 @@ def main(argv=None):
     die_with_parent(int(argv[0]))
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the detecting process decides what an interrupt does
     configure_process()
+    _load_detector()
     source, sink = sys.stdin.buffer, sys.stdout.buffer
     while True:
         head = _read_exact(source, _HEADER.size)
@@ -48,6 +49,23 @@ def main(argv=None):
         sink.write(_HEADER.pack(len(payload)))
         sink.write(payload)
         sink.flush()
+
+
+def _load_detector():
+    """Import the detector and start numba's compiled scans before the first request.
+
+    Every detection's requests need them (about a second): loaded now, they
+    are ready when the helper was started ahead of its detection
+    (:func:`.helper.start_helper`), and otherwise loaded as early as the
+    first request would load them.
+    """
+    import numpy as np
+
+    from . import detector  # noqa: F401  (the modules of every request)
+    from .nearest import NearestSamples
+
+    points = np.eye(3)
+    NearestSamples(points).query(points, 1.0)
 
 
 if __name__ == "__main__":

@@ -17,7 +17,16 @@ helper ignores Ctrl-C (this process decides) and dies with this process.
 How many processes a detection uses is :func:`chrepair._threads.detect_processes`
 (``CHREPAIR_DETECT_PROCESSES``); with one, the same functions run here in
 the same order as without a helper.
+
+Starting the helper costs about a second (Python and the detector's imports,
+numba's start-up), as long as half the detection's own spectrum.  A helper
+that ends its work cleanly is therefore kept, idle, for the next detection
+of this process, and :func:`start_helper` starts one early (the repair does
+it before reading its inputs, so the start-up runs beside the load and the
+merge).  :func:`stop_helper` ends an idle helper; it also ends when this
+process does.
 """
+import atexit
 import collections
 import os
 import pickle
@@ -27,6 +36,7 @@ import struct
 import subprocess
 import sys
 import threading
+import time
 from pathlib import Path
 
 from .._threads import detect_processes
@@ -35,6 +45,10 @@ _HEADER = struct.Struct("<Q")
 #: Items of a :meth:`Helper.map` queued in the helper at once: one at work, one
 #: waiting, so it is never idle while this process works on its own items.
 QUEUED_ITEMS = 2
+#: Seconds :meth:`Helper.close` waits for the replies of work the helper still
+#: has (done here meanwhile) before it stops the helper instead of keeping it:
+#: a new helper costs about a second.
+CLOSE_WAIT = 0.25
 
 
 class HelperError(RuntimeError):
@@ -117,40 +131,46 @@ class Helper:
 
     def __enter__(self):
         if self.processes == 2:
-            # the helper imports this chrepair, wherever it was imported from
-            root = str(Path(__file__).resolve().parents[2])
-            env = os.environ | {"PYTHONPATH": os.pathsep.join([root] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])}
-            # unbuffered: a reply waiting in a read buffer would be invisible to select()
-            self._proc = subprocess.Popen([sys.executable, "-m", "chrepair.symmetry._helper_process", str(os.getpid())],
-                                          stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0, env=env)
+            self._proc = _IDLE.take() or _spawn()
             self._outbox = queue.Queue()
             self._writer = threading.Thread(target=self._write_all, daemon=True)
             self._writer.start()
         return self
 
-    def __exit__(self, *exc):
-        self.close()
+    def __exit__(self, exc_type, exc, tb):
+        # after an exception (Ctrl-C among them) a reply may have been read in part: not kept
+        self.close(keep=exc_type is None)
         return False
 
-    def close(self):
-        """Stop the helper process; work still pending is dropped."""
-        proc, self._proc = self._proc, None
+    def close(self, keep=True):
+        """Let the helper process go: kept idle for the next detection when all its work is done, else stopped.
+
+        Work still pending is dropped (the process is killed: its replies
+        are not wanted, and it may be busy for long).  ``keep=False``: stopped
+        in any case.
+        """
+        proc = self._proc
         if proc is None:
             return
-        if self._pending:
-            proc.kill()  # its replies are not wanted, and it may be blocked writing one
         self._outbox.put(None)
         self._writer.join(timeout=5)
-        try:
-            proc.stdin.close()
-        except OSError:
-            pass
-        try:
-            proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-        proc.stdout.close()
+        if keep:
+            try:
+                self._read_replies_within(CLOSE_WAIT)
+            except HelperError:
+                pass
+        if keep and not self._pending and proc.poll() is None and not self._writer.is_alive():
+            # the last map's shared arguments would stay in the idle helper's memory
+            try:
+                self.submit(_set_context, ()).result()
+                reusable = not self._pending
+            except (HelperError, OSError):
+                reusable = False
+            self._proc = None
+            if reusable and _IDLE.keep(proc):
+                return
+        self._proc = None
+        _stop(proc, kill=bool(self._pending) or not keep)
         self._pending.clear()
 
     def submit(self, fn, *args):
@@ -163,7 +183,11 @@ class Helper:
             return _Deferred(fn, args)
         pending = _Pending(self, fn, args)
         self._pending.append(pending)
-        self._outbox.put(pickle.dumps((fn.__module__, fn.__qualname__, args), protocol=pickle.HIGHEST_PROTOCOL))
+        payload = pickle.dumps((fn.__module__, fn.__qualname__, args), protocol=pickle.HIGHEST_PROTOCOL)
+        if self._writer.is_alive():
+            self._outbox.put(payload)
+        else:  # closing: the writer has stopped, and the helper is idle
+            _write_exact(self._proc.stdin, _HEADER.pack(len(payload)) + payload)
         return pending
 
     def map(self, fn, items, *args):
@@ -217,6 +241,15 @@ class Helper:
             except (BrokenPipeError, OSError, AttributeError):
                 return  # the reader reports the helper's death
 
+    def _read_replies_within(self, seconds):
+        """Read replies as they arrive, for at most ``seconds``."""
+        deadline = time.monotonic() + seconds
+        while self._pending:
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([self._proc.stdout], [], [], left)[0]:
+                return
+            self._read_reply()
+
     def _read_ready_replies(self):
         """Read the replies that have arrived, without waiting."""
         while self._pending and select.select([self._proc.stdout], [], [], 0)[0]:
@@ -241,6 +274,120 @@ class Helper:
         else:
             pending._error = HelperError(f"the detector's helper process failed: {value}")
         pending.done = True
+
+
+def start_helper():
+    """Start a helper process now, idle, for this process's next detection.
+
+    Its start-up (about a second of imports) then runs beside whatever this
+    process does meanwhile.  Nothing happens when a detection here uses one
+    process (:func:`chrepair._threads.detect_processes`) or a helper is idle
+    already.
+
+    Example
+    -------
+    >>> start_helper()
+    >>> with Helper(2) as helper:   # takes the started one
+    ...     helper.submit(abs, -2).result()
+    2
+    >>> stop_helper()
+    """
+    if detect_processes() == 2:
+        _IDLE.fill()
+
+
+def stop_helper():
+    """Stop the idle helper process, if there is one (the memory it holds is freed)."""
+    _IDLE.stop()
+
+
+def _spawn():
+    # the helper imports this chrepair, wherever it was imported from
+    root = str(Path(__file__).resolve().parents[2])
+    env = os.environ | {"PYTHONPATH": os.pathsep.join([root] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])}
+    # unbuffered: a reply waiting in a read buffer would be invisible to select()
+    proc = subprocess.Popen([sys.executable, "-m", "chrepair.symmetry._helper_process", str(os.getpid())],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0, env=env)
+    # the kernel kills the helper when the thread that started it ends (die_with_parent)
+    proc.chrepair_owner = (os.getpid(), threading.current_thread())
+    return proc
+
+
+def _stop(proc, kill=False):
+    if kill:
+        proc.kill()
+    try:
+        proc.stdin.close()
+    except OSError:
+        pass
+    try:
+        proc.wait(timeout=5)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+    proc.stdout.close()
+
+
+class _IdleHelper:
+    """The one idle helper process of this process, kept between detections.
+
+    A helper is usable while the thread that started it lives (the kernel
+    kills the helper when that thread ends, ``die_with_parent``), and only
+    by the process that started it (not by a forked child).
+    """
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._proc = None
+
+    def take(self):
+        """The idle helper, now the caller's, or None."""
+        with self._lock:
+            proc, self._proc = self._proc, None
+        if proc is None:
+            return None
+        pid, thread = proc.chrepair_owner
+        if pid != os.getpid() or not thread.is_alive() or proc.poll() is not None:
+            _stop(proc, kill=True)
+            return None
+        return proc
+
+    def keep(self, proc):
+        """Keep ``proc`` as the idle helper; False when one is kept already (the caller stops ``proc``)."""
+        with self._lock:
+            if self._proc is not None:
+                return False
+            self._proc = proc
+            return True
+
+    def fill(self):
+        proc = self.take() or _spawn()
+        if not self.keep(proc):
+            _stop(proc)
+
+    def stop(self):
+        with self._lock:
+            proc, self._proc = self._proc, None
+        if proc is not None and proc.chrepair_owner[0] == os.getpid():
+            _stop(proc)
+
+    def forget(self):
+        """In a forked child: the parent's helper is not this process's."""
+        proc, self._proc = self._proc, None
+        self._lock = threading.Lock()
+        if proc is not None:
+            for stream in (proc.stdin, proc.stdout):
+                try:
+                    stream.close()  # this process's copies of the pipes only
+                except OSError:
+                    pass
+            proc.returncode = 0  # not this process's child: never waited for here
+
+
+_IDLE = _IdleHelper()
+atexit.register(_IDLE.stop)
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_IDLE.forget)
 
 
 def _read_exact(stream, size):
