@@ -5,11 +5,14 @@ A collection of ``--objects`` objects made from the symmetric shared meshes
 the surface removed, binary PLY) is repaired by ``chrepair batch`` three
 times into fresh folders: with 1 local worker, with 2 local workers, and on
 a Dask ``LocalCluster`` of 2 worker processes (one thread each).  The table
-gives wall time, objects per minute and the speed-up over 1 worker, and
-checks that the three runs wrote byte-identical replicas.
+gives wall time, objects per minute, the speed-up over 1 worker and, for
+the local runs, the CPU time of the batch and of every process it waited for
+(its workers and their helpers) with the cores it kept busy on average
+(CPU / wall), and checks that the three runs wrote byte-identical replicas.
 """
 import argparse
 import json
+import resource
 import shutil
 import subprocess
 import sys
@@ -51,15 +54,22 @@ def make_collection(meshes_dir, folder, count):
     return folder
 
 
+def _children_cpu():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def run(collection, out, args):
+    """Wall seconds, the summary, and the CPU seconds of the batch and every process it waited for."""
     shutil.rmtree(out, ignore_errors=True)
-    t0 = time.perf_counter()
+    cpu0, t0 = _children_cpu(), time.perf_counter()
     proc = subprocess.run([sys.executable, "-m", "chrepair", "batch", str(collection), "-o", str(out), "-q", *args], capture_output=True, text=True)
     seconds = time.perf_counter() - t0
+    cpu = _children_cpu() - cpu0
     if proc.returncode not in (0, 3, 4):
         raise SystemExit(f"chrepair batch {' '.join(args)} failed ({proc.returncode}): {proc.stderr[-2000:]}")
     summary = json.loads((out / "summary.json").read_text())
-    return seconds, summary
+    return seconds, summary, cpu
 
 
 def replicas(out):
@@ -79,8 +89,8 @@ def main(argv=None):
     rows, outs = [], {}
     for label, extra in (("1 local worker", ["--workers", "1"]), ("2 local workers", ["--workers", "2"])):
         out = args.work / label.replace(" ", "-")
-        seconds, summary = run(collection, out, extra)
-        rows.append((label, seconds, summary["counts"]))
+        seconds, summary, cpu = run(collection, out, extra)
+        rows.append((label, seconds, summary["counts"], cpu))
         outs[label] = out
         print(f"{label}: {seconds:.1f} s", flush=True)
     if not args.no_dask:
@@ -88,16 +98,18 @@ def main(argv=None):
 
         with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
             out = args.work / "dask-2-workers"
-            seconds, summary = run(collection, out, ["--scheduler", cluster.scheduler_address])
-        rows.append(("Dask LocalCluster, 2 workers", seconds, summary["counts"]))
+            seconds, summary, _ = run(collection, out, ["--scheduler", cluster.scheduler_address])
+        # the cluster's workers are this process's children, not the batch's: their CPU is not counted
+        rows.append(("Dask LocalCluster, 2 workers", seconds, summary["counts"], None))
         outs["dask"] = out
         print(f"dask: {seconds:.1f} s", flush=True)
     base = rows[0][1]
     print(f"\n{n} objects ({', '.join(MESHES)} cut {', '.join(f'{s:.0%}' for s in SHARES)}), this machine")
-    print("| run | wall time (s) | objects / min | speed-up | repaired / refused / failed |")
-    print("|---|---|---|---|---|")
-    for label, seconds, counts in rows:
-        print(f"| {label} | {seconds:.1f} | {60 * n / seconds:.2f} | {base / seconds:.2f}x | {counts['repaired']} / {counts['refused']} / {counts['failed']} |")
+    print("| run | wall time (s) | objects / min | speed-up | CPU (s) | cores busy | repaired / refused / failed |")
+    print("|---|---|---|---|---|---|---|")
+    for label, seconds, counts, cpu in rows:
+        busy = f"{cpu:.1f} | {cpu / seconds:.2f}" if cpu is not None else "- | -"
+        print(f"| {label} | {seconds:.1f} | {60 * n / seconds:.2f} | {base / seconds:.2f}x | {busy} | {counts['repaired']} / {counts['refused']} / {counts['failed']} |")
     reference = replicas(outs["1 local worker"])
     differing = sorted({str(name) for out in outs.values() for name, data in replicas(out).items() if reference.get(name) != data}
                        | {str(name) for out in outs.values() for name in set(reference) - set(replicas(out))})
