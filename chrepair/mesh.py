@@ -60,6 +60,54 @@ def validate(V, F, source="<array>"):
     return V, F
 
 
+def unique_rows(A, return_index=False, return_inverse=False, return_counts=False):
+    """``np.unique(A, axis=0, ...)`` by one stable sort of the columns.
+
+    ``np.unique`` with ``axis=0`` sorts the rows as records, several times
+    slower than :func:`numpy.lexsort` of the columns; the rows, their
+    order (lexicographic, first column first), the first indices, the
+    inverse and the counts are the same (``tests/test_io.py`` compares
+    them).  Only where rows are equal but not bit for bit (``-0.0`` and
+    ``0.0`` at the same place) may the sign of the row kept differ.
+
+    Parameters
+    ----------
+    A : (n, k) array
+    return_index, return_inverse, return_counts : bool
+
+    Returns
+    -------
+    unique : (u, k) array
+        And, as asked, ``index`` ``(u,) int`` (first occurrences),
+        ``inverse`` ``(n,) int`` and ``counts`` ``(u,) int``.
+
+    Example
+    -------
+    >>> u, inv = unique_rows(np.array([[1.0, 2.0], [0.0, 5.0], [1.0, 2.0]]), return_inverse=True)
+    >>> u.tolist(), inv.tolist()
+    ([[0.0, 5.0], [1.0, 2.0]], [1, 0, 1])
+    """
+    A = np.asarray(A)
+    if A.ndim != 2:
+        raise ValueError(f"unique_rows: expected a (n, k) array, got shape {A.shape}")
+    n = len(A)
+    order = np.lexsort(A.T[::-1]) if A.shape[1] else np.arange(n)
+    S = A[order]
+    first = np.ones(n, bool)
+    if n > 1:
+        first[1:] = np.any(S[1:] != S[:-1], axis=1)
+    out = [S[first]]
+    if return_index:
+        out.append(order[first])
+    if return_inverse:
+        inverse = np.empty(n, np.int64)
+        inverse[order] = np.cumsum(first) - 1
+        out.append(inverse)
+    if return_counts:
+        out.append(np.diff(np.r_[np.flatnonzero(first), n]))
+    return out[0] if len(out) == 1 else tuple(out)
+
+
 def clean(V, F, source="<array>"):
     """Weld coincident vertices, drop degenerate and duplicate faces and unused vertices.
 
@@ -92,15 +140,15 @@ def clean(V, F, source="<array>"):
     (1, 3)
     """
     V, F = validate(V, F, source)
-    V_unique, inverse = np.unique(V, axis=0, return_inverse=True)
-    F = inverse.reshape(-1)[F]
+    V_unique, inverse = unique_rows(V, return_inverse=True)
+    F = inverse[F]
     keep = (F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 0] != F[:, 2])
     F = F[keep]
     if len(F):
         # Same triangle with the same orientation listed twice; opposite
         # orientations are kept (they are a real, if odd, double-sided sheet).
         rolled = _canonical_rotation(F)
-        _, first = np.unique(rolled, axis=0, return_index=True)
+        _, first = unique_rows(rolled, return_index=True)
         F = F[np.sort(first)]
     if len(F) == 0:
         raise MeshError(source, "mesh has no non-degenerate faces")
@@ -379,8 +427,8 @@ def weld(V, F):
     >>> len(V), F.tolist()
     (3, [[0, 2, 1], [2, 0, 1]])
     """
-    Vw, inverse = np.unique(np.asarray(V, float), axis=0, return_inverse=True)
-    return Vw, inverse.reshape(-1)[np.asarray(F)]
+    Vw, inverse = unique_rows(np.asarray(V, float), return_inverse=True)
+    return Vw, inverse[np.asarray(F)]
 
 
 def collapse_short_edges(V, F, length=0.0, rounds=4):
@@ -452,8 +500,7 @@ def separate_coincident_vertices(V, F, distance):
     moved : int
         Number of vertices moved.
     """
-    _, inverse, counts = np.unique(V, axis=0, return_inverse=True, return_counts=True)
-    inverse = inverse.reshape(-1)
+    _, inverse, counts = unique_rows(V, return_inverse=True, return_counts=True)
     shared = np.flatnonzero(counts[inverse] > 1)
     if len(shared) == 0:
         return V, F, 0

@@ -205,8 +205,7 @@ def _patch_hulls(O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_faces):
     across concave parts of the object and replace original surface there.
     """
     C = R_V[R_F[faces]].mean(axis=1)
-    _, group = np.unique(np.floor(C / patch_size).astype(np.int64), axis=0, return_inverse=True)
-    group = group.ravel()
+    _, group = _mesh.unique_rows(np.floor(C / patch_size).astype(np.int64), return_inverse=True)
     verts, corner = np.unique(R_F[faces], return_inverse=True)
     corner = corner.reshape(-1, 3)
     closest, _, _ = _backends.closest_on_surface(O_V, O_F, R_V[verts], signed=False)

@@ -163,3 +163,28 @@ def test_atomic_write_leaves_nothing_on_failure(tmp_path):
             raise RuntimeError("interrupted")
     assert not target.exists()
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("kind", ["float", "int", "scan"])
+def test_unique_rows_equals_numpy_unique_along_rows(kind, spot):
+    # the fast path (one stable sort of the columns) against np.unique(axis=0)
+    from chrepair.mesh import unique_rows
+
+    rng = np.random.default_rng(7)
+    if kind == "float":
+        A = rng.integers(0, 6, size=(5000, 3)).astype(float) * 0.25 - 0.5  # many exact duplicates, negatives
+        A[rng.random(len(A)) < 0.2] += rng.normal(size=3)
+    elif kind == "int":
+        A = rng.integers(-3, 4, size=(4000, 3))
+    else:  # a real mesh's vertices, every one listed as often as it has faces
+        V, F = spot
+        A = V[F.reshape(-1)]
+    expected = np.unique(A, axis=0, return_index=True, return_inverse=True, return_counts=True)
+    got = unique_rows(A, return_index=True, return_inverse=True, return_counts=True)
+    for e, g, what in zip(expected, got, ("unique", "index", "inverse", "counts")):
+        assert np.array_equal(np.asarray(e).reshape(g.shape), g), what
+    assert got[0].dtype == A.dtype and len(got[0]) < len(A)
+    assert np.array_equal(unique_rows(A), expected[0])
+    assert unique_rows(np.zeros((0, 3)), return_inverse=True)[1].shape == (0,)
+    with pytest.raises(ValueError, match="expected a"):
+        unique_rows(np.zeros(4))

@@ -115,7 +115,7 @@ class VotingSamples:
     def thinned(self, factor):
         """One sample per cell of a grid ``factor`` spacings wide (spacing scaled to match)."""
         cell = np.floor(self.X / (factor * self.spacing)).astype(np.int64)
-        _, first = np.unique(cell, axis=0, return_index=True)
+        _, first = _mesh.unique_rows(cell, return_index=True)
         first = np.sort(first)
         return VotingSamples(self.X[first], self.N[first], self.H[first], self.spacing * factor)
 
