@@ -59,13 +59,10 @@ def _load_detector():
     (:func:`.helper.start_helper`), and otherwise loaded as early as the
     first request would load them.
     """
-    import numpy as np
-
     from . import detector  # noqa: F401  (the modules of every request)
-    from .nearest import NearestSamples
+    from .kernels import warm_up
 
-    points = np.eye(3)
-    NearestSamples(points).query(points, 1.0)
+    warm_up()
 
 
 if __name__ == "__main__":

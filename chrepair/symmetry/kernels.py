@@ -296,3 +296,15 @@ def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
             pos[t] = best
             tied[t] = tie
     return dist, pos, tied
+
+
+def warm_up():
+    """Load the compiled scans the detector calls first (numba's start-up, about 0.3-0.5 s per process).
+
+    The same argument types as the detector's calls, so the machine code is
+    the cached one and nothing is compiled anew.
+    """
+    from .nearest import NearestSamples
+
+    points = np.eye(3)
+    NearestSamples(points).query(points, 1.0)
