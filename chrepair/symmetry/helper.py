@@ -363,13 +363,14 @@ class _IdleHelper:
     def fill(self):
         proc = self.take() or _spawn()
         if not self.keep(proc):
-            _stop(proc)
+            _stop(proc, kill=True)
 
     def stop(self):
         with self._lock:
             proc, self._proc = self._proc, None
         if proc is not None and proc.chrepair_owner[0] == os.getpid():
-            _stop(proc)
+            # idle, nothing to finish: not waited for (it may still be loading, a second)
+            _stop(proc, kill=True)
 
     def forget(self):
         """In a forked child: the parent's helper is not this process's."""
