@@ -255,11 +255,11 @@ def repair(inputs, outdir, options=None, progress=None):
     options = options or RepairOptions()
     scale = options.scale_to_mm()
     run = _Run(options, outdir, progress)
-    if options.plane is None:
-        start_helper()  # the detection's second process starts up while the inputs are read and merged
     t0 = time.perf_counter()
     fragments = load_inputs(inputs)
     _check_memory(fragments)
+    if options.plane is None:
+        start_helper()  # the detection's second process starts up while the inputs are merged
     run.done("load", t0)
     run.report.inputs = [f.name for f in fragments]
 

@@ -22,9 +22,9 @@ Starting the helper costs about a second (Python and the detector's imports,
 numba's start-up), as long as half the detection's own spectrum.  A helper
 that ends its work cleanly is therefore kept, idle, for the next detection
 of this process, and :func:`start_helper` starts one early (the repair does
-it before reading its inputs, so the start-up runs beside the load and the
-merge).  :func:`stop_helper` ends an idle helper; it also ends when this
-process does.
+it once its inputs are read, so the start-up runs beside the merge).
+:func:`stop_helper` ends an idle helper (killed: idle, it has nothing to
+finish); it also ends when this process does.
 """
 import atexit
 import collections
