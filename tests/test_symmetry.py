@@ -538,6 +538,15 @@ def test_two_processes_find_the_same_planes_as_one_bit_for_bit(mesh_path, refere
         pids[processes] = _IDLE._proc.pid if _IDLE._proc is not None else None
     assert results["1"] == results["2"] == results["2 again"]
     assert pids["1"] is None and pids["2"] is not None and pids["2 again"] == pids["2"]
+    # neither process holds the finished detection's arrays: the screening's block cache and the map's arguments are dropped
+    from chrepair.symmetry import voting
+    from chrepair.symmetry.helper import Helper
+
+    assert voting._LAST_BLOCK[0] is None
+    with Helper(2) as helper:
+        assert helper._proc.pid == pids["2"]
+        held = "(__import__('chrepair.symmetry.voting', fromlist=['_'])._LAST_BLOCK[0], __import__('chrepair.symmetry.helper', fromlist=['_'])._CONTEXT)"
+        assert helper.submit(eval, held).result() == (None, ())
     assert plane_errors(detect_symmetry(Vc, Fc).planes[0], ref, V)[0] < 1.0
 
 

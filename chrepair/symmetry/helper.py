@@ -149,6 +149,7 @@ class Helper:
         are not wanted, and it may be busy for long).  ``keep=False``: stopped
         in any case.
         """
+        _forget()  # this process's caches of the detection
         proc = self._proc
         if proc is None:
             return
@@ -160,9 +161,9 @@ class Helper:
             except HelperError:
                 pass
         if keep and not self._pending and proc.poll() is None and not self._writer.is_alive():
-            # the last map's shared arguments would stay in the idle helper's memory
+            # the last map's shared arguments and the caches would stay in the idle helper's memory
             try:
-                self.submit(_set_context, ()).result()
+                self.submit(_forget).result()
                 reusable = not self._pending
             except (HelperError, OSError):
                 reusable = False
@@ -420,3 +421,23 @@ def _set_context(args):
 
 def _in_context(fn, item):
     return fn(item, *_CONTEXT)
+
+
+#: Functions that drop what a module keeps of one detection's work (:func:`forgotten_after_detection`).
+_FORGETTERS = []
+
+
+def forgotten_after_detection(clear):
+    """Register ``clear()``, which drops a cache a module keeps of one detection's work.
+
+    :meth:`Helper.close` calls every registered one in this process and in
+    the helper it keeps, so neither holds a finished detection's arrays.
+    """
+    _FORGETTERS.append(clear)
+    return clear
+
+
+def _forget():
+    _set_context(())
+    for clear in _FORGETTERS:
+        clear()

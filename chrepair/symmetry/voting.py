@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from . import kernels
-from .helper import Helper
+from .helper import Helper, forgotten_after_detection
 
 #: Candidates per block of the screening's matrix product (bounds its memory) ...
 SCREEN_BLOCK = 256
@@ -249,8 +249,13 @@ def screen_part(part, coarse, extreme_points, normals, offsets, params):
 
 
 #: The last block :func:`_screen_block` computed in this process, with the arrays it came from
-#: (one element, read and replaced whole).
+#: (one element, read and replaced whole; dropped when a detection ends).
 _LAST_BLOCK = [None]
+
+
+@forgotten_after_detection
+def _forget_last_block():
+    _LAST_BLOCK[0] = None
 
 
 def _screen_block(coarse, extreme_points, normals, offsets, block_lo, block_hi):
