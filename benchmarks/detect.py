@@ -22,7 +22,7 @@ from chrepair.damage import damage_cases, fragment_set
 from chrepair.errors import MeshError
 from chrepair.io import Fragment, load_mesh
 from chrepair.merge import merge
-from chrepair.union import invented_faces
+from chrepair.union import replaceable_faces
 from chrepair.planes import plane_errors
 from chrepair.symmetry import detect_symmetry
 from chrepair.symmetry.registration import MirrorRegistration
@@ -99,7 +99,7 @@ def run_detect(args):
 
 def fragment_rows(meshes_dir, ref_all, names, params, count):
     """Fragment sets (:func:`chrepair.damage.fragment_set`, the pieces across the plane dropped), merged by
-    Poisson as the repair merges them and detected with its bridges left out, ``count`` seeds per closed mesh."""
+    Poisson as the repair merges them and detected with its bridges and the pieces' uncovered break faces left out (as the repair does), ``count`` seeds per closed mesh."""
     rows = []
     for name in names:
         V, F = load_mesh(meshes_dir / name)
@@ -111,8 +111,9 @@ def fragment_rows(meshes_dir, ref_all, names, params, count):
                 break
             gone = sum(_mesh.surface_area(*m) for m in dropped) / _mesh.surface_area(V, F)
             merged = merge([Fragment(f"piece-{k}", *m) for k, m in enumerate(kept)], depth=7)
-            invented = invented_faces(merged.V, merged.F, merged.real_points, 0.01 * _mesh.bbox_diagonal(merged.V))
-            row = detect_row(name, round(100 * gone), f"fragments-{seed}", V, merged.V, merged.F, ref, params, invented)
+            # as the repair leaves them out: Poisson's bridges and the pieces' uncovered break faces
+            _, not_data = replaceable_faces(merged.V, merged.F, merged.real_points, merged.on_break, 0.01 * _mesh.bbox_diagonal(merged.V))
+            row = detect_row(name, round(100 * gone), f"fragments-{seed}", V, merged.V, merged.F, ref, params, not_data)
             row["fragments"] = {"kept": len(kept), "dropped": len(dropped), "surface_gone": gone}
             rows.append(row)
             print(f"  {name:18s} {row['level']:3d}% {row['kind']:15s} angle {row['angle']:7.2f} offset {row['offset']:.4f} "

@@ -186,8 +186,8 @@ def _choose_planes(V, F, options, timings, invented=None):
     A plane given by hand is measured like a detected one (its mirror score
     and overlap on the data), so the same rules decide whether the data
     supports it.  ``invented`` marks the merged mesh's faces that are not
-    data (Poisson's bridges over missing parts): they neither confirm nor
-    refute a plane.
+    the object's surface (Poisson's bridges over missing parts, the pieces'
+    uncovered break faces): they neither confirm nor refute a plane.
     """
     if options.plane is not None:
         n = np.asarray(options.plane[:3], float)
@@ -269,15 +269,22 @@ def repair(inputs, outdir, options=None, progress=None):
     run.done("merge", t0)
     run.report.merge = {k: v for k, v in merged.info.items()} | {"skipped": merged.skipped}
     diag = _mesh.bbox_diagonal(O_V)
-    run.judge(separate_objects(O_V, O_F, options.thresholds))
 
-    # Poisson's bridges over missing parts are not data: the detector leaves them out
+    # Poisson's bridges over missing parts are not data, and the uncovered break faces of a set of
+    # fragments are not the object's surface: the detector leaves them out.  (One mesh's cut caps
+    # it finds and sets aside itself; the merge's break test would also take a low-poly mesh's own
+    # flat faces: suzanne's are 57 % of its surface.)
     invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag)
-    planes, reasons, run.report.rival = _choose_planes(O_V, O_F, options, run.timings, None if merged.skipped else invented)
+    not_data = None if merged.skipped else replaceable if len(fragments) > 1 else invented
+    _, face_areas = _mesh.face_normals_and_areas(O_V, O_F)
+    run.report.merge["left_out_of_detection"] = 0.0 if not_data is None else float(face_areas[not_data].sum() / face_areas.sum())
+    planes, reasons, run.report.rival = _choose_planes(O_V, O_F, options, run.timings, not_data)
     stop_helper()  # a repair detects once: the idle helper's memory goes back before the union and the check
     run.notify("detect")
     run.report.planes = [p.to_dict() for p in planes]
-    run.judge(reasons, final=not planes)
+    # several objects in one input are refused unless each is mirrored onto itself by the planes
+    separate = separate_objects(O_V, O_F, options.thresholds, [(p.normal, p.offset) for p in planes], options.tau * diag)
+    run.judge(separate + reasons, final=not planes)
 
     t0 = time.perf_counter()
     reflections, alignments = _aligned_reflections(O_V, O_F, planes)

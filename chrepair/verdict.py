@@ -74,7 +74,7 @@ class Reason:
         return dataclasses.asdict(self)
 
 
-def separate_objects(V, F, thresholds):
+def separate_objects(V, F, thresholds, planes=None, distance=None):
     """Reasons to refuse an input that holds several objects.
 
     Mirrored together, separate objects would be mirrored into each other.
@@ -84,6 +84,24 @@ def separate_objects(V, F, thresholds):
     they wrap around what is missing, and are separate objects when the
     components fall into groups whose hulls do not meet.
 
+    With ``planes`` (the planes to mirror across), groups that each map
+    onto themselves are not refused: a head and a body whose neck is
+    missing, both halved by the plane, are mirrored each onto itself, not
+    into each other.  A group maps onto itself when at least
+    ``min_overlap`` of its surface, reflected, lies within ``distance`` of
+    its own surface.  Without planes (none found, or not yet detected) every
+    input of several groups is refused.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    thresholds : Thresholds
+    planes : list of ((3,) float, float), optional
+        Unit normals and offsets ``n . x + d = 0``.
+    distance : float, optional
+        Default 1 % of the bounding-box diagonal.
+
     Example
     -------
     >>> import trimesh
@@ -91,6 +109,10 @@ def separate_objects(V, F, thresholds):
     >>> two = trimesh.util.concatenate([a, b])
     >>> [r.rule for r in separate_objects(two.vertices, two.faces, Thresholds())]
     ['separate-objects']
+    >>> [r.rule for r in separate_objects(two.vertices, two.faces, Thresholds(), planes=[((1.0, 0, 0), -1.5)])]   # between them
+    ['separate-objects']
+    >>> separate_objects(two.vertices, two.faces, Thresholds(), planes=[((0, 1.0, 0), 0.0)])   # halving both
+    []
     """
     from scipy.sparse.csgraph import connected_components
 
@@ -110,12 +132,34 @@ def separate_objects(V, F, thresholds):
     for i in range(len(large)):
         for j in range(i + 1, len(large)):
             touching[i, j] = touching[j, i] = (hulls[i] ^ hulls[j]).volume() > 1e-6 * min(hulls[i].volume(), hulls[j].volume())
-    groups = connected_components(touching, directed=False)[0]
-    if groups > 1:
-        listed = ", ".join(f"{s:.0%}" for s in sorted(share, reverse=True)[: len(large)])
-        return [Reason("separate-objects", f"the input holds {groups} separate objects (components of {listed} of the volume whose hulls do not meet); "
-                       "mirrored together they would be mirrored into each other: repair each on its own", groups, 1)]
-    return []
+    groups, group_of = connected_components(touching, directed=False)
+    if groups < 2:
+        return []
+    listed = ", ".join(f"{s:.0%}" for s in sorted(share, reverse=True)[: len(large)])
+    if planes:
+        distance = 0.01 * _mesh.bbox_diagonal(V) if distance is None else distance
+        own = min(_self_overlap(V, F[np.isin(face_label, [c for c, g in zip(large, group_of) if g == k])], n, d, distance)
+                  for k in range(groups) for n, d in planes)
+        if own >= thresholds.min_overlap:
+            return []
+        return [Reason("separate-objects", f"the input holds {groups} separate objects (components of {listed} of the volume whose hulls do not meet), "
+                       f"and the plane maps one of them onto itself for only {own:.0%} of its surface: they would be mirrored into each other: "
+                       "repair each on its own", own, thresholds.min_overlap)]
+    return [Reason("separate-objects", f"the input holds {groups} separate objects (components of {listed} of the volume whose hulls do not meet); "
+                   "mirrored together they would be mirrored into each other: repair each on its own", groups, 1)]
+
+
+def _self_overlap(V, F, normal, offset, distance):
+    """Share of the area of ``(V, F)`` whose mirror image (face centroids) lies within ``distance`` of ``(V, F)``."""
+    from . import backends as _backends
+    from .planes import reflect_points
+
+    n = np.asarray(normal, float)
+    length = float(np.linalg.norm(n))
+    _, A = _mesh.face_normals_and_areas(V, F)
+    mirrored = reflect_points(V[F].mean(axis=1), n / length, float(offset) / length)
+    d = _backends.closest_on_surface(V, F, mirrored, signed=False)[2]
+    return float(A[d <= distance].sum() / max(A.sum(), 1e-300))
 
 
 def plane_reasons(evidence, thresholds, hand_given=False):

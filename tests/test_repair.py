@@ -18,6 +18,7 @@ from chrepair.io import load_mesh, ply_header
 from chrepair.io import Fragment
 from chrepair.merge import MergeError, merge
 from chrepair.repair import OUTPUT_FILES, RepairError, RepairOptions, repair
+from chrepair.verdict import Thresholds
 
 REPO = Path(__file__).resolve().parents[1]
 SAMPLE = REPO / "samples" / "spot-fragments"
@@ -56,6 +57,35 @@ def test_sample_replica_restores_the_missing_piece(sample_run, mesh_path):
     assert replica_share > 0.97 and input_share < 0.93
     assert replica_mean < 0.3 * input_mean
     assert abs(report.volumes["replica"] - trimesh.Trimesh(Vc, Fc).volume) < 0.02 * trimesh.Trimesh(Vc, Fc).volume
+
+
+def test_a_fragment_sets_break_faces_are_no_evidence_for_or_against_a_plane(sample_run, reference_planes, mesh_path):
+    # the sample's pieces leave break faces uncovered where the missing piece was; they are not the
+    # object's surface, so its true plane is judged on the rest (docs/repair.md section 3)
+    out, report = sample_run
+    from chrepair.io import load_inputs
+    from chrepair.symmetry import plane_evidence
+    from chrepair.union import replaceable_faces
+
+    merged = merge(load_inputs([SAMPLE]))
+    tau = 0.01 * M.bbox_diagonal(merged.V)
+    invented, replaceable = replaceable_faces(merged.V, merged.F, merged.real_points, merged.on_break, tau)
+    assert (replaceable & ~invented).any()
+    _, A = M.face_normals_and_areas(merged.V, merged.F)
+    assert report.merge["left_out_of_detection"] == pytest.approx(A[replaceable].sum() / A.sum())
+    plane = report.planes[0]
+    assert plane_evidence(merged.V, merged.F, plane["normal"], plane["offset"], invented=replaceable)["score"] == pytest.approx(plane["score"], abs=1e-9)
+    # cheburashka broken into 9 pieces, two across its plane dropped (the detection benchmark's first
+    # set): the break faces around the gap held its true plane's score down (0.66 in the refusal
+    # experiment, below min_score; 0.77 without them, docs/benchmarks.md)
+    V, F = load_mesh(mesh_path("cheburashka.obj"))
+    ref = reference_planes["cheburashka.obj"]
+    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=0)
+    merged = merge([Fragment(f"piece-{k}", *m) for k, m in enumerate(kept)])
+    invented, replaceable = replaceable_faces(merged.V, merged.F, merged.real_points, merged.on_break, 0.01 * M.bbox_diagonal(merged.V))
+    without_breaks = plane_evidence(merged.V, merged.F, ref["normal"], ref["offset"], invented=replaceable)["score"]
+    with_breaks = plane_evidence(merged.V, merged.F, ref["normal"], ref["offset"], invented=invented)["score"]
+    assert with_breaks < Thresholds().min_score < without_breaks
 
 
 def test_sample_outputs_exist_and_reload(sample_run):

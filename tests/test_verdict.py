@@ -36,8 +36,9 @@ def two_spots(tmp_path_factory, mesh_path):
 def test_two_objects_in_one_input_are_refused_before_anything_is_mirrored(two_spots, tmp_path):
     report = _refused([two_spots], tmp_path / "out")
     (reason,) = report["verdict"]["reasons"]
-    assert reason["rule"] == "separate-objects" and reason["value"] == 2
-    assert report["planes"] == []  # refused before detection
+    # the plane found maps a copy onto itself for (almost) none of its surface
+    assert reason["rule"] == "separate-objects" and reason["value"] < 0.05 and reason["limit"] == Thresholds().min_overlap
+    assert len(report["planes"]) == 1 and report["alignments"] in (None, [])  # refused before anything is mirrored
     proc = subprocess.run([sys.executable, "-m", "chrepair", "repair", str(two_spots), "-o", str(tmp_path / "cli")], capture_output=True, text=True)
     assert proc.returncode == 3 and "separate-objects" in proc.stderr and "Traceback" not in proc.stderr
 
@@ -113,6 +114,19 @@ def test_the_rules_on_their_own():
     both = trimesh.util.concatenate([big, chip])
     assert separate_objects(both.vertices, both.faces, th) == []
     assert [r.rule for r in separate_objects(both.vertices, both.faces, Thresholds(min_part_share=0.04))] == ["separate-objects"]
+    # an object in two pieces (a head and a body, the neck missing), both halved by the plane
+    # x = 0.3: each is mirrored onto itself, so it is one object to repair; a plane between them,
+    # or one that halves only one of them, mirrors one piece into the other or into nothing
+    head = trimesh.creation.icosphere(subdivisions=3, radius=0.6).apply_translation((0.3, 0.0, 2.0))
+    body = trimesh.creation.box(extents=(1.6, 1.0, 2.0)).apply_translation((0.3, 0.0, 0.0))
+    pieces = trimesh.util.concatenate([head, body])
+    assert separate_objects(pieces.vertices, pieces.faces, th) != []  # no plane to judge with
+    assert separate_objects(pieces.vertices, pieces.faces, th, planes=[((1.0, 0.0, 0.0), -0.3)]) == []
+    between = separate_objects(pieces.vertices, pieces.faces, th, planes=[((0.0, 0.0, 1.0), -1.2)])
+    assert [r.rule for r in between] == ["separate-objects"] and between[0].value < 0.1
+    assert separate_objects(pieces.vertices, pieces.faces, th, planes=[((1.0, 0.0, 0.0), -0.3), ((0.0, 1.0, 0.0), 0.0)]) == []
+    # every plane must map every piece onto itself
+    assert separate_objects(pieces.vertices, pieces.faces, th, planes=[((1.0, 0.0, 0.0), -0.3), ((0.0, 0.0, 1.0), -1.2)]) != []
     with pytest.raises(ValueError, match="min_score"):
         Thresholds(min_score=1.5)
     assert rival_reasons(0.80, None, th) == [] and rival_reasons(0.80, {"score": 0.70, "angle": 80.0}, th) == []

@@ -57,9 +57,10 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
     source : str
         Name used in error messages.
     invented : (m,) bool, optional
-        Faces that are not data (a reconstruction's bridge over a hole, as
-        the repair knows them): the mirror registration and score leave
-        them out, as they leave out a cut's cap.
+        Faces that are not the object's surface (a reconstruction's bridge
+        over a hole, a fragment's uncovered break face, as the repair knows
+        them): the mirror registration and score leave them out, as they
+        leave out a cut's cap.
 
     A mesh of more than :data:`DETECT_MAX_FACES` faces is detected on its
     quadric decimation to that many (``stats["detected_faces"]``).

@@ -1,0 +1,92 @@
+"""Experiment (issue 10): does a local search on the mirror score itself move the chosen plane, and where?
+
+The detector refines planes by Tukey-weighted point-to-plane Gauss-Newton and
+selects them by the mirror score; the two objectives differ.  On the cases
+saved by ``rim-fit.py --dump``: from the chosen plane, a pattern search on
+the score (turns about two in-plane axes and a shift along the normal, steps
+halved from 4 deg and 0.01 diagonal to 0.25 deg and 0.0006), and the plane's
+error before and after.
+
+    PYTHONPATH=. python docs/bench-logs/score-polish.py DUMP_DIR ROWS.json [...] --out OUT.json
+"""
+import argparse
+import importlib.util
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from benchmarks import common
+from chrepair.planes import plane_errors, to_input_frame, to_normalized_frame
+from chrepair.symmetry import DetectorParams, features
+from chrepair.symmetry.detector import _bounded, _normalized
+from chrepair.symmetry.selection import build_scorer
+
+spec = importlib.util.spec_from_file_location("sharp", Path(__file__).with_name("plane-sharpness.py"))
+sharp = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(sharp)
+
+
+def polish(scorer, n, d, step_angle=4.0, step_shift=0.01, min_angle=0.25):
+    best = float(scorer(n, d))
+    evals = 1
+    while step_angle >= min_angle:
+        a = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        u = np.cross(n, a); u /= np.linalg.norm(u)
+        v = np.cross(n, u)
+        c = scorer.registration.P.mean(axis=0)
+        p0 = c - (n @ c + d) * n
+        moved = False
+        t = np.radians(step_angle)
+        trials = [(np.cos(t) * n + s * np.sin(t) * w, None) for w in (u, v) for s in (1, -1)] + [(n, d + s * step_shift) for s in (1, -1)]
+        for m, dm in trials:
+            m = m / np.linalg.norm(m)
+            dm = -float(m @ p0) if dm is None else dm
+            s = float(scorer(m, dm))
+            evals += 1
+            if s > best + 1e-9:
+                best, n, d, moved = s, m, dm, True
+                break
+        if not moved:
+            step_angle, step_shift = step_angle / 2, step_shift / 2
+    return n, d, best, evals
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("dump")
+    ap.add_argument("rows", nargs="+")
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args()
+    refs = common.reference_planes(common.default_meshes())
+    rows = [r for p in args.rows for r in json.loads(Path(p).read_text())]
+    out = []
+    for r in rows:
+        path = Path(args.dump) / f"{r['group']}-{Path(r['mesh']).stem}-{r['kind']}.npz"
+        if not path.is_file():
+            continue
+        z = np.load(path)
+        V, F = z["O_V"], z["O_F"]
+        inv = z["invented"] if bool(z["detector_invented"]) else None
+        Vb, Fb, inv = _bounded(V, F, inv)
+        c, s, Vn, Fn = _normalized(Vb, Fb)
+        scorer = build_scorer(Vn, Fn, features.hull_points(Vn), DetectorParams(), {}, (c, s), inv)
+        p = z["planes"][0]
+        n, d = to_normalized_frame(p[:3], p[3], c, s)
+        n2, d2, best, evals = polish(scorer, n, d)
+        row = {k: r.get(k) for k in ("group", "mesh", "kind", "score", "angle", "offset")}
+        row.update(polished=best, turned=float(np.degrees(np.arccos(min(1.0, abs(float(n2 @ n)))))), evals=evals)
+        if r["mesh"] in refs:
+            N2, D2 = to_input_frame(n2, d2, c, s)
+            ref = refs[r["mesh"]]
+            row["angle_after"], row["offset_after"] = plane_errors(N2, D2, ref["normal"], ref["offset"], V)
+        out.append(row)
+        Path(args.out).write_text(json.dumps(out, indent=1))
+        print(f"{r['group']:13s} {r['mesh']:18s} {r['kind']:22s} score {r['score']:.3f} -> {best:.3f} turned {row['turned']:5.2f} "
+              f"angle {r.get('angle') if r.get('angle') is not None else float('nan'):6.2f} -> {row.get('angle_after', float('nan')):6.2f} ({evals} scores)", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
