@@ -35,7 +35,8 @@ class Thresholds:
         the non-symmetric meshes, cut or not (up to 0.667).
     min_overlap : float
         Share of the surface the plane maps onto the surface within 1 % of
-        the diagonal (``inlier_fraction``).
+        the diagonal (``inlier_fraction``); also what each of several
+        separate components must map onto itself to be repaired together.
     min_fitness : float
         Share of the applied mirror image that the alignment maps onto the
         surface within 0.4 % of the diagonal (open3d's ``fitness``).

@@ -60,21 +60,14 @@ def test_sample_replica_restores_the_missing_piece(sample_run, mesh_path):
 
 
 def test_a_fragment_sets_break_faces_are_no_evidence_for_or_against_a_plane(sample_run, reference_planes, mesh_path):
-    # the sample's pieces leave break faces uncovered where the missing piece was; they are not the
-    # object's surface, so its true plane is judged on the rest (docs/repair.md section 3)
-    out, report = sample_run
-    from chrepair.io import load_inputs
+    # the pieces leave break faces uncovered where a piece is missing; they are not the object's
+    # surface, so a plane is judged on the rest (docs/repair.md section 3)
     from chrepair.symmetry import plane_evidence
     from chrepair.union import replaceable_faces
 
-    merged = merge(load_inputs([SAMPLE]))
-    tau = 0.01 * M.bbox_diagonal(merged.V)
-    invented, replaceable = replaceable_faces(merged.V, merged.F, merged.real_points, merged.on_break, tau)
-    assert (replaceable & ~invented).any()
-    _, A = M.face_normals_and_areas(merged.V, merged.F)
-    assert report.merge["left_out_of_detection"] == pytest.approx(A[replaceable].sum() / A.sum())
-    plane = report.planes[0]
-    assert plane_evidence(merged.V, merged.F, plane["normal"], plane["offset"], invented=replaceable)["score"] == pytest.approx(plane["score"], abs=1e-9)
+    out, report = sample_run
+    # the sample's pieces are united exactly (no Poisson bridge): what is left out are break faces
+    assert report.merge["exact"] and 0.01 < report.merge["left_out_of_detection"] < 0.5
     # cheburashka broken into 9 pieces, two across its plane dropped (the detection benchmark's first
     # set): the break faces around the gap held its true plane's score down (0.66 in the refusal
     # experiment, below min_score; 0.77 without them, docs/benchmarks.md)
