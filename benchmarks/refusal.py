@@ -10,6 +10,12 @@ Cases (from the shared meshes, :mod:`chrepair.damage`):
   and with 25 and 40 % cut away (every cut of :func:`chrepair.damage.damage_cases`
   about a plane through the centre): a refusal is expected;
 - ``two-objects``: two copies of a mesh side by side in one input: refused;
+- ``fragments``: each closed symmetric mesh broken into pieces, up to two
+  across its plane dropped (:func:`chrepair.damage.fragment_set`, seeds
+  0-2, as ``benchmarks.detect --fragments``), the rest given as a folder of
+  fragments: a repair is expected, as for ``symmetric``;
+- ``fragments-not-symmetric``: the closed non-symmetric meshes broken the
+  same way about a plane through the centre: refused;
 - ``hand-plane``: each symmetric mesh with a plane given by hand 15, 30 and
   60 deg off its reference plane: refused;
 - ``nothing-to-restore``: each symmetric mesh with 25 % cut away by a
@@ -36,6 +42,7 @@ import trimesh
 
 from chrepair import damage
 from chrepair import mesh as _mesh
+from chrepair.errors import MeshError
 from chrepair.io import load_mesh
 from chrepair.planes import plane_errors
 from chrepair.repair import RepairOptions, RepairRefused, repair
@@ -95,11 +102,42 @@ def other_cases(meshes_dir, not_symmetric, pairs, levels=(0, 25, 40)):
         yield "two-objects", name, "side-by-side", (V2, V2, F2), None, None
 
 
+def fragment_cases(meshes_dir, refs, names, group, seeds=3):
+    """``(group, name, kind, (V, pieces), ref, None)``: the fragment sets of the closed meshes among ``names``.
+
+    A mesh without a reference plane (``refs[name]`` None) is broken about a plane through its centre.
+    """
+    for name in names:
+        V, F = load_mesh(meshes_dir / name)
+        ref = refs.get(name)
+        cut = ref or {"normal": [1.0, 0.0, 0.0], "offset": float(-V[:, 0].mean())}
+        for seed in range(seeds):
+            try:
+                kept, _ = damage.fragment_set(V, F, cut["normal"], cut["offset"], seed=seed)
+            except MeshError:  # an open mesh cannot be broken into closed pieces
+                break
+            yield group, name, f"fragments-{seed}", (V, kept), ref, None
+
+
+def _write_case(group, name, kind, meshes, work):
+    """The case's input: one PLY file, or a folder of one PLY file per fragment."""
+    if isinstance(meshes[1], list):
+        folder = work / f"{Path(name).stem}-{group}-{kind}"
+        folder.mkdir(parents=True, exist_ok=True)
+        for old in folder.glob("*.ply"):
+            old.unlink()
+        for k, (Vp, Fp) in enumerate(meshes[1]):
+            trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
+        return folder
+    src = work / f"{Path(name).stem}-{group}-{kind}.ply"
+    trimesh.Trimesh(meshes[1], meshes[2], process=False).export(src)
+    return src
+
+
 def run_case(group, name, kind, meshes, ref, hand_plane, work):
     """Repair one case with every rule evaluated (``force``); the evidence and what the default thresholds decide."""
-    V, Vc, Fc = meshes
-    src = work / f"{Path(name).stem}-{group}-{kind}.ply"
-    trimesh.Trimesh(Vc, Fc, process=False).export(src)
+    V = meshes[0]
+    src = _write_case(group, name, kind, meshes, work)
     row = {"group": group, "mesh": name, "kind": kind}
     t0 = time.perf_counter()
     try:
@@ -152,13 +190,13 @@ def decide(row, th):
 def summary(rows, th):
     """Per group: cases, refused, accepted with a right plane, accepted with a wrong plane."""
     out = {}
-    for group in ("symmetric", "not-symmetric", "two-objects", "hand-plane", "nothing-to-restore"):
+    for group in ("symmetric", "fragments", "not-symmetric", "fragments-not-symmetric", "two-objects", "hand-plane", "nothing-to-restore"):
         rs = [r for r in rows if r["group"] == group]
         if not rs:
             continue
         refused = [r for r in rs if decide(r, th)]
         accepted = [r for r in rs if not decide(r, th)]
-        if group == "symmetric":
+        if group in ("symmetric", "fragments"):
             wrong = [r for r in accepted if r.get("angle", 0.0) >= SUCCESS_ANGLE or r.get("offset", 0.0) >= SUCCESS_OFFSET]
         elif group == "nothing-to-restore":
             wrong = [r for r in accepted if r.get("mirrored_share", r.get("added_share", 0.0)) > ADDED_LIMIT]
@@ -184,16 +222,18 @@ def print_tables(rows, th, sweep):
         print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
               f"| {f('added_share', '.3f')} | {f('mirrored_share', '.3f')} | {','.join(r.get('forced_reasons', [])) or r.get('error', '')} | {verdict} |")
     if sweep:
-        print("\nSweep: symmetric refused / wrong accepted, not-symmetric accepted, hand planes accepted")
-        print("| min_score | min_overlap | min_fitness | symmetric refused | wrong accepted | not-symmetric accepted | hand planes accepted |")
-        print("|---|---|---|---|---|---|---|")
+        print("\nSweep: symmetric and fragment sets refused / wrong accepted, not-symmetric (cut and fragments) accepted, hand planes accepted")
+        print("| min_score | min_overlap | min_fitness | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted |")
+        print("|---|---|---|---|---|---|---|---|")
         for s in (0.5, 0.55, 0.6, 0.62, 0.65, 0.67, 0.68, 0.7):
             for o in (0.15, 0.25, 0.35):
                 for fit in (0.1, 0.2, 0.3):
                     t = Thresholds(min_score=s, min_overlap=o, min_fitness=fit)
                     m = summary(rows, t)
                     g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
-                    print(f"| {s} | {o} | {fit} | {g('symmetric', 'refused')} | {g('symmetric', 'accepted_wrong')} | {g('not-symmetric', 'accepted')} | {g('hand-plane', 'accepted')} |")
+                    wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
+                    nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
+                    print(f"| {s} | {o} | {fit} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} | {g('hand-plane', 'accepted')} |")
 
 
 def main(argv=None):
@@ -202,7 +242,7 @@ def main(argv=None):
     parser.add_argument("--meshes", default=str(common.default_meshes()))
     parser.add_argument("--names", nargs="+", help="symmetric meshes (default: all with a reference plane)")
     parser.add_argument("--levels", type=int, nargs="+", default=[0, 25, 40])
-    parser.add_argument("--groups", nargs="+", default=["symmetric", "not-symmetric", "two-objects", "hand-plane", "nothing-to-restore"])
+    parser.add_argument("--groups", nargs="+", default=["symmetric", "fragments", "not-symmetric", "fragments-not-symmetric", "two-objects", "hand-plane", "nothing-to-restore"])
     parser.add_argument("--work", default="bench-out/refusal", help="folder for the case inputs")
     parser.add_argument("--sweep", action="store_true", help="also tabulate other thresholds")
     parser.add_argument("--out", help="write all rows as JSON here")
@@ -224,6 +264,8 @@ def main(argv=None):
         "nothing-to-restore": lambda: nothing_to_restore_cases(meshes_dir, refs, names),
         "not-symmetric": lambda: other_cases(meshes_dir, sorted(planes_json.get("no_symmetry", {})), []),
         "two-objects": lambda: other_cases(meshes_dir, [], ["spot.obj", "max-planck.obj"]),
+        "fragments": lambda: fragment_cases(meshes_dir, refs, names, "fragments"),
+        "fragments-not-symmetric": lambda: fragment_cases(meshes_dir, {}, sorted(planes_json.get("no_symmetry", {})), "fragments-not-symmetric"),
     }
     rows = []
     for group in args.groups:
