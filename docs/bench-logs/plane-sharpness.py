@@ -26,23 +26,35 @@ THETAS = (2.0, 4.0, 8.0, 15.0)
 DELTAS = (0.01, 0.02, 0.04)
 
 
-def in_plane_axes(n, count=8):
+def plane_basis(n):
+    """Two orthonormal directions in the plane of unit normal ``n``."""
     a = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
     u = np.cross(n, a)
     u /= np.linalg.norm(u)
-    v = np.cross(n, u)
+    return u, np.cross(n, u)
+
+
+def in_plane_axes(n, count=8):
+    u, v = plane_basis(n)
     return [np.cos(t) * u + np.sin(t) * v for t in np.linspace(0.0, 2.0 * np.pi, count, endpoint=False)]
 
 
-def measure(path):
+def dump_scorer(path):
+    """A saved case's detector scorer (as ``plane_evidence`` builds it), its chosen plane in the
+    normalised frame, the frame ``(center, scale)`` and the merged mesh ``(V, F)``."""
     z = np.load(path)
     V, F = z["O_V"], z["O_F"]
     invented = z["invented"] if bool(z["detector_invented"]) else None
-    V, F, invented = _bounded(V, F, invented)
-    center, scale, Vn, Fn = _normalized(V, F)
+    Vb, Fb, invented = _bounded(V, F, invented)
+    center, scale, Vn, Fn = _normalized(Vb, Fb)
     scorer = build_scorer(Vn, Fn, features.hull_points(Vn), DetectorParams(), {}, (center, scale), invented)
     plane = z["planes"][0]
     n, d = to_normalized_frame(plane[:3], plane[3], center, scale)
+    return scorer, n, d, (center, scale), (V, F)
+
+
+def measure(path):
+    scorer, n, d, _, _ = dump_scorer(path)
     best = float(scorer(n, d))
     c = scorer.registration.P.mean(axis=0)
     p0 = c - (n @ c + d) * n

@@ -18,19 +18,15 @@ normals within 20 deg (``fitn``).
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
-import trimesh
 from scipy.spatial import cKDTree
 
 import chrepair.repair as R
 import chrepair.union as U
-from chrepair import backends, damage
+from chrepair import backends
 from chrepair import mesh as _mesh
-from chrepair.errors import MeshError
-from chrepair.io import load_mesh
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 from benchmarks import common, refusal  # noqa: E402
@@ -110,50 +106,6 @@ R._choose_planes = choose_recorded
 U.completion_regions = wrapped
 
 
-def fragment_cases(meshes_dir, refs, names, count=3):
-    for name in names:
-        V, F = load_mesh(meshes_dir / name)
-        # a mesh with no symmetry is broken about a plane through its centre, as benchmarks.refusal cuts it
-        ref = refs.get(name) or {"normal": [1.0, 0.0, 0.0], "offset": float(-V[:, 0].mean())}
-        for seed in range(count):
-            try:
-                kept, dropped = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=seed)
-            except MeshError:
-                break
-            yield name, seed, V, F, kept, dropped, ref
-
-
-def run_folder_case(group, name, kind, folder, V, ref):
-    from chrepair.planes import plane_errors
-    from chrepair.repair import RepairOptions, RepairRefused, repair
-    row = {"group": group, "mesh": name, "kind": kind}
-    t0 = time.perf_counter()
-    try:
-        report = repair([folder], None, RepairOptions(force=True))
-    except RepairRefused as exc:
-        report = exc.report
-    except Exception as exc:
-        row.update(error=f"{type(exc).__name__}: {exc}", time=time.perf_counter() - t0)
-        return row
-    row["forced_reasons"] = [r["rule"] for r in report.verdict["reasons"]]
-    row["time"] = time.perf_counter() - t0
-    if report.planes:
-        p = report.planes[0]
-        row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"])
-        if ref is not None:
-            row["angle"], row["offset"] = plane_errors(p["normal"], p["offset"], ref["normal"], ref["offset"], V)
-    if report.rival is not None:
-        row["rival_score"], row["rival_angle"] = report.rival["score"], report.rival["angle"]
-    if report.alignments:
-        al = report.alignments[0]
-        row["fitness"] = al["fitness"] if al["accepted"] else al["plain_fitness"]
-    if report.areas:
-        row["added_share"] = report.areas["added"] / report.areas["replica"]
-        row["mirrored_share"] = sum(r["area"] for rs in report.regions for r in rs) / report.areas["replica"]
-        row["printable"] = report.verdict["printable"]
-    return row
-
-
 def main():
     common.start()
     ap = argparse.ArgumentParser()
@@ -170,33 +122,20 @@ def main():
     rows = []
     for group in args.groups:
         if group == "symmetric":
-            cases = ((c, None) for c in refusal.symmetric_cases(meshes_dir, refs, sorted(refs), [0, 25, 40]))
+            cases = refusal.symmetric_cases(meshes_dir, refs, sorted(refs), [0, 25, 40])
         elif group == "not-symmetric":
-            cases = ((c, None) for c in refusal.other_cases(meshes_dir, sorted(planes_json.get("no_symmetry", {})), []))
+            cases = refusal.other_cases(meshes_dir, sorted(planes_json.get("no_symmetry", {})), [])
         elif group == "fragments-not-symmetric":
-            cases = ((None, c) for c in fragment_cases(meshes_dir, refs, sorted(planes_json.get("no_symmetry", {}))))
+            cases = refusal.fragment_cases(meshes_dir, {}, sorted(planes_json.get("no_symmetry", {})), group)
         else:
-            names = ["armadillo.obj", "cheburashka.obj", "cow.obj", "homer.obj", "horse.ply", "max-planck.obj", "rocker-arm.obj", "spot.obj"]
-            cases = ((None, c) for c in fragment_cases(meshes_dir, refs, names))
-        for case, frag in cases:
+            cases = refusal.fragment_cases(meshes_dir, refs, sorted(refs), "fragments")
+        for case in cases:
             RIM.clear()
             DUMP.clear()
             if args.dump:
-                c = case if case is not None else (group, frag[0], f"fragments-{frag[1]}")
                 Path(args.dump).mkdir(parents=True, exist_ok=True)
-                DUMP["path"] = str(Path(args.dump) / f"{c[0]}-{Path(c[1]).stem}-{c[2]}.npz")
-            if case is not None:
-                row = refusal.run_case(*case, work)
-            else:
-                name, seed, V, F, kept, dropped, ref = frag
-                folder = work / f"{Path(name).stem}-fragments-{seed}"
-                folder.mkdir(parents=True, exist_ok=True)
-                for old in folder.glob("*.ply"):
-                    old.unlink()
-                for k, (Vp, Fp) in enumerate(kept):
-                    trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
-                row = run_folder_case(group, name, f"fragments-{seed}", folder, V, ref if group == "fragments" else None)
-                row["surface_gone"] = sum(_mesh.surface_area(*m) for m in dropped) / _mesh.surface_area(V, F)
+                DUMP["path"] = str(Path(args.dump) / f"{case[0]}-{Path(case[1]).stem}-{case[2]}.npz")
+            row = refusal.run_case(*case, work)
             row["pieces"] = [p for call in RIM for p in call]
             rows.append(row)
             Path(args.out).write_text(json.dumps(rows, indent=1, default=float))

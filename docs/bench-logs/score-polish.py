@@ -18,10 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from benchmarks import common
-from chrepair.planes import plane_errors, to_input_frame, to_normalized_frame
-from chrepair.symmetry import DetectorParams, features
-from chrepair.symmetry.detector import _bounded, _normalized
-from chrepair.symmetry.selection import build_scorer
+from chrepair.planes import plane_errors, to_input_frame
 
 spec = importlib.util.spec_from_file_location("sharp", Path(__file__).with_name("plane-sharpness.py"))
 sharp = importlib.util.module_from_spec(spec)
@@ -32,9 +29,7 @@ def polish(scorer, n, d, step_angle=4.0, step_shift=0.01, min_angle=0.25):
     best = float(scorer(n, d))
     evals = 1
     while step_angle >= min_angle:
-        a = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        u = np.cross(n, a); u /= np.linalg.norm(u)
-        v = np.cross(n, u)
+        u, v = sharp.plane_basis(n)
         c = scorer.registration.P.mean(axis=0)
         p0 = c - (n @ c + d) * n
         moved = False
@@ -66,14 +61,7 @@ def main():
         path = Path(args.dump) / f"{r['group']}-{Path(r['mesh']).stem}-{r['kind']}.npz"
         if not path.is_file():
             continue
-        z = np.load(path)
-        V, F = z["O_V"], z["O_F"]
-        inv = z["invented"] if bool(z["detector_invented"]) else None
-        Vb, Fb, inv = _bounded(V, F, inv)
-        c, s, Vn, Fn = _normalized(Vb, Fb)
-        scorer = build_scorer(Vn, Fn, features.hull_points(Vn), DetectorParams(), {}, (c, s), inv)
-        p = z["planes"][0]
-        n, d = to_normalized_frame(p[:3], p[3], c, s)
+        scorer, n, d, (c, s), (V, F) = sharp.dump_scorer(path)
         n2, d2, best, evals = polish(scorer, n, d)
         row = {k: r.get(k) for k in ("group", "mesh", "kind", "score", "angle", "offset")}
         row.update(polished=best, turned=float(np.degrees(np.arccos(min(1.0, abs(float(n2 @ n)))))), evals=evals)
