@@ -14,8 +14,9 @@ Cases (from the shared meshes, :mod:`chrepair.damage`):
   across its plane dropped (:func:`chrepair.damage.fragment_set`, seeds
   0-2, as ``benchmarks.detect --fragments``), the rest given as a folder of
   fragments: a repair is expected, as for ``symmetric``;
-- ``fragments-not-symmetric``: the closed non-symmetric meshes broken the
-  same way about a plane through the centre: refused;
+- ``fragments-not-symmetric``: the non-symmetric meshes (the bunny's holes
+  closed first) broken the same way about each of the three axis planes
+  through the centre, sets that drop the same pieces counted once: refused;
 - ``hand-plane``: each symmetric mesh with a plane given by hand 15, 30 and
   60 deg off its reference plane: refused;
 - ``nothing-to-restore``: each symmetric mesh with 25 % cut away by a
@@ -40,7 +41,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from chrepair import damage
+from chrepair import backends, damage
 from chrepair import mesh as _mesh
 from chrepair.errors import MeshError
 from chrepair.io import load_mesh
@@ -102,21 +103,40 @@ def other_cases(meshes_dir, not_symmetric, pairs, levels=(0, 25, 40)):
         yield "two-objects", name, "side-by-side", (V2, V2, F2), None, None
 
 
-def fragment_cases(meshes_dir, refs, names, group, seeds=3):
-    """``(group, name, kind, (V, pieces), ref, None)``: the fragment sets of the closed meshes among ``names``.
+def fragment_cases(meshes_dir, refs, names, group, seeds=(0, 1, 2)):
+    """``(group, name, kind, (V, pieces), ref, None)``: the fragment sets of the meshes among ``names``.
 
-    A mesh without a reference plane (``refs[name]`` None) is broken about a plane through its centre.
+    A mesh with a reference plane is broken about it and, if open, skipped
+    (an open mesh cannot be broken into closed pieces).  A mesh without one
+    (``refs[name]`` None) is broken about each of the three planes through its
+    centre normal to an axis, and an open one is first closed by MeshLab's
+    hole filling (:func:`chrepair.backends.meshlab_repair_manifold`): the
+    non-symmetric meshes are few, and each break leaves a differently
+    self-similar remainder.
     """
     for name in names:
         V, F = load_mesh(meshes_dir / name)
         ref = refs.get(name)
-        cut = ref or {"normal": [1.0, 0.0, 0.0], "offset": float(-V[:, 0].mean())}
-        for seed in range(seeds):
-            try:
-                kept, _ = damage.fragment_set(V, F, cut["normal"], cut["offset"], seed=seed)
-            except MeshError:  # an open mesh cannot be broken into closed pieces
-                break
-            yield group, name, f"fragments-{seed}", (V, kept), ref, None
+        if ref is None:
+            if backends.manifold_with_status(V, F)[1] != "NoError":
+                V, F = backends.meshlab_repair_manifold(V, F)
+            cuts = [(axis, np.eye(3)[k], float(-V[:, k].mean())) for k, axis in enumerate("xyz")]
+        else:
+            cuts = [(None, ref["normal"], ref["offset"])]
+        seen = set()
+        for axis, normal, offset in cuts:
+            for seed in seeds:
+                try:
+                    kept, dropped = damage.fragment_set(V, F, normal, offset, seed=seed)
+                except MeshError:
+                    break
+                # a seed breaks the mesh the same way whatever the plane; another plane may drop the same pieces
+                key = (seed, tuple(sorted(round(_mesh.surface_area(*d), 9) for d in dropped)))
+                if key in seen:
+                    continue
+                seen.add(key)
+                kind = f"fragments-{seed}" if axis is None else f"fragments-{axis}-{seed}"
+                yield group, name, kind, (V, kept), ref, None
 
 
 def _write_case(group, name, kind, meshes, work):
@@ -243,6 +263,7 @@ def main(argv=None):
     parser.add_argument("--names", nargs="+", help="symmetric meshes (default: all with a reference plane)")
     parser.add_argument("--levels", type=int, nargs="+", default=[0, 25, 40])
     parser.add_argument("--groups", nargs="+", default=["symmetric", "fragments", "not-symmetric", "fragments-not-symmetric", "two-objects", "hand-plane", "nothing-to-restore"])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="the fragment sets' seeds")
     parser.add_argument("--work", default="bench-out/refusal", help="folder for the case inputs")
     parser.add_argument("--sweep", action="store_true", help="also tabulate other thresholds")
     parser.add_argument("--out", help="write all rows as JSON here")
@@ -264,8 +285,8 @@ def main(argv=None):
         "nothing-to-restore": lambda: nothing_to_restore_cases(meshes_dir, refs, names),
         "not-symmetric": lambda: other_cases(meshes_dir, sorted(planes_json.get("no_symmetry", {})), []),
         "two-objects": lambda: other_cases(meshes_dir, [], ["spot.obj", "max-planck.obj"]),
-        "fragments": lambda: fragment_cases(meshes_dir, refs, names, "fragments"),
-        "fragments-not-symmetric": lambda: fragment_cases(meshes_dir, {}, sorted(planes_json.get("no_symmetry", {})), "fragments-not-symmetric"),
+        "fragments": lambda: fragment_cases(meshes_dir, refs, names, "fragments", args.seeds),
+        "fragments-not-symmetric": lambda: fragment_cases(meshes_dir, {}, sorted(planes_json.get("no_symmetry", {})), "fragments-not-symmetric", args.seeds),
     }
     rows = []
     for group in args.groups:

@@ -300,7 +300,7 @@ def repair(inputs, outdir, options=None, progress=None):
     run.done("union", t0)
     run.report.regions = [[r.to_dict() for r in rs] for rs in regions]
     run.report.union = union_info
-    run.judge(addition_reasons(_parts(O_V, O_F), _parts(V, F)))
+    run.judge(addition_reasons(O_V, O_F, V, F, [Rv for Rv, _ in reflections], options.tau * diag, options.thresholds.min_part_share))
 
     t0 = time.perf_counter()
     Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
@@ -434,12 +434,6 @@ def _distance_to_real(merged, Q):
     if merged.real_surface is not None:
         return _backends.closest_on_surface(*merged.real_surface, Q, signed=False)[2]
     return cKDTree(merged.real_points).query(Q)[0]
-
-
-def _parts(V, F):
-    """Number of connected components of a mesh."""
-    labels = _mesh.component_labels(F, len(V))
-    return int(len(np.unique(labels[np.unique(F)])))
 
 
 def _aligned_reflections(O_V, O_F, planes):

@@ -4,7 +4,7 @@ A replica is a claim about what the object looked like.  It is made only
 when the evidence supports it: the plane maps enough of the surface onto
 itself, closely (its mirror score and overlap); the aligned mirror image
 lies on the surface; the input is one object; and what the mirror image adds
-is attached to the object.  Otherwise the repair is *refused* with its
+is attached to the object (or is the mirror twin of a loose piece of it).  Otherwise the repair is *refused* with its
 reasons and writes no replica (``--force`` overrides, and the report says
 so).  A replica that is made but does not pass the print check is
 *repaired* but not printable.  The thresholds and the measurements behind
@@ -43,7 +43,9 @@ class Thresholds:
     min_part_share : float
         Components of the merged input holding at least this share of its
         volume are separate objects (a piece a cut detached from the rest,
-        5 % of an armadillo, is not; two copies of an object, 50 % each, are).
+        5 % of an armadillo, is not; two copies of an object, 50 % each, are);
+        a loose piece under this share of the surface may get a mirror twin
+        (:func:`addition_reasons`).
     min_rival_gap : float
         The best plane's mirror score must exceed that of any refined plane
         more than 20° from it (the detector's ``stats["rival"]``) by this much.
@@ -215,11 +217,81 @@ def alignment_reasons(alignment, thresholds):
     return []
 
 
-def addition_reasons(merged_parts, replica_parts):
-    """Reasons to refuse when the mirror image adds a part detached from the object."""
-    if replica_parts > merged_parts:
-        return [Reason("detached-addition", f"the mirror image adds {replica_parts - merged_parts} part(s) not attached to the object "
-                       f"({replica_parts} parts, the input {merged_parts})", replica_parts, merged_parts)]
+def addition_reasons(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
+    """Reasons to refuse when the mirror image adds a part detached from the object.
+
+    A part of the replica ``(V, F)`` that does not lie on the input ``(O_V,
+    O_F)`` is a detached addition, unless it is the mirror twin of a loose
+    piece of the input (less than ``max_share`` of its surface) whose own twin
+    is missing: an ear or a horn tip whose attachment was among the lost
+    fragments, mirrored to the other side, is what a restorer adds.  A
+    detached piece of the mirror image of the body (a third copy, a mirrored
+    limb floating beside the object) is not.
+
+    Parameters
+    ----------
+    O_V : (n, 3) float
+    O_F : (m, 3) int
+        The merged input.
+    V : (k, 3) float
+    F : (l, 3) int
+        The replica.
+    mirrored : list of (n, 3) float
+        Each applied mirror image of ``O_V`` (vertex for vertex: the
+        reflection and its accepted alignment).
+    distance : float
+        How close counts as on a surface (``tau`` of the diagonal).
+    max_share : float
+        Largest share of the input's surface a loose piece may hold
+        (``Thresholds.min_part_share``: larger pieces are separate objects).
+
+    Example
+    -------
+    >>> import trimesh
+    >>> body = trimesh.creation.box(extents=(2.0, 1.0, 1.0))
+    >>> loose = trimesh.creation.icosphere(radius=0.2).apply_translation((0.6, 0.0, 1.0))
+    >>> twin = trimesh.creation.icosphere(radius=0.2).apply_translation((-0.6, 0.0, 1.0))
+    >>> O = trimesh.util.concatenate([body, loose])
+    >>> R = trimesh.util.concatenate([O, twin])
+    >>> mirrored = O.vertices * [-1.0, 1.0, 1.0]
+    >>> addition_reasons(O.vertices, O.faces, R.vertices, R.faces, [mirrored], 0.02)
+    []
+    """
+    from scipy.spatial import cKDTree
+
+    from . import backends as _backends
+
+    def on_input(points):
+        return _backends.closest_on_surface(O_V, O_F, points, signed=False)[2] <= distance
+
+    def sample(index, count=256):  # a few of a part's vertices, evenly by index: the tests are majorities
+        return index[:: max(1, len(index) // count)]
+
+    O_labels = _mesh.component_labels(O_F, len(O_V))
+    _, O_A = _mesh.face_normals_and_areas(O_V, O_F)
+    piece_share = np.bincount(O_labels[O_F[:, 0]], weights=O_A, minlength=len(O_V)) / O_A.sum()
+    labels = _mesh.component_labels(F, len(V))
+    trees = [cKDTree(Mv) for Mv in mirrored]
+    detached, twins = 0, 0
+    for part in np.unique(labels[F[:, 0]]):
+        points = V[sample(np.unique(F[labels[F[:, 0]] == part]))]
+        if on_input(points).mean() >= 0.5:
+            continue
+        twin = False
+        for Mv, tree in zip(mirrored, trees):
+            source = np.bincount(O_labels[tree.query(points)[1]]).argmax()  # the input piece it is nearest the mirror image of
+            if piece_share[source] >= max_share:
+                continue
+            source_faces = O_F[O_labels[O_F[:, 0]] == source]
+            on_image = _backends.closest_on_surface(Mv, source_faces, points, signed=False)[2] <= distance
+            piece = sample(np.flatnonzero(O_labels == source))
+            # it is that piece's mirror image, and the piece's mirror image lies off the input
+            twin |= bool(on_image.mean() >= 0.5 and on_input(Mv[piece]).mean() < 0.5)
+        twins += twin
+        detached += not twin
+    if detached:
+        return [Reason("detached-addition", f"the mirror image adds {detached} part(s) not attached to the object "
+                       f"(and {twins} mirror twin(s) of loose pieces of the input)", detached, 0)]
     return []
 
 

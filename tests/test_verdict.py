@@ -4,6 +4,7 @@ import shutil
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import trimesh
 
@@ -107,7 +108,26 @@ def test_the_rules_on_their_own():
     # the fitness of what is applied counts: the plain reflection's when the correction was refused
     assert alignment_reasons({"fitness": 0.9, "plain_fitness": 0.05, "accepted": False}, th)[0].value == 0.05
     assert alignment_reasons({"fitness": 0.9, "plain_fitness": 0.05, "accepted": True}, th) == []
-    assert [r.rule for r in addition_reasons(1, 2)] == ["detached-addition"] and addition_reasons(2, 2) == []
+    # what the mirror image adds: x -> -x, the input a body and a loose ball (its attachment lost)
+    body = trimesh.creation.box(extents=(2.0, 1.0, 1.0))
+    loose = trimesh.creation.icosphere(radius=0.2).apply_translation((0.6, 0.0, 1.0))
+    O = trimesh.util.concatenate([body, loose])
+    mirrored = [O.vertices * [-1.0, 1.0, 1.0]]
+
+    def added(*parts):
+        R = trimesh.util.concatenate([O, *parts])
+        return [(r.rule, r.value) for r in addition_reasons(O.vertices, O.faces, R.vertices, R.faces, mirrored, 0.02)]
+
+    assert added() == []
+    assert added(loose.copy().apply_translation((-1.2, 0.0, 0.0))) == []  # the ball's mirror twin
+    # a ball where no piece of the input mirrors to, and a mirrored chunk of the body floating beside it
+    assert added(loose.copy().apply_translation((-1.2, 0.0, 0.8))) == [("detached-addition", 1)]
+    assert added(trimesh.creation.box(extents=(0.3, 0.3, 0.3)).apply_translation((-0.9, 0.0, -1.0))) == [("detached-addition", 1)]
+    # a loose piece too large to be one (a second object beside the first) has no twin to add
+    big = trimesh.creation.box(extents=(1.0, 1.0, 1.0)).apply_translation((0.0, 0.0, 2.0)).apply_scale(1.0)
+    O2 = trimesh.util.concatenate([body, big.copy().apply_translation((3.0, 0.0, 0.0))])
+    R2 = trimesh.util.concatenate([O2, big.copy().apply_translation((-3.0, 0.0, 0.0))])
+    assert [r.rule for r in addition_reasons(O2.vertices, O2.faces, R2.vertices, R2.faces, [O2.vertices * [-1.0, 1.0, 1.0]], 0.02)] == ["detached-addition"]
     # a chip of 5 % of the volume beside the object is not a second object
     big = trimesh.creation.box(extents=(2.0, 2.0, 2.0))
     chip = trimesh.creation.box(extents=(0.74, 0.74, 0.74)).apply_translation((3.0, 0.0, 0.0))
@@ -166,3 +186,32 @@ def test_a_mesh_without_symmetry_is_refused_for_weak_mirror_agreement(mesh_path,
     (reason,) = report["verdict"]["reasons"]
     assert reason["rule"] == "weak-mirror-agreement" and reason["value"] < Thresholds().min_score
     assert report["planes"][0]["score"] == reason["value"] and report["alignments"] == []
+
+
+def test_a_loose_pieces_mirror_twin_is_added_and_the_replica_repaired(mesh_path, reference_planes, tmp_path):
+    # cheburashka broken into pieces (the refusal benchmark's fourth set): the dropped pieces held the
+    # top of the head, so one ear is a loose piece of the input and the other ear is gone; the mirror
+    # image brings the other ear back, detached as the first one is (docs/repair.md section 7)
+    from chrepair.backends import closest_on_surface
+
+    V, F = load_mesh(mesh_path("cheburashka.obj"))
+    ref = reference_planes["cheburashka.obj"]
+    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=3)
+    folder = tmp_path / "pieces"
+    folder.mkdir()
+    for k, (Vp, Fp) in enumerate(kept):
+        trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
+    report = repair([folder], tmp_path / "out")
+    assert report.verdict["verdict"] == "repaired" and report.verdict["reasons"] == []
+    replica = trimesh.load(tmp_path / "out" / "replica.ply", process=False)
+    parts = sorted(replica.split(only_watertight=False), key=lambda p: -p.area)
+    assert len(parts) == 3  # the body, the loose ear, its twin
+    diag = M.bbox_diagonal(V)
+    pieces = M.concatenate(kept)
+    off_input = [np.median(closest_on_surface(*pieces, p.vertices, signed=False)[2]) / diag for p in parts]
+    (body, ear, twin), off_input = zip(*sorted(zip(parts, off_input), key=lambda pair: (pair[1] > 0.05, -pair[0].area)))
+    # the body and the ear are the input's, the twin is new and lies where the lost ear was (the
+    # alignment to the body moves it by about 1.5 % of the diagonal)
+    assert off_input[0] < 1e-6 and off_input[1] < 1e-6 and off_input[2] > 0.05
+    assert np.median(closest_on_surface(V, F, twin.vertices, signed=False)[2]) < 0.02 * diag
+    assert 0.7 < twin.area / ear.area < 1.3
