@@ -26,7 +26,7 @@ from .seams import clean_seams
 from .io import load_inputs, write_text_atomic
 from .merge import merge
 from .planes import reflection_matrix
-from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence, start_helper, stop_helper
+from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence, planes_evidence, start_helper, stop_helper
 from .union import UnionError, compose_replica, replaceable_faces
 from .verdict import (REFUSED, REPAIRED, Reason, Thresholds, Verdict, addition_reasons, alignment_reasons, plane_reasons, print_reasons, rival_reasons,
                       separate_objects)
@@ -287,7 +287,7 @@ def repair(inputs, outdir, options=None, progress=None):
     run.judge(separate + reasons, final=not planes)
 
     t0 = time.perf_counter()
-    reflections, alignments = _aligned_reflections(O_V, O_F, planes)
+    reflections, alignments = _aligned_reflections(O_V, O_F, planes, not_data)
     run.done("align", t0)
     run.report.alignments = alignments
     run.judge([r for al in alignments for r in alignment_reasons(al, options.thresholds)])
@@ -436,21 +436,40 @@ def _distance_to_real(merged, Q):
     return cKDTree(merged.real_points).query(Q)[0]
 
 
-def _aligned_reflections(O_V, O_F, planes):
+#: a correction that moves the mirror plane by less than this (degrees, and diagonals for the offset)
+#: is kept without comparing scores: it moves the mirror image by less than the score can resolve
+SMALL_CORRECTION = (0.1, 0.001)
+
+
+def _aligned_reflections(O_V, O_F, planes, invented=None):
     """The merged mesh reflected across each plane and aligned to itself, with each alignment's record.
 
     ``reflection_det`` in the record is the determinant of the linear part of
     the map actually applied (the accepted ICP correction after the
-    reflection): -1 for a proper mirror image.
+    reflection): -1 for a proper mirror image.  A correction that moves the
+    plane (by :data:`SMALL_CORRECTION` or more) is kept only if the corrected
+    plane's mirror score (measured as the detector measures, without the
+    ``invented`` faces) is at least the plane's own: on an approximately
+    symmetric object ICP fits the mirror image to the body and turns the
+    mirror plane away from the symmetry (``plane_score``, ``corrected_score``
+    in the record).
     """
     reflections, alignments = [], []
     for p in planes:
         Rv, Rf = reflect_mesh(O_V, O_F, p.n, p.d)
         al = align_reflection(O_V, O_F, p.n, p.d)
+        scores = {}
+        if al.accepted and (al.plane_angle_deg >= SMALL_CORRECTION[0] or al.plane_offset_diag >= SMALL_CORRECTION[1]):
+            before, after = planes_evidence(O_V, O_F, [(p.n, p.d), (al.plane_normal, al.plane_offset)], invented=invented)
+            scores = {"plane_score": before["score"], "corrected_score": after["score"]}
+            if after["score"] < before["score"]:
+                al = dataclasses.replace(al, accepted=False, reason=(
+                    f"the ICP correction lowers the plane's mirror score ({after['score']:.4f} < {before['score']:.4f}): "
+                    f"it turns the plane by {al.plane_angle_deg:.2f} deg to fit the body, not the symmetry"))
         applied = np.asarray(al.correction) if al.accepted else np.eye(4)
         if al.accepted:
             Rv = apply_transform(Rv, al.correction)
-        entry = al.to_dict()
+        entry = al.to_dict() | scores
         entry["reflection_det"] = float(np.linalg.det((applied @ reflection_matrix(p.n, p.d))[:3, :3]))
         alignments.append(entry)
         reflections.append((Rv, Rf))

@@ -145,6 +145,13 @@ def test_alignment_recovers_a_perturbed_plane_and_rejects_drift(mesh_path):
     assert np.degrees(np.arccos(min(1.0, abs(al.plane_normal[0])))) < 0.1  # back onto x = 0
     strict = align_reflection(V, F, n, 0.01, max_plane_angle=0.5)
     assert not strict.accepted and "drifted" in strict.reason
+    # the repair keeps this correction: it raises the plane's mirror score
+    from types import SimpleNamespace
+
+    from chrepair.repair import _aligned_reflections
+
+    [entry] = _aligned_reflections(V, F, [SimpleNamespace(n=n, d=0.01)])[1]
+    assert entry["accepted"] and entry["corrected_score"] > 0.95 > 0.7 > entry["plane_score"]
 
 
 def test_alignment_that_maps_less_than_the_plain_reflection_is_refused(mesh_path, reference_planes):
@@ -160,6 +167,25 @@ def test_alignment_that_maps_less_than_the_plain_reflection_is_refused(mesh_path
     assert not al.accepted and "maps less" in al.reason
     whole = align_reflection(V, F, n, d)
     assert whole.accepted and whole.fitness >= whole.plain_fitness
+
+
+def test_a_correction_that_lowers_the_mirror_score_is_not_applied(mesh_path, reference_planes):
+    # the armadillo is posed: ICP fits its mirror image to the body by turning the mirror plane
+    # 2.7 deg from the symmetry (inside the drift bounds, and mapping more of the reflection onto the
+    # surface), which lowers the plane's mirror score; the plain reflection is applied instead
+    # (on the completion benchmark's armadillo fragments: recovery 34 -> 73 %, docs/benchmarks.md)
+    from types import SimpleNamespace
+
+    from chrepair.planes import reflect_points
+    from chrepair.repair import _aligned_reflections
+
+    V, F = load_mesh(mesh_path("armadillo.obj"))
+    ref = reference_planes["armadillo.obj"]
+    plane = SimpleNamespace(n=np.asarray(ref["normal"]), d=ref["offset"])
+    [(Rv, _)], [al] = _aligned_reflections(V, F, [plane])
+    assert al["plane_angle_deg"] > 1.0 and al["fitness"] > al["plain_fitness"]  # what the ICP alone would accept
+    assert al["corrected_score"] < al["plane_score"] and not al["accepted"] and "lowers the plane's mirror score" in al["reason"]
+    assert np.allclose(Rv, reflect_points(V, plane.n, plane.d)) and al["reflection_det"] == pytest.approx(-1.0)
 
 
 def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_path, reference_planes):

@@ -17,9 +17,9 @@ it, is written down in ``docs/algorithm.md``.
 - :mod:`.helper` -- the detection's second process (:func:`start_helper`
   starts it ahead of a detection).
 """
-from .detector import detect_symmetry, plane_evidence
+from .detector import detect_symmetry, plane_evidence, planes_evidence
 from .helper import start_helper, stop_helper
 from .params import Ablation, DetectorParams
 from .result import SymmetryPlane, SymmetryResult
 
-__all__ = ["detect_symmetry", "plane_evidence", "start_helper", "stop_helper", "Ablation", "DetectorParams", "SymmetryPlane", "SymmetryResult"]
+__all__ = ["detect_symmetry", "plane_evidence", "planes_evidence", "start_helper", "stop_helper", "Ablation", "DetectorParams", "SymmetryPlane", "SymmetryResult"]

@@ -160,21 +160,44 @@ def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented
     >>> good["score"] > 0.9, bad["score"] < 0.3   # random samples: even an exact symmetry maps about 80 % within 1 %
     (True, True)
     """
+    return planes_evidence(V, F, [(normal, offset)], params, source, invented)[0]
+
+
+def planes_evidence(V, F, planes, params=None, source="<array>", invented=None):
+    """:func:`plane_evidence` of several planes ``[(normal, offset), ...]``, measured on one set of samples.
+
+    The scorer (samples, caps, hull) is built once, so the planes are compared
+    on equal terms and at the cost of one.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(1.0, 1.6, 2.3)).subdivide().subdivide()
+    >>> a, b = planes_evidence(box.vertices, box.faces, [([1.0, 0, 0], 0.0), ([1.0, 0.02, 0], 0.0)])
+    >>> a["score"] > b["score"]
+    True
+    """
     params = params or DetectorParams()
     V, F = _mesh.validate(V, F, source)
-    normal = np.asarray(normal, float)
-    length = float(np.linalg.norm(normal))
-    if not length > 0 or not np.isfinite(offset):
-        raise ValueError(f"plane_evidence: the plane needs a non-zero normal and a finite offset, got {normal.tolist()}, {offset}")
+    unit = []
+    for normal, offset in planes:
+        normal = np.asarray(normal, float)
+        length = float(np.linalg.norm(normal))
+        if not length > 0 or not np.isfinite(offset):
+            raise ValueError(f"plane_evidence: the plane needs a non-zero normal and a finite offset, got {normal.tolist()}, {offset}")
+        unit.append((normal / length, float(offset) / length))
     V, F, invented = _bounded(V, F, _checked_mask(invented, F))
     try:
         center, scale, Vn, Fn = _normalized(V, F)
     except NoSymmetry:
-        return {"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf")}
-    n, d = to_normalized_frame(normal / length, float(offset) / length, center, scale)
+        return [{"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf")} for _ in unit]
     scorer = build_scorer(Vn, Fn, features.hull_points(Vn), params, {}, (center, scale), invented)
-    error, overlap = scorer.registration.mirror_error(n, d)
-    return {"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error}
+    out = []
+    for normal, offset in unit:
+        n, d = to_normalized_frame(normal, offset, center, scale)
+        error, overlap = scorer.registration.mirror_error(n, d)
+        out.append({"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error})
+    return out
 
 
 def _bounded(V, F, invented, max_faces=None):
