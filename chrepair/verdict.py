@@ -4,11 +4,11 @@ A replica is a claim about what the object looked like.  It is made only
 when the evidence supports it: the plane maps enough of the surface onto
 itself, closely (its mirror score and overlap); the aligned mirror image
 lies on the surface; the input is one object; and what the mirror image adds
-is attached to the object (or is the mirror twin of a loose piece of it).  Otherwise the repair is *refused* with its
-reasons and writes no replica (``--force`` overrides, and the report says
-so).  A replica that is made but does not pass the print check is
-*repaired* but not printable.  The thresholds and the measurements behind
-them are in ``docs/repair.md`` §7.
+is attached to the object (or is the mirror twin of a loose piece of it).
+Otherwise the repair is *refused* with its reasons and writes no replica
+(``--force`` overrides, and the report says so).  A replica that is made
+but does not pass the print check is *repaired* but not printable.  The
+thresholds and the measurements behind them are in ``docs/repair.md`` §7.
 
 Exit codes of ``chrepair repair``: 0 repaired and printable; 3 refused (not
 restorable by symmetry); 4 failed, or repaired but not printable.
@@ -271,12 +271,17 @@ def addition_reasons(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
     _, O_A = _mesh.face_normals_and_areas(O_V, O_F)
     piece_share = np.bincount(O_labels[O_F[:, 0]], weights=O_A, minlength=len(O_V)) / O_A.sum()
     labels = _mesh.component_labels(F, len(V))
+    used = np.unique(F)
+    order = used[np.argsort(labels[used], kind="stable")]
+    parts, starts = np.unique(labels[order], return_index=True)
+    samples = [sample(index) for index in np.split(order, starts[1:])]
+    # one query for every part's samples: the replica is mostly one part on the input
+    near = on_input(V[np.concatenate(samples)])
+    shares = np.add.reduceat(near.astype(int), np.cumsum([0] + [len(s) for s in samples[:-1]])) / [len(s) for s in samples]
     trees = [cKDTree(Mv) for Mv in mirrored]
     detached, twins = 0, 0
-    for part in np.unique(labels[F[:, 0]]):
-        points = V[sample(np.unique(F[labels[F[:, 0]] == part]))]
-        if on_input(points).mean() >= 0.5:
-            continue
+    for index in (s for s, share in zip(samples, shares) if share < 0.5):
+        points = V[index]
         twin = False
         for Mv, tree in zip(mirrored, trees):
             source = np.bincount(O_labels[tree.query(points)[1]]).argmax()  # the input piece it is nearest the mirror image of
