@@ -210,8 +210,10 @@ def test_a_loose_pieces_mirror_twin_is_added_and_the_replica_repaired(mesh_path,
     pieces = M.concatenate(kept)
     off_input = [np.median(closest_on_surface(*pieces, p.vertices, signed=False)[2]) / diag for p in parts]
     (body, ear, twin), off_input = zip(*sorted(zip(parts, off_input), key=lambda pair: (pair[1] > 0.05, -pair[0].area)))
-    # the body and the ear are the input's, the twin is new and lies where the lost ear was (the
-    # alignment to the body moves it by about 1.5 % of the diagonal)
+    # the body and the ear are the input's, the twin is new and lies where the lost ear was: 0.85 %
+    # of the diagonal (median) with the plain reflection, 1.5 % with the ICP correction that turned
+    # the plane 0.65 deg and lowered its mirror score (rejected, docs/repair.md section 4)
     assert off_input[0] < 1e-6 and off_input[1] < 1e-6 and off_input[2] > 0.05
-    assert np.median(closest_on_surface(V, F, twin.vertices, signed=False)[2]) < 0.02 * diag
+    assert report.alignments[0]["accepted"] is False
+    assert np.median(closest_on_surface(V, F, twin.vertices, signed=False)[2]) < 0.012 * diag
     assert 0.7 < twin.area / ear.area < 1.3
