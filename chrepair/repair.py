@@ -28,7 +28,7 @@ from .merge import merge
 from .planes import reflection_matrix
 from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence, planes_evidence, start_helper, stop_helper
 from .union import UnionError, compose_replica, replaceable_faces
-from .verdict import (REFUSED, REPAIRED, Reason, Thresholds, Verdict, addition_reasons, alignment_reasons, plane_reasons, print_reasons, rival_reasons,
+from .verdict import (REFUSED, REPAIRED, Reason, Thresholds, Verdict, added_parts, alignment_reasons, plane_reasons, print_reasons, rival_reasons,
                       separate_objects)
 
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
@@ -300,7 +300,9 @@ def repair(inputs, outdir, options=None, progress=None):
     run.done("union", t0)
     run.report.regions = [[r.to_dict() for r in rs] for rs in regions]
     run.report.union = union_info
-    run.judge(addition_reasons(O_V, O_F, V, F, [Rv for Rv, _ in reflections], options.tau * diag, options.thresholds.min_part_share))
+    additions = added_parts(O_V, O_F, V, F, [Rv for Rv, _ in reflections], options.tau * diag, options.thresholds.min_part_share)
+    run.report.union["mirror_twins"] = additions.twins
+    run.judge(additions.reasons())
 
     t0 = time.perf_counter()
     Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
@@ -416,6 +418,12 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
         run.report.warnings.append(
             f"the mirror image adds nothing the input lacks; {run.report.areas['added'] / run.report.areas['replica']:.1%} of the replica's surface "
             "is Poisson's surface closing the input's holes, not restored by symmetry"
+        )
+    twins = run.report.union.get("mirror_twins", 0)
+    if twins:
+        run.report.warnings.append(
+            f"{twins} added part(s) are mirror twins of loose pieces of the input (whose attachment is missing): "
+            "they are separate parts of the replica, to be printed and placed as the input's own loose pieces are"
         )
     size = float(np.max(check.size))
     if size < SMALL_PRINT_MM:

@@ -45,7 +45,7 @@ class Thresholds:
         volume are separate objects (a piece a cut detached from the rest,
         5 % of an armadillo, is not; two copies of an object, 50 % each, are);
         a loose piece under this share of the surface may get a mirror twin
-        (:func:`addition_reasons`).
+        (:func:`added_parts`).
     min_rival_gap : float
         The best plane's mirror score must exceed that of any refined plane
         more than 20° from it (the detector's ``stats["rival"]``) by this much.
@@ -217,8 +217,41 @@ def alignment_reasons(alignment, thresholds):
     return []
 
 
+@dataclasses.dataclass(frozen=True)
+class AddedParts:
+    """The replica's parts that do not lie on the input: detached additions, and mirror twins of loose pieces."""
+
+    detached: int = 0
+    twins: int = 0
+
+    def reasons(self):
+        """``detached-addition`` when the mirror image adds a part that is no mirror twin."""
+        if not self.detached:
+            return []
+        return [Reason("detached-addition", f"the mirror image adds {self.detached} part(s) not attached to the object "
+                       f"(and {self.twins} mirror twin(s) of loose pieces of the input)", self.detached, 0)]
+
+
 def addition_reasons(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
-    """Reasons to refuse when the mirror image adds a part detached from the object.
+    """Reasons to refuse when the mirror image adds a part detached from the object (:func:`added_parts`).
+
+    Example
+    -------
+    >>> import trimesh
+    >>> body = trimesh.creation.box(extents=(2.0, 1.0, 1.0))
+    >>> loose = trimesh.creation.icosphere(radius=0.2).apply_translation((0.6, 0.0, 1.0))
+    >>> twin = trimesh.creation.icosphere(radius=0.2).apply_translation((-0.6, 0.0, 1.0))
+    >>> O = trimesh.util.concatenate([body, loose])
+    >>> R = trimesh.util.concatenate([O, twin])
+    >>> mirrored = O.vertices * [-1.0, 1.0, 1.0]
+    >>> addition_reasons(O.vertices, O.faces, R.vertices, R.faces, [mirrored], 0.02)
+    []
+    """
+    return added_parts(O_V, O_F, V, F, mirrored, distance, max_share).reasons()
+
+
+def added_parts(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
+    """The parts of the replica that do not lie on the input, told apart.
 
     A part of the replica ``(V, F)`` that does not lie on the input ``(O_V,
     O_F)`` is a detached addition, unless it is the mirror twin of a loose
@@ -245,6 +278,10 @@ def addition_reasons(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
         Largest share of the input's surface a loose piece may hold
         (``Thresholds.min_part_share``: larger pieces are separate objects).
 
+    Returns
+    -------
+    AddedParts
+
     Example
     -------
     >>> import trimesh
@@ -254,8 +291,8 @@ def addition_reasons(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
     >>> O = trimesh.util.concatenate([body, loose])
     >>> R = trimesh.util.concatenate([O, twin])
     >>> mirrored = O.vertices * [-1.0, 1.0, 1.0]
-    >>> addition_reasons(O.vertices, O.faces, R.vertices, R.faces, [mirrored], 0.02)
-    []
+    >>> added_parts(O.vertices, O.faces, R.vertices, R.faces, [mirrored], 0.02)
+    AddedParts(detached=0, twins=1)
     """
     from scipy.spatial import cKDTree
 
@@ -294,10 +331,7 @@ def addition_reasons(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
             twin |= bool(on_image.mean() >= 0.5 and on_input(Mv[piece]).mean() < 0.5)
         twins += twin
         detached += not twin
-    if detached:
-        return [Reason("detached-addition", f"the mirror image adds {detached} part(s) not attached to the object "
-                       f"(and {twins} mirror twin(s) of loose pieces of the input)", detached, 0)]
-    return []
+    return AddedParts(int(detached), int(twins))
 
 
 def print_reasons(check, input_crossing=None, min_wall=None):

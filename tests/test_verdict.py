@@ -203,6 +203,7 @@ def test_a_loose_pieces_mirror_twin_is_added_and_the_replica_repaired(mesh_path,
         trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
     report = repair([folder], tmp_path / "out")
     assert report.verdict["verdict"] == "repaired" and report.verdict["reasons"] == []
+    assert report.union["mirror_twins"] == 1 and any("mirror twins of loose pieces" in w for w in report.warnings)
     replica = trimesh.load(tmp_path / "out" / "replica.ply", process=False)
     parts = sorted(replica.split(only_watertight=False), key=lambda p: -p.area)
     assert len(parts) == 3  # the body, the loose ear, its twin
