@@ -232,24 +232,6 @@ class AddedParts:
                        f"(and {self.twins} mirror twin(s) of loose pieces of the input)", self.detached, 0)]
 
 
-def addition_reasons(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
-    """Reasons to refuse when the mirror image adds a part detached from the object (:func:`added_parts`).
-
-    Example
-    -------
-    >>> import trimesh
-    >>> body = trimesh.creation.box(extents=(2.0, 1.0, 1.0))
-    >>> loose = trimesh.creation.icosphere(radius=0.2).apply_translation((0.6, 0.0, 1.0))
-    >>> twin = trimesh.creation.icosphere(radius=0.2).apply_translation((-0.6, 0.0, 1.0))
-    >>> O = trimesh.util.concatenate([body, loose])
-    >>> R = trimesh.util.concatenate([O, twin])
-    >>> mirrored = O.vertices * [-1.0, 1.0, 1.0]
-    >>> addition_reasons(O.vertices, O.faces, R.vertices, R.faces, [mirrored], 0.02)
-    []
-    """
-    return added_parts(O_V, O_F, V, F, mirrored, distance, max_share).reasons()
-
-
 def added_parts(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
     """The parts of the replica that do not lie on the input, told apart.
 
@@ -293,6 +275,8 @@ def added_parts(O_V, O_F, V, F, mirrored, distance, max_share=0.2):
     >>> mirrored = O.vertices * [-1.0, 1.0, 1.0]
     >>> added_parts(O.vertices, O.faces, R.vertices, R.faces, [mirrored], 0.02)
     AddedParts(detached=0, twins=1)
+    >>> added_parts(O.vertices, O.faces, R.vertices, R.faces, [mirrored], 0.02).reasons()
+    []
     """
     from scipy.spatial import cKDTree
 

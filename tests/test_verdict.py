@@ -12,7 +12,7 @@ from chrepair import damage
 from chrepair import mesh as M
 from chrepair.io import load_mesh
 from chrepair.repair import RepairOptions, RepairRefused, repair
-from chrepair.verdict import Thresholds, addition_reasons, alignment_reasons, plane_reasons, rival_reasons, separate_objects
+from chrepair.verdict import Thresholds, added_parts, alignment_reasons, plane_reasons, rival_reasons, separate_objects
 
 
 def _refused(inputs, out, options=None):
@@ -116,7 +116,7 @@ def test_the_rules_on_their_own():
 
     def added(*parts):
         R = trimesh.util.concatenate([O, *parts])
-        return [(r.rule, r.value) for r in addition_reasons(O.vertices, O.faces, R.vertices, R.faces, mirrored, 0.02)]
+        return [(r.rule, r.value) for r in added_parts(O.vertices, O.faces, R.vertices, R.faces, mirrored, 0.02).reasons()]
 
     assert added() == []
     assert added(loose.copy().apply_translation((-1.2, 0.0, 0.0))) == []  # the ball's mirror twin
@@ -127,7 +127,7 @@ def test_the_rules_on_their_own():
     big = trimesh.creation.box(extents=(1.0, 1.0, 1.0)).apply_translation((0.0, 0.0, 2.0)).apply_scale(1.0)
     O2 = trimesh.util.concatenate([body, big.copy().apply_translation((3.0, 0.0, 0.0))])
     R2 = trimesh.util.concatenate([O2, big.copy().apply_translation((-3.0, 0.0, 0.0))])
-    assert [r.rule for r in addition_reasons(O2.vertices, O2.faces, R2.vertices, R2.faces, [O2.vertices * [-1.0, 1.0, 1.0]], 0.02)] == ["detached-addition"]
+    assert [r.rule for r in added_parts(O2.vertices, O2.faces, R2.vertices, R2.faces, [O2.vertices * [-1.0, 1.0, 1.0]], 0.02).reasons()] == ["detached-addition"]
     # a chip of 5 % of the volume beside the object is not a second object
     big = trimesh.creation.box(extents=(2.0, 2.0, 2.0))
     chip = trimesh.creation.box(extents=(0.74, 0.74, 0.74)).apply_translation((3.0, 0.0, 0.0))

@@ -29,7 +29,7 @@ WANT = {("fragments", "cow.obj", "fragments-4"), ("fragments", "cheburashka.obj"
         ("two-objects", "spot.obj", "side-by-side"), ("two-objects", "max-planck.obj", "side-by-side")}
 
 
-def gaps(O_V, O_F, V, F, mirrored, distance, max_share=0.2, _rule=R.addition_reasons):
+def gaps(O_V, O_F, V, F, mirrored, distance, max_share=0.2, _rule=R.added_parts):
     diag = M.bbox_diagonal(O_V)
     O_labels, labels = M.component_labels(O_F, len(O_V)), M.component_labels(F, len(V))
     _, A = M.face_normals_and_areas(O_V, O_F)
@@ -48,7 +48,7 @@ def gaps(O_V, O_F, V, F, mirrored, distance, max_share=0.2, _rule=R.addition_rea
 
 def main(out, show_gaps):
     if show_gaps:
-        R.addition_reasons = gaps
+        R.added_parts = gaps
     generators = [refusal.fragment_cases(meshes, refs, ["cow.obj", "cheburashka.obj"], "fragments", (3, 4)),
                   refusal.symmetric_cases(meshes, refs, ["horse.ply", "armadillo.obj"], [40, 25]),
                   refusal.other_cases(meshes, ["stanford-bunny.obj"], ["spot.obj", "max-planck.obj"]),
