@@ -76,22 +76,26 @@ def measure(path):
     return out
 
 
-def main():
+def dumped_rows(argv=None):
+    """``(out, [(row, dump path), ...])`` from the command line ``DUMP_DIR ROWS.json [...] --out OUT.json``: the rows with a saved case."""
     ap = argparse.ArgumentParser()
     ap.add_argument("dump")
     ap.add_argument("rows", nargs="+")
     ap.add_argument("--out", required=True)
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     rows = [r for p in args.rows for r in json.loads(Path(p).read_text())]
+    paths = [(r, Path(args.dump) / f"{r['group']}-{Path(r['mesh']).stem}-{r['kind']}.npz") for r in rows]
+    return Path(args.out), [(r, path) for r, path in paths if path.is_file()]
+
+
+def main():
+    out, cases = dumped_rows()
     results = []
-    for r in rows:
-        path = Path(args.dump) / f"{r['group']}-{Path(r['mesh']).stem}-{r['kind']}.npz"
-        if not path.is_file():
-            continue
+    for r, path in cases:
         m = measure(path)
         m.update({k: r.get(k) for k in ("group", "mesh", "kind", "score", "angle", "forced_reasons", "mirrored_share")})
         results.append(m)
-        Path(args.out).write_text(json.dumps(results, indent=1))
+        out.write_text(json.dumps(results, indent=1))
         print(f"{r['group']:13s} {r['mesh']:18s} {r['kind']:22s} best {m['best']:.3f} (row {r.get('score', 0):.3f}) angle {r.get('angle') or -1:6.1f} "
               + " ".join(f"r{t:g} {m[f'rot{t:g}_max'] / m['best']:.2f}" for t in THETAS)
               + " " + " ".join(f"s{dl:g} {m[f'shift{dl:g}_max'] / m['best']:.2f}" for dl in DELTAS)

@@ -9,7 +9,6 @@ error before and after.
 
     PYTHONPATH=. python docs/bench-logs/score-polish.py DUMP_DIR ROWS.json [...] --out OUT.json
 """
-import argparse
 import importlib.util
 import json
 import sys
@@ -49,18 +48,10 @@ def polish(scorer, n, d, step_angle=4.0, step_shift=0.01, min_angle=0.25):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("dump")
-    ap.add_argument("rows", nargs="+")
-    ap.add_argument("--out", required=True)
-    args = ap.parse_args()
+    out_path, cases = sharp.dumped_rows()
     refs = common.reference_planes(common.default_meshes())
-    rows = [r for p in args.rows for r in json.loads(Path(p).read_text())]
     out = []
-    for r in rows:
-        path = Path(args.dump) / f"{r['group']}-{Path(r['mesh']).stem}-{r['kind']}.npz"
-        if not path.is_file():
-            continue
+    for r, path in cases:
         scorer, n, d, (c, s), (V, F) = sharp.dump_scorer(path)
         n2, d2, best, evals = polish(scorer, n, d)
         row = {k: r.get(k) for k in ("group", "mesh", "kind", "score", "angle", "offset")}
@@ -70,7 +61,7 @@ def main():
             ref = refs[r["mesh"]]
             row["angle_after"], row["offset_after"] = plane_errors(N2, D2, ref["normal"], ref["offset"], V)
         out.append(row)
-        Path(args.out).write_text(json.dumps(out, indent=1))
+        out_path.write_text(json.dumps(out, indent=1))
         print(f"{r['group']:13s} {r['mesh']:18s} {r['kind']:22s} score {r['score']:.3f} -> {best:.3f} turned {row['turned']:5.2f} "
               f"angle {r.get('angle') if r.get('angle') is not None else float('nan'):6.2f} -> {row.get('angle_after', float('nan')):6.2f} ({evals} scores)", flush=True)
     return 0
