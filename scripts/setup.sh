@@ -6,7 +6,8 @@
 # batch report is tested in; `playwright install` cannot download one here).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SYSTEM_PACKAGES="libusb-1.0-0 libgl1 libegl1 libgomp1"
+# gcc and the headers build the detector's compiled loops (chrepair/symmetry/_scan.c)
+SYSTEM_PACKAGES="libusb-1.0-0 libgl1 libegl1 libgomp1 gcc libc6-dev python3-dev"
 EXTRAS=""
 if [ "${1:-}" = test ]; then
     SYSTEM_PACKAGES="$SYSTEM_PACKAGES chromium"

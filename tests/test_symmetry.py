@@ -180,6 +180,23 @@ def test_nearest_samples_break_ties_as_the_kd_tree_and_match_it_on_the_direction
     np.testing.assert_array_equal(idx, want_idx)
 
 
+def test_compiled_scans_refuse_arrays_that_do_not_fit_their_grid():
+    from chrepair.symmetry import _scan, kernels
+
+    X = np.random.default_rng(3).random((50, 3))
+    origin, dims, order, start = kernels.cell_grid(X, 0.25)
+    assert start[-1] == 50 and sorted(order.tolist()) == list(range(50))
+    empty = np.zeros(tuple(dims))
+    with pytest.raises(ValueError, match="grid"):  # a grid of another cell width
+        kernels.nearest_within(X, X[order], 1.0, origin, dims, start[:-1], 0.25, empty)
+    with pytest.raises(TypeError, match="float64"):  # the C code reads raw buffers: wrong types never reach it
+        _scan.nearest_within(X.astype(np.float32), X, 1.0, origin, dims, start, 0.25, empty, np.empty(50), np.empty(50, np.int64), np.empty(50, bool))
+    with pytest.raises(ValueError, match="outside the grid"):
+        _scan.cell_grid_fill(X + 1.0, 0.25, origin, dims, np.empty(50, np.int64), np.empty(len(start), np.int64))
+    with pytest.raises(ValueError, match="non-empty"):
+        kernels.cell_grid(np.zeros((0, 3)), 0.25)
+
+
 def test_plane_support_of_a_box_is_the_smaller_extent_on_either_side():
     corners = np.array([[x, y, z] for x in (-1.0, 3.0) for y in (0.0, 2.0) for z in (-5.0, 5.0)])
     # x = 0.5: 1.5 to the left, 2.5 to the right

@@ -52,17 +52,14 @@ def main(argv=None):
 
 
 def _load_detector():
-    """Import the detector and start numba's compiled scans before the first request.
+    """Import the detector before the first request.
 
-    Every detection's requests need them (about a second): loaded now, they
-    are ready when the helper was started ahead of its detection
+    Every detection's requests need its modules (about half a second): loaded
+    now, they are ready when the helper was started ahead of its detection
     (:func:`.helper.start_helper`), and otherwise loaded as early as the
     first request would load them.
     """
     from . import detector  # noqa: F401  (the modules of every request)
-    from .kernels import warm_up
-
-    warm_up()
 
 
 if __name__ == "__main__":

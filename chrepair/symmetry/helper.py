@@ -18,8 +18,8 @@ How many processes a detection uses is :func:`chrepair._threads.detect_processes
 (``CHREPAIR_DETECT_PROCESSES``); with one, the same functions run here in
 the same order as without a helper.
 
-Starting the helper costs about a second (Python and the detector's imports,
-numba's start-up), as long as half the detection's own spectrum.  A helper
+Starting the helper costs about half a second (Python and the detector's
+imports), as long as half the detection's own spectrum.  A helper
 that ends its work cleanly is therefore kept, idle, for the next detection
 of this process, and :func:`start_helper` starts one early (the repair does
 it once its inputs are read, so the start-up runs beside the merge).
@@ -307,8 +307,9 @@ def _spawn():
     root = str(Path(__file__).resolve().parents[2])
     env = os.environ | {"PYTHONPATH": os.pathsep.join([root] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])}
     # unbuffered: a reply waiting in a read buffer would be invisible to select()
+    # started in that folder: `-m` puts the current folder first on the path, and another checkout there would win
     proc = subprocess.Popen([sys.executable, "-m", "chrepair.symmetry._helper_process", str(os.getpid())],
-                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0, env=env)
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0, env=env, cwd=root)
     # the kernel kills the helper when the thread that started it ends (die_with_parent)
     proc.chrepair_owner = (os.getpid(), threading.current_thread())
     return proc

@@ -1,4 +1,4 @@
-"""Compiled inner loops of the detector (numba): a cell grid over samples, the vote's mirror-weight sum, nearest samples.
+"""Compiled inner loops of the detector: a cell grid over samples, the vote's mirror-weight sum, nearest samples.
 
 A candidate's vote sums a weight over the pairs of samples ``(q, r)`` where
 ``r`` lies within a fixed radius of the reflection of ``q``.  A k-d tree
@@ -12,45 +12,25 @@ registration's nearest-sample queries scan the same kind of grid
 (:func:`nearest_within`, wrapped by :class:`.nearest.NearestSamples`) and
 return a k-d tree's answers exactly.
 
-Compiled functions are cached on disk by numba: next to this file, or in the
-user's cache directory when that is not writable, or (a read-only install
-with no writable home, where numba itself would refuse to load the module)
-in a folder of this user's in the system's temporary directory; only when
-none is writable are they compiled in every process, with a warning.
+The loops are C (``_scan.c``, built with the package): compiled ahead of
+time, they load with the module, where a just-in-time compiler cost each
+process about half a second at its first call (``docs/benchmarks.md``).
+The functions here check and allocate the arrays; the C code reads and
+fills them.
 """
-import math
-import os
-import tempfile
-import warnings
-
-import numba
 import numpy as np
 
-
-def _compiled(func):
-    """``numba.njit(cache=True, nogil=True)`` with a cache folder wherever one can be written."""
-    try:
-        return numba.njit(cache=True, nogil=True)(func)
-    except RuntimeError as exc:
-        if "no locator available" not in str(exc):
-            raise
-    folder = os.path.join(tempfile.gettempdir(), f"chrepair-numba-{os.getuid() if hasattr(os, 'getuid') else 'user'}")
-    try:
-        os.makedirs(folder, mode=0o700, exist_ok=True)
-        # cached machine code is loaded from here: only from a real folder of this user's that no one else can write
-        info = os.lstat(folder)
-        if os.path.islink(folder) or (hasattr(os, "getuid") and info.st_uid != os.getuid()) or info.st_mode & 0o022:
-            raise OSError(f"{folder} is not a private folder of this user's")
-        tempfile.TemporaryFile(dir=folder).close()
-        numba.config.CACHE_DIR = folder
-        return numba.njit(cache=True, nogil=True)(func)
-    except (OSError, RuntimeError):
-        warnings.warn(f"chrepair: no writable folder to cache the compiled vote in; {func.__name__} is compiled in every process (a few seconds)",
-                      RuntimeWarning, stacklevel=2)
-        return numba.njit(nogil=True)(func)
+from . import _scan
 
 
-@_compiled
+def _floats(a):
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _ints(a):
+    return np.ascontiguousarray(a, dtype=np.int64)
+
+
 def cell_grid(X, cell):
     """Sort points into a grid of cubic cells ``cell`` wide.
 
@@ -71,30 +51,31 @@ def cell_grid(X, cell):
         Point indices sorted by cell (row-major, z fastest).
     start : (prod(dims) + 1,) int
         ``order[start[c]:start[c + 1]]`` are the points of cell ``c``.
+
+    Example
+    -------
+    >>> origin, dims, order, start = cell_grid(np.array([[0.0, 0, 0], [2.5, 0, 0], [0.5, 0, 0]]), 1.0)
+    >>> dims.tolist(), order.tolist(), start.tolist()
+    ([3, 1, 1], [0, 2, 1], [0, 2, 2, 3])
     """
+    X = _floats(X)
+    if X.ndim != 2 or X.shape[1] != 3 or len(X) == 0:
+        raise ValueError(f"cell_grid: points must be a non-empty (k, 3) float array, got shape {X.shape}")
+    cell = float(cell)
+    if not cell > 0:
+        raise ValueError(f"cell_grid: the cell width must be > 0, got {cell}")
     origin = np.empty(3)
     dims = np.empty(3, np.int64)
     for a in range(3):
-        lo = X[:, a].min()
+        lo = float(X[:, a].min())
         origin[a] = lo - 1e-9 * max(1.0, abs(lo))
-        dims[a] = int((X[:, a].max() - origin[a]) / cell) + 1
-    k = X.shape[0]
-    key = np.empty(k, np.int64)
-    for i in range(k):
-        cx = int((X[i, 0] - origin[0]) / cell)
-        cy = int((X[i, 1] - origin[1]) / cell)
-        cz = int((X[i, 2] - origin[2]) / cell)
-        key[i] = (cx * dims[1] + cy) * dims[2] + cz
-    order = np.argsort(key, kind="mergesort")
-    start = np.zeros(dims[0] * dims[1] * dims[2] + 1, np.int64)
-    for i in range(k):
-        start[key[i] + 1] += 1
-    for c in range(len(start) - 1):
-        start[c + 1] += start[c]
+        dims[a] = int((float(X[:, a].max()) - origin[a]) / cell) + 1
+    order = np.empty(len(X), np.int64)
+    start = np.empty(int(np.prod(dims)) + 1, np.int64)
+    _scan.cell_grid_fill(X, cell, origin, dims, order, start)
     return origin, dims, order, start
 
 
-@_compiled
 def mirror_vote_sum(X, side, H, dist, inside, pos, n, radius, origin, dims, order, start, cell, rho, theta, cos_min, max_sq, sigma):
     """Sum of the ``"mirror"`` weights over the pairs that pass the vote's tests.
 
@@ -126,68 +107,11 @@ def mirror_vote_sum(X, side, H, dist, inside, pos, n, radius, origin, dims, orde
     -------
     float
     """
-    k = X.shape[0]
-    # the samples in cell order: the scan reads them contiguously
-    Xs = np.empty((k, 3))
-    ds = np.empty(k)
-    Hs = np.empty(k)
-    ss = np.empty(k)
-    below = np.empty(k, np.bool_)
-    for j in range(k):
-        r = order[j]
-        Xs[j, 0] = X[r, 0]
-        Xs[j, 1] = X[r, 1]
-        Xs[j, 2] = X[r, 2]
-        ds[j] = dist[r]
-        Hs[j] = H[r]
-        ss[j] = side[r]
-        below[j] = inside[r] and dist[r] < 0.0
-    reach = int(math.ceil(radius / cell))
-    r2 = radius * radius
-    inv_s2 = 1.0 / (sigma * sigma)
-    total = 0.0
-    for t in range(pos.shape[0]):
-        q = pos[t]
-        a = dist[q]
-        hq = H[q]
-        sq = side[q]
-        px = X[q, 0] - 2.0 * a * n[0]
-        py = X[q, 1] - 2.0 * a * n[1]
-        pz = X[q, 2] - 2.0 * a * n[2]
-        cx = int(math.floor((px - origin[0]) / cell))
-        cy = int(math.floor((py - origin[1]) / cell))
-        cz = int(math.floor((pz - origin[2]) / cell))
-        z0 = max(cz - reach, 0)
-        z1 = min(cz + reach + 1, dims[2])
-        if z0 >= z1:
-            continue
-        for ix in range(max(cx - reach, 0), min(cx + reach + 1, dims[0])):
-            for iy in range(max(cy - reach, 0), min(cy + reach + 1, dims[1])):
-                base = (ix * dims[1] + iy) * dims[2]
-                for j in range(start[base + z0], start[base + z1]):
-                    ex = Xs[j, 0] - px
-                    ey = Xs[j, 1] - py
-                    ez = Xs[j, 2] - pz
-                    gap_sq = ex * ex + ey * ey + ez * ez
-                    if gap_sq > r2 or not below[j] or ss[j] == sq:
-                        continue
-                    b = ds[j]
-                    dH = hq - Hs[j]
-                    dd = a + b
-                    if abs(dH) > rho or abs(dd) > theta:
-                        continue
-                    lateral_sq = max(gap_sq - dd * dd, 0.0)
-                    along = a - b
-                    if along / max(math.sqrt(along * along + lateral_sq), 1e-300) < cos_min:
-                        continue
-                    e = dd * dd + lateral_sq
-                    if e > max_sq:
-                        continue
-                    total += math.exp(-e * inv_s2 - dH * dH)
-    return total
+    return _scan.mirror_vote_sum(_floats(X), _floats(side), _floats(H), _floats(dist), np.ascontiguousarray(inside, dtype=bool), _ints(pos),
+                                 _floats(n), float(radius), _floats(origin), _ints(dims), _ints(order), _ints(start), float(cell),
+                                 float(rho), float(theta), float(cos_min), float(max_sq), float(sigma))
 
 
-@_compiled
 def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
     """The nearest sample of each query point within ``bound``: what a k-d tree's bounded query returns.
 
@@ -225,86 +149,10 @@ def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
         Another sample is exactly as near: which of them a k-d tree returns
         depends on its traversal, so the caller asks one.
     """
-    nq = Q.shape[0]
-    k = Xs.shape[0]
+    Q = _floats(Q)
+    nq = len(Q)
     dist = np.empty(nq)
     pos = np.empty(nq, np.int64)
-    tied = np.zeros(nq, np.bool_)
-    diag = math.sqrt(3.0) * cell
-    for t in range(nq):
-        qx, qy, qz = Q[t, 0], Q[t, 1], Q[t, 2]
-        fx = min(max((qx - origin[0]) / cell, -1e9), 1e9)
-        fy = min(max((qy - origin[1]) / cell, -1e9), 1e9)
-        fz = min(max((qz - origin[2]) / cell, -1e9), 1e9)
-        cx, cy, cz = int(math.floor(fx)), int(math.floor(fy)), int(math.floor(fz))
-        # distance from the query to the grid's box, and the cell nearest it
-        ox = max(origin[0] - qx, 0.0, qx - (origin[0] + dims[0] * cell))
-        oy = max(origin[1] - qy, 0.0, qy - (origin[1] + dims[1] * cell))
-        oz = max(origin[2] - qz, 0.0, qz - (origin[2] + dims[2] * cell))
-        outside = math.sqrt(ox * ox + oy * oy + oz * oz)
-        gap = empty[min(max(cx, 0), dims[0] - 1), min(max(cy, 0), dims[1] - 1), min(max(cz, 0), dims[2] - 1)] * cell
-        lower = max(outside, gap - diag)
-        dist[t] = np.inf
-        pos[t] = k
-        if lower >= bound:
-            continue
-        # some sample lies within `reach` (an occupied cell's centre is `gap` from this one's): the ball to scan
-        reach = outside + gap + diag
-        best_sq = bound * bound if bound <= reach else reach * reach * (1.0 + 1e-9)
-        best = k
-        tie = False
-        # rings nearer than the grid's columns hold no cells: start at the first that reaches them
-        rho = max(-cx, cx - (dims[0] - 1), -cy, cy - (dims[1] - 1), 0)
-        while True:
-            near = (rho - 1) * cell
-            if rho > 0 and near > 0.0 and near * near >= best_sq:
-                break
-            x0, x1 = cx - rho, cx + rho
-            for ix in range(max(x0, 0), min(x1, dims[0] - 1) + 1):
-                edge_x = ix == x0 or ix == x1
-                gx = max(origin[0] + ix * cell - qx, 0.0, qx - (origin[0] + (ix + 1) * cell))
-                y0, y1 = cy - rho, cy + rho
-                step = 1 if edge_x else 2 * rho
-                iy = y0
-                while iy <= y1:
-                    if 0 <= iy < dims[1]:
-                        gy = max(origin[1] + iy * cell - qy, 0.0, qy - (origin[1] + (iy + 1) * cell))
-                        g_sq = gx * gx + gy * gy
-                        if g_sq < best_sq:
-                            half = math.sqrt(best_sq - g_sq)
-                            z0 = max(int(math.floor(min(max((qz - half - origin[2]) / cell, -1e9), 1e9))), 0)
-                            z1 = min(int(math.floor(min(max((qz + half - origin[2]) / cell, -1e9), 1e9))), dims[2] - 1)
-                            if z0 <= z1:
-                                base = (ix * dims[1] + iy) * dims[2]
-                                for j in range(start[base + z0], start[base + z1 + 1]):
-                                    ex = qx - Xs[j, 0]
-                                    ey = qy - Xs[j, 1]
-                                    ez = qz - Xs[j, 2]
-                                    sq = ex * ex + ey * ey + ez * ez
-                                    if sq < best_sq:
-                                        best_sq = sq
-                                        best = j
-                                        tie = False
-                                    elif sq == best_sq and best < k:
-                                        tie = True
-                    if step == 0:
-                        break
-                    iy += step
-            rho += 1
-        if best < k:
-            dist[t] = math.sqrt(best_sq)
-            pos[t] = best
-            tied[t] = tie
+    tied = np.empty(nq, bool)
+    _scan.nearest_within(Q, _floats(Xs), float(bound), _floats(origin), _ints(dims), _ints(start), float(cell), _floats(empty), dist, pos, tied)
     return dist, pos, tied
-
-
-def warm_up():
-    """Load the compiled scans the detector calls first (numba's start-up, about 0.3-0.5 s per process).
-
-    The same argument types as the detector's calls, so the machine code is
-    the cached one and nothing is compiled anew.
-    """
-    from .nearest import NearestSamples
-
-    points = np.eye(3)
-    NearestSamples(points).query(points, 1.0)
