@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from . import mesh as _mesh
 
 
-def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=None):
+def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=None, face_geometry=None):
     """Faces on large planar regions (a saw cut, a boolean cut's cap, a flat base).
 
     A region is a set of edge-connected faces whose neighbours' normals differ
@@ -35,6 +35,8 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
     tolerance : float
     pairs : (p, 2) int, optional
         :func:`chrepair.mesh.face_adjacency` of ``F``, when already computed.
+    face_geometry : ((m, 3) float, (m,) float), optional
+        :func:`chrepair.mesh.face_normals_and_areas` of ``(V, F)``, when already computed.
 
     Returns
     -------
@@ -52,7 +54,7 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
     """
     V = np.asarray(V, float)
     F = np.asarray(F)
-    Nf, A = _mesh.face_normals_and_areas(V, F)
+    Nf, A = _mesh.face_normals_and_areas(V, F) if face_geometry is None else face_geometry
     pairs = _mesh.face_adjacency(F) if pairs is None else pairs
     smooth = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) > np.cos(np.radians(max_angle_deg))
     flat = np.zeros(len(F), bool)
@@ -92,7 +94,7 @@ def _vertex_spheres(V, F, rings):
     return center + V.mean(axis=0), radius, rms
 
 
-def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pairs=None):
+def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pairs=None, face_geometry=None):
     """Faces on large spherical regions (the cap of a ball-shaped cut, a dome).
 
     A sphere is fitted to every vertex's 2-ring; faces whose vertices fit the
@@ -114,6 +116,8 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pai
         diagonal; flatter regions are :func:`flat_regions`).
     pairs : (p, 2) int, optional
         :func:`chrepair.mesh.face_adjacency` of ``F``, when already computed.
+    face_geometry : ((m, 3) float, (m,) float), optional
+        :func:`chrepair.mesh.face_normals_and_areas` of ``(V, F)``, when already computed.
 
     Returns
     -------
@@ -144,7 +148,7 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pai
     pairs = _mesh.face_adjacency(F) if pairs is None else pairs
     pairs = pairs[on_sphere[pairs[:, 0]] & on_sphere[pairs[:, 1]]]
     pairs = pairs[agree(F[pairs[:, 0], 0], F[pairs[:, 1], 0])]
-    _, A = _mesh.face_normals_and_areas(V, F)
+    _, A = _mesh.face_normals_and_areas(V, F) if face_geometry is None else face_geometry
     spherical = np.zeros(len(F), bool)
     for faces in _mesh.large_face_regions(F, A, pairs, min_share):
         if not on_sphere[faces].all():

@@ -379,7 +379,7 @@ def concatenate(meshes):
     return V, F
 
 
-def sample_surface(V, F, count, seed=0):
+def sample_surface(V, F, count, seed=0, face_geometry=None):
     """Area-weighted random points on the surface, with their face normals.
 
     Parameters
@@ -390,6 +390,8 @@ def sample_surface(V, F, count, seed=0):
         Number of points.
     seed : int
         Seed of the random generator (results are reproducible).
+    face_geometry : ((m, 3) float, (m,) float), optional
+        :func:`face_normals_and_areas` of ``(V, F)``, when already computed.
 
     Returns
     -------
@@ -399,7 +401,7 @@ def sample_surface(V, F, count, seed=0):
     face : (count,) int
         Face index of each point.
     """
-    Nf, A = face_normals_and_areas(V, F)
+    Nf, A = face_normals_and_areas(V, F) if face_geometry is None else face_geometry
     rng = np.random.default_rng(seed)
     face = rng.choice(len(F), size=count, p=A / A.sum())
     u, v = rng.random(count), rng.random(count)

@@ -180,6 +180,31 @@ def test_nearest_samples_break_ties_as_the_kd_tree_and_match_it_on_the_direction
     np.testing.assert_array_equal(idx, want_idx)
 
 
+def test_pair_planes_equal_the_numpy_tests_bit_for_bit():
+    from chrepair.planes import bisector_planes
+    from chrepair.symmetry.kernels import pair_planes
+
+    rng = np.random.default_rng(7)
+    X = rng.normal(size=(400, 3))
+    X[:200, 0] = -X[200:, 0]  # mirror pairs across x = 0, so many pass the normal test
+    N = rng.normal(size=(400, 3))
+    N /= np.linalg.norm(N, axis=1)[:, None]
+    N[:200] = N[200:] * [-1.0, 1.0, 1.0]
+    H = rng.random(400)
+    i, j = rng.integers(0, 400, 50000), rng.integers(0, 400, 50000)
+    i[:200], j[:200] = np.arange(200), np.arange(200, 400)
+    H[:200] = H[200:]
+    m, d = pair_planes(X, N, H, i, j, 0.3, 0.02, 0.9)
+    keep = (np.abs(H[i] - H[j]) <= 0.3) & (np.linalg.norm(X[i] - X[j], axis=1) > 0.02)
+    a, b = i[keep], j[keep]
+    want_m, want_d = bisector_planes(X[a], X[b])
+    mirrored = N[a] - 2.0 * np.einsum("ij,ij->i", N[a], want_m)[:, None] * want_m
+    agree = np.einsum("ij,ij->i", mirrored, N[b]) > 0.9
+    assert agree.sum() >= 200
+    np.testing.assert_array_equal(m, want_m[agree])
+    np.testing.assert_array_equal(d, want_d[agree])
+
+
 def test_compiled_scans_refuse_arrays_that_do_not_fit_their_grid():
     from chrepair.symmetry import _scan, kernels
 

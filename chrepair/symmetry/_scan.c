@@ -388,9 +388,83 @@ nearest_within(PyObject *self, PyObject *args)
     Py_RETURN_NONE;
 }
 
+/* A row's dot product as numpy's einsum("ij,ij->i") sums three products: (p0 + p2) + p1 (its two-lane loop). */
+static inline double
+dot3(double a0, double a1, double a2, double b0, double b1, double b2)
+{
+    return (a0 * b0 + a2 * b2) + a1 * b1;
+}
+
+/* pair_planes(X, N, H, i, j, beta, min_distance, cos_min, m, d) -> count: the bisector planes of the
+ * pairs (i[t], j[t]) with |H_i - H_j| <= beta, |X_i - X_j| > min_distance and normals mirrored across
+ * the bisector (cosine > cos_min), in pair order; each quantity summed as numpy sums it (a norm in order,
+ * einsum's dot products as dot3). */
+static PyObject *
+pair_planes(PyObject *self, PyObject *args)
+{
+    PyObject *oX, *oN, *oH, *oi, *oj, *om, *od;
+    double beta, min_distance, cos_min;
+    if (!PyArg_ParseTuple(args, "OOOOOdddOO", &oX, &oN, &oH, &oi, &oj, &beta, &min_distance, &cos_min, &om, &od))
+        return NULL;
+    Py_buffer v[7];
+    int n = 0;
+    if (get_array(oX, &v[n], FLOAT64, 2, 0, "X") || (++n, 0) || get_array(oN, &v[n], FLOAT64, 2, 0, "N") || (++n, 0) ||
+        get_array(oH, &v[n], FLOAT64, 1, 0, "H") || (++n, 0) || get_array(oi, &v[n], INT64, 1, 0, "i") || (++n, 0) ||
+        get_array(oj, &v[n], INT64, 1, 0, "j") || (++n, 0) || get_array(om, &v[n], FLOAT64, 2, 1, "m") || (++n, 0) ||
+        get_array(od, &v[n], FLOAT64, 1, 1, "d") || (++n, 0)) {
+        release_all(v, n);
+        return NULL;
+    }
+    const double *X = v[0].buf, *N = v[1].buf, *H = v[2].buf;
+    const int64_t *I = v[3].buf, *J = v[4].buf;
+    double *M = v[5].buf, *D = v[6].buf;
+    Py_ssize_t k = v[0].shape[0], np_ = v[3].shape[0];
+    if (v[0].shape[1] != 3 || v[1].shape[0] != k || v[1].shape[1] != 3 || v[2].shape[0] != k || v[4].shape[0] != np_ ||
+        v[5].shape[0] != np_ || v[5].shape[1] != 3 || v[6].shape[0] != np_) {
+        release_all(v, n);
+        PyErr_SetString(PyExc_ValueError, "pair_planes: X and N must be (k, 3), H (k,), i and j (p,), m (p, 3) and d (p,)");
+        return NULL;
+    }
+    for (Py_ssize_t t = 0; t < np_; t++) {
+        if (I[t] < 0 || I[t] >= k || J[t] < 0 || J[t] >= k) {
+            release_all(v, n);
+            PyErr_SetString(PyExc_IndexError, "pair_planes: a pair holds an index outside the samples");
+            return NULL;
+        }
+    }
+    Py_ssize_t count = 0;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t t = 0; t < np_; t++) {
+        const double *a = X + 3 * I[t], *b = X + 3 * J[t];
+        if (!(fabs(H[I[t]] - H[J[t]]) <= beta))
+            continue;
+        double e0 = a[0] - b[0], e1 = a[1] - b[1], e2 = a[2] - b[2];
+        double length = sqrt(e0 * e0 + e1 * e1 + e2 * e2);
+        if (!(length > min_distance))
+            continue;
+        /* the bisector: n from b to a, d = -n . (a + b) / 2 */
+        double n0 = e0 / length, n1 = e1 / length, n2 = e2 / length;
+        double offset = -dot3(n0, n1, n2, 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]));
+        const double *na = N + 3 * I[t], *nb = N + 3 * J[t];
+        double twice = 2.0 * dot3(na[0], na[1], na[2], n0, n1, n2);
+        double r0 = na[0] - twice * n0, r1 = na[1] - twice * n1, r2 = na[2] - twice * n2;
+        if (!(dot3(r0, r1, r2, nb[0], nb[1], nb[2]) > cos_min))
+            continue;
+        M[3 * count] = n0;
+        M[3 * count + 1] = n1;
+        M[3 * count + 2] = n2;
+        D[count] = offset;
+        count++;
+    }
+    Py_END_ALLOW_THREADS
+    release_all(v, n);
+    return PyLong_FromSsize_t(count);
+}
+
 static PyMethodDef methods[] = {
     {"cell_grid_fill", cell_grid_fill, METH_VARARGS, "cell_grid_fill(X, cell, origin, dims, order, start): see chrepair.symmetry.kernels.cell_grid"},
     {"mirror_vote_sum", mirror_vote_sum, METH_VARARGS, "see chrepair.symmetry.kernels.mirror_vote_sum"},
+    {"pair_planes", pair_planes, METH_VARARGS, "pair_planes(X, N, H, i, j, beta, min_distance, cos_min, m, d): see chrepair.symmetry.kernels.pair_planes"},
     {"nearest_within", nearest_within, METH_VARARGS, "nearest_within(..., dist, pos, tied): see chrepair.symmetry.kernels.nearest_within"},
     {NULL, NULL, 0, NULL},
 };

@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import mesh as _mesh
 from .. import planes as _planes
+from .kernels import pair_planes
 from .nearest import NearestSamples
 
 #: ``Candidates.pairs`` of a sample-pair candidate and of a multi-start plane
@@ -185,14 +186,7 @@ def pair_candidate_planes(samples, beta, cos_min, top, min_distance=0.02, max_pa
     i = np.where(over, i + 1, i)
     start = i * (2 * k - i - 1) // 2
     j = i + 1 + (flat - start)
-    keep = np.abs(H[i] - H[j]) <= beta
-    i, j = i[keep], j[keep]
-    keep = np.linalg.norm(X[i] - X[j], axis=1) > min_distance
-    i, j = i[keep], j[keep]
-    m, d = _planes.bisector_planes(X[i], X[j])
-    mirrored = N[i] - 2.0 * np.einsum("ij,ij->i", N[i], m)[:, None] * m
-    keep = np.einsum("ij,ij->i", mirrored, N[j]) > cos_min
-    m, d = m[keep], d[keep]
+    m, d = pair_planes(X, N, H, i, j, beta, min_distance, cos_min)
     if len(m) == 0:
         return np.zeros((0, 3)), np.zeros(0), np.zeros(0, int)
     flip = m[:, 2] < 0

@@ -12,7 +12,7 @@ from ..breaks import flat_regions, spherical_regions
 from ..mesh import face_adjacency
 
 
-def cap_masks(Vn, Fn, sample_face, ablation, stats):
+def cap_masks(Vn, Fn, sample_face, ablation, stats, face_geometry=None):
     """Which surface samples the registration uses and which the score reflects.
 
     Parameters
@@ -25,6 +25,8 @@ def cap_masks(Vn, Fn, sample_face, ablation, stats):
         ``ignore_caps`` and ``cap_max_share`` decide.
     stats : dict
         Receives ``cap_share``.
+    face_geometry : ((m, 3) float, (m,) float), optional
+        :func:`chrepair.mesh.face_normals_and_areas` of the mesh, when already computed.
 
     Returns
     -------
@@ -38,8 +40,8 @@ def cap_masks(Vn, Fn, sample_face, ablation, stats):
     if ablation.ignore_caps == "off":
         return registered, scored
     pairs = face_adjacency(Fn)
-    flat = flat_regions(Vn, Fn, pairs=pairs)[sample_face]
-    dome = spherical_regions(Vn, Fn, pairs=pairs)[sample_face]
+    flat = flat_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)[sample_face]
+    dome = spherical_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)[sample_face]
     cap = flat | dome
     stats["cap_share"] = float(cap.mean())
     if 0 < cap.mean() <= ablation.cap_max_share:

@@ -156,3 +156,43 @@ def nearest_within(Q, Xs, bound, origin, dims, start, cell, empty):
     tied = np.empty(nq, bool)
     _scan.nearest_within(Q, _floats(Xs), float(bound), _floats(origin), _ints(dims), _ints(start), float(cell), _floats(empty), dist, pos, tied)
     return dist, pos, tied
+
+
+def pair_planes(X, N, H, i, j, beta, min_distance, cos_min):
+    """The bisector planes of the sample pairs that may mirror each other, in pair order.
+
+    A pair ``(i[t], j[t])`` is kept when its features are similar
+    (``|H_i - H_j| <= beta``), its samples more than ``min_distance`` apart
+    and ``N_i`` reflected across the bisector agrees with ``N_j`` (cosine
+    above ``cos_min``): :func:`chrepair.symmetry.candidates.pair_candidate_planes`'s
+    tests in one pass, with numpy's arithmetic (sums of three in order).
+
+    Parameters
+    ----------
+    X, N : (k, 3) float
+        Samples and their unit normals.
+    H : (k,) float
+    i, j : (p,) int
+        Sample pairs.
+    beta, min_distance, cos_min : float
+
+    Returns
+    -------
+    normals : (c, 3) float
+        Unit normals from ``X[j]`` to ``X[i]``.
+    offsets : (c,) float
+        ``-n . (X[i] + X[j]) / 2``.
+
+    Example
+    -------
+    >>> X = np.array([[1.0, 0, 0], [-1.0, 0, 0], [0.0, 0.1, 0]])
+    >>> N = np.array([[1.0, 0, 0], [-1.0, 0, 0], [0.0, 1.0, 0]])
+    >>> m, d = pair_planes(X, N, np.zeros(3), np.array([0, 0]), np.array([1, 2]), 0.1, 0.02, 0.9)
+    >>> m.tolist(), d.tolist()
+    ([[1.0, 0.0, 0.0]], [-0.0])
+    """
+    i, j = _ints(i), _ints(j)
+    m = np.empty((len(i), 3))
+    d = np.empty(len(i))
+    count = _scan.pair_planes(_floats(X), _floats(N), _floats(H), i, j, float(beta), float(min_distance), float(cos_min), m, d)
+    return m[:count], d[:count]

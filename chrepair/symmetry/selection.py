@@ -69,9 +69,10 @@ def build_scorer(Vn, Fn, extreme, params, stats, frame, invented=None):
         their samples are neither registered nor scored.
     """
     ab = params.ablation
-    P, Np, sample_face = _mesh.sample_surface(Vn, Fn, params.refine_samples, seed=0)
+    geometry = _mesh.face_normals_and_areas(Vn, Fn)
+    P, Np, sample_face = _mesh.sample_surface(Vn, Fn, params.refine_samples, seed=0, face_geometry=geometry)
     if ab.rescore > 0:
-        registered, scored = cap_masks(Vn, Fn, sample_face, ab, stats)
+        registered, scored = cap_masks(Vn, Fn, sample_face, ab, stats, face_geometry=geometry)
     else:
         registered, scored = np.ones(len(P), bool), np.ones(len(P), bool)
     if invented is not None:
