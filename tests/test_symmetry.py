@@ -592,6 +592,27 @@ def test_two_processes_find_the_same_planes_as_one_bit_for_bit(mesh_path, refere
     assert plane_errors(detect_symmetry(Vc, Fc).planes[0], ref, V)[0] < 1.0
 
 
+def test_helper_imports_the_chrepair_that_starts_it_whatever_the_current_folder(tmp_path, monkeypatch):
+    import pkgutil
+
+    import chrepair
+    from chrepair.symmetry.helper import Helper, stop_helper
+
+    # another chrepair in the current folder, whose helper would fail to start
+    fake = tmp_path / "chrepair" / "symmetry"
+    fake.mkdir(parents=True)
+    (tmp_path / "chrepair" / "__init__.py").write_text("")
+    (fake / "__init__.py").write_text("")
+    (fake / "_helper_process.py").write_text("raise SystemExit(7)\n")
+    monkeypatch.chdir(tmp_path)
+    stop_helper()
+    with Helper(2) as helper:
+        assert helper.submit(math.hypot, 3.0, 4.0).result() == 5.0
+        where = helper.submit(pkgutil.resolve_name, "chrepair:__file__").result()
+    stop_helper()
+    assert where == chrepair.__file__
+
+
 def test_helper_process_errors_and_death_are_raised_and_only_a_clean_helper_is_kept():
     import os
     import threading
