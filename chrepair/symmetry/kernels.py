@@ -1,4 +1,4 @@
-"""Compiled inner loops of the detector: a cell grid over samples, the vote's mirror-weight sum, nearest samples.
+"""Compiled inner loops of the detector: a cell grid over samples, the vote's mirror-weight sum, nearest samples, the sample pairs' tests.
 
 A candidate's vote sums a weight over the pairs of samples ``(q, r)`` where
 ``r`` lies within a fixed radius of the reflection of ``q``.  A k-d tree
@@ -20,7 +20,11 @@ fills them.
 """
 import numpy as np
 
-from . import _scan
+try:
+    from . import _scan
+except ImportError as exc:  # a source tree that was never installed
+    raise ImportError("chrepair's compiled loops (chrepair/symmetry/_scan.c) are not built: install the package "
+                      "(`pip install -e .` in the repository, or `bash scripts/setup.sh`), which compiles them") from exc
 
 
 def _floats(a):
