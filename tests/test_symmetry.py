@@ -220,6 +220,14 @@ def test_compiled_scans_refuse_arrays_that_do_not_fit_their_grid():
         _scan.cell_grid_fill(X + 1.0, 0.25, origin, dims, np.empty(50, np.int64), np.empty(len(start), np.int64))
     with pytest.raises(ValueError, match="non-empty"):
         kernels.cell_grid(np.zeros((0, 3)), 0.25)
+    shuffled = start.copy()
+    shuffled[1:-1] = shuffled[1:-1][::-1]  # cell starts that decrease: reads outside a cell
+    assert (np.diff(shuffled) < 0).any()
+    with pytest.raises(IndexError, match="starts"):
+        kernels.nearest_within(X, X[order], 1.0, origin, dims, shuffled, 0.25, empty)
+    with pytest.raises(IndexError, match="outside the samples"):
+        kernels.mirror_vote_sum(X, np.ones(50), np.zeros(50), X[:, 0] - 0.5, np.ones(50, bool), np.arange(5), np.array([1.0, 0, 0]), 0.1,
+                                origin, dims, order + 50, start, 0.25, 1.0, 1.0, 0.0, 1.0, 1.0)
 
 
 def test_plane_support_of_a_box_is_the_smaller_extent_on_either_side():

@@ -77,6 +77,19 @@ release_all(Py_buffer *views, int count)
         PyBuffer_Release(&views[i]);
 }
 
+/* Whether `start` (cells + 1 entries) indexes k points in cell order: from 0 to k and, with `every`,
+ * never decreasing (a vote's grid may have 64 cells per sample: there only its ends are checked). */
+static int
+valid_starts(const int64_t *start, Py_ssize_t cells, Py_ssize_t k, int every)
+{
+    if (start[0] != 0 || start[cells] != k)
+        return 0;
+    for (Py_ssize_t c = 0; every && c < cells; c++)
+        if (start[c + 1] < start[c])
+            return 0;
+    return 1;
+}
+
 /* cell_grid_fill(X, cell, origin, dims, order, start): sort the points into cells (a stable counting sort). */
 static PyObject *
 cell_grid_fill(PyObject *self, PyObject *args)
@@ -174,12 +187,15 @@ mirror_vote_sum(PyObject *self, PyObject *args)
         PyErr_SetString(PyExc_ValueError, "mirror_vote_sum: the sample arrays must have k rows and the grid must be cell_grid's");
         return NULL;
     }
-    for (Py_ssize_t t = 0; t < np_; t++) {
-        if (pos[t] < 0 || pos[t] >= k) {
-            release_all(v, n);
-            PyErr_SetString(PyExc_IndexError, "mirror_vote_sum: pos holds an index outside the samples");
-            return NULL;
-        }
+    int in_range = valid_starts(start, v[10].shape[0] - 1, k, 0);
+    for (Py_ssize_t t = 0; t < np_ && in_range; t++)
+        in_range = pos[t] >= 0 && pos[t] < k;
+    for (Py_ssize_t j = 0; j < k && in_range; j++)
+        in_range = order[j] >= 0 && order[j] < k;
+    if (!in_range) {
+        release_all(v, n);
+        PyErr_SetString(PyExc_IndexError, "mirror_vote_sum: pos, order or the grid's starts index outside the samples");
+        return NULL;
     }
     double *Xs = malloc(sizeof(double) * 3 * (k > 0 ? k : 1));
     double *ds = malloc(sizeof(double) * (k > 0 ? k : 1));
@@ -311,6 +327,11 @@ nearest_within(PyObject *self, PyObject *args)
         v[5].shape[2] != dims[2] || v[6].shape[0] != nq || v[7].shape[0] != nq || v[8].shape[0] != nq) {
         release_all(v, n);
         PyErr_SetString(PyExc_ValueError, "nearest_within: Q and Xs must be (q, 3) and (k, 3), the grid cell_grid's, the outputs (q,)");
+        return NULL;
+    }
+    if (!valid_starts(start, v[4].shape[0] - 1, k, 1)) {
+        release_all(v, n);
+        PyErr_SetString(PyExc_IndexError, "nearest_within: the grid's starts do not index the k samples");
         return NULL;
     }
     Py_BEGIN_ALLOW_THREADS
