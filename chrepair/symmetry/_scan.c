@@ -77,6 +77,27 @@ release_all(Py_buffer *views, int count)
         PyBuffer_Release(&views[i]);
 }
 
+/* One argument array a function reads or fills. */
+struct wanted {
+    PyObject *obj;
+    enum kind kind;
+    int ndim, writable;
+    const char *name;
+};
+
+/* Every wanted array's buffer into views, or none of them and an exception. */
+static int
+get_arrays(const struct wanted *want, int count, Py_buffer *views)
+{
+    for (int i = 0; i < count; i++) {
+        if (get_array(want[i].obj, &views[i], want[i].kind, want[i].ndim, want[i].writable, want[i].name) != 0) {
+            release_all(views, i);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* Whether `start` (cells + 1 entries) indexes k points in cell order: from 0 to k and, with `every`,
  * never decreasing (a vote's grid may have 64 cells per sample: there only its ends are checked). */
 static int
@@ -98,14 +119,12 @@ cell_grid_fill(PyObject *self, PyObject *args)
     double cell;
     if (!PyArg_ParseTuple(args, "OdOOOO", &oX, &cell, &oorigin, &odims, &oorder, &ostart))
         return NULL;
-    Py_buffer v[5];
-    int n = 0;
-    if (get_array(oX, &v[n], FLOAT64, 2, 0, "X") || (++n, 0) || get_array(oorigin, &v[n], FLOAT64, 1, 0, "origin") || (++n, 0) ||
-        get_array(odims, &v[n], INT64, 1, 0, "dims") || (++n, 0) || get_array(oorder, &v[n], INT64, 1, 1, "order") || (++n, 0) ||
-        get_array(ostart, &v[n], INT64, 1, 1, "start") || (++n, 0)) {
-        release_all(v, n);
+    const struct wanted want[] = {{oX, FLOAT64, 2, 0, "X"}, {oorigin, FLOAT64, 1, 0, "origin"}, {odims, INT64, 1, 0, "dims"},
+        {oorder, INT64, 1, 1, "order"}, {ostart, INT64, 1, 1, "start"}};
+    enum { n = 5 };
+    Py_buffer v[n];
+    if (get_arrays(want, n, v) != 0)
         return NULL;
-    }
     const double *X = v[0].buf, *origin = v[1].buf;
     const int64_t *dims = v[2].buf;
     int64_t *order = v[3].buf, *start = v[4].buf;
@@ -166,17 +185,14 @@ mirror_vote_sum(PyObject *self, PyObject *args)
     if (!PyArg_ParseTuple(args, "OOOOOOOdOOOOdddddd", &oX, &oside, &oH, &odist, &oinside, &opos, &on, &radius, &oorigin, &odims,
                           &oorder, &ostart, &cell, &rho, &theta, &cos_min, &max_sq, &sigma))
         return NULL;
-    Py_buffer v[11];
-    int n = 0;
-    if (get_array(oX, &v[n], FLOAT64, 2, 0, "X") || (++n, 0) || get_array(oside, &v[n], FLOAT64, 1, 0, "side") || (++n, 0) ||
-        get_array(oH, &v[n], FLOAT64, 1, 0, "H") || (++n, 0) || get_array(odist, &v[n], FLOAT64, 1, 0, "dist") || (++n, 0) ||
-        get_array(oinside, &v[n], BOOL, 1, 0, "inside") || (++n, 0) || get_array(opos, &v[n], INT64, 1, 0, "pos") || (++n, 0) ||
-        get_array(on, &v[n], FLOAT64, 1, 0, "n") || (++n, 0) || get_array(oorigin, &v[n], FLOAT64, 1, 0, "origin") || (++n, 0) ||
-        get_array(odims, &v[n], INT64, 1, 0, "dims") || (++n, 0) || get_array(oorder, &v[n], INT64, 1, 0, "order") || (++n, 0) ||
-        get_array(ostart, &v[n], INT64, 1, 0, "start") || (++n, 0)) {
-        release_all(v, n);
+    const struct wanted want[] = {{oX, FLOAT64, 2, 0, "X"}, {oside, FLOAT64, 1, 0, "side"}, {oH, FLOAT64, 1, 0, "H"},
+        {odist, FLOAT64, 1, 0, "dist"}, {oinside, BOOL, 1, 0, "inside"}, {opos, INT64, 1, 0, "pos"}, {on, FLOAT64, 1, 0, "n"},
+        {oorigin, FLOAT64, 1, 0, "origin"}, {odims, INT64, 1, 0, "dims"}, {oorder, INT64, 1, 0, "order"},
+        {ostart, INT64, 1, 0, "start"}};
+    enum { n = 11 };
+    Py_buffer v[n];
+    if (get_arrays(want, n, v) != 0)
         return NULL;
-    }
     const double *X = v[0].buf, *side = v[1].buf, *H = v[2].buf, *dist = v[3].buf, *nn = v[6].buf, *origin = v[7].buf;
     const char *inside = v[4].buf;
     const int64_t *pos = v[5].buf, *dims = v[8].buf, *order = v[9].buf, *start = v[10].buf;
@@ -306,16 +322,13 @@ nearest_within(PyObject *self, PyObject *args)
     double bound, cell;
     if (!PyArg_ParseTuple(args, "OOdOOOdOOOO", &oQ, &oXs, &bound, &oorigin, &odims, &ostart, &cell, &oempty, &odist, &opos, &otied))
         return NULL;
-    Py_buffer v[9];
-    int n = 0;
-    if (get_array(oQ, &v[n], FLOAT64, 2, 0, "Q") || (++n, 0) || get_array(oXs, &v[n], FLOAT64, 2, 0, "Xs") || (++n, 0) ||
-        get_array(oorigin, &v[n], FLOAT64, 1, 0, "origin") || (++n, 0) || get_array(odims, &v[n], INT64, 1, 0, "dims") || (++n, 0) ||
-        get_array(ostart, &v[n], INT64, 1, 0, "start") || (++n, 0) || get_array(oempty, &v[n], FLOAT64, 3, 0, "empty") || (++n, 0) ||
-        get_array(odist, &v[n], FLOAT64, 1, 1, "dist") || (++n, 0) || get_array(opos, &v[n], INT64, 1, 1, "pos") || (++n, 0) ||
-        get_array(otied, &v[n], BOOL, 1, 1, "tied") || (++n, 0)) {
-        release_all(v, n);
+    const struct wanted want[] = {{oQ, FLOAT64, 2, 0, "Q"}, {oXs, FLOAT64, 2, 0, "Xs"}, {oorigin, FLOAT64, 1, 0, "origin"},
+        {odims, INT64, 1, 0, "dims"}, {ostart, INT64, 1, 0, "start"}, {oempty, FLOAT64, 3, 0, "empty"},
+        {odist, FLOAT64, 1, 1, "dist"}, {opos, INT64, 1, 1, "pos"}, {otied, BOOL, 1, 1, "tied"}};
+    enum { n = 9 };
+    Py_buffer v[n];
+    if (get_arrays(want, n, v) != 0)
         return NULL;
-    }
     const double *Q = v[0].buf, *Xs = v[1].buf, *origin = v[2].buf, *empty = v[5].buf;
     const int64_t *dims = v[3].buf, *start = v[4].buf;
     double *dist = v[6].buf;
@@ -427,15 +440,12 @@ pair_planes(PyObject *self, PyObject *args)
     double beta, min_distance, cos_min;
     if (!PyArg_ParseTuple(args, "OOOOOdddOO", &oX, &oN, &oH, &oi, &oj, &beta, &min_distance, &cos_min, &om, &od))
         return NULL;
-    Py_buffer v[7];
-    int n = 0;
-    if (get_array(oX, &v[n], FLOAT64, 2, 0, "X") || (++n, 0) || get_array(oN, &v[n], FLOAT64, 2, 0, "N") || (++n, 0) ||
-        get_array(oH, &v[n], FLOAT64, 1, 0, "H") || (++n, 0) || get_array(oi, &v[n], INT64, 1, 0, "i") || (++n, 0) ||
-        get_array(oj, &v[n], INT64, 1, 0, "j") || (++n, 0) || get_array(om, &v[n], FLOAT64, 2, 1, "m") || (++n, 0) ||
-        get_array(od, &v[n], FLOAT64, 1, 1, "d") || (++n, 0)) {
-        release_all(v, n);
+    const struct wanted want[] = {{oX, FLOAT64, 2, 0, "X"}, {oN, FLOAT64, 2, 0, "N"}, {oH, FLOAT64, 1, 0, "H"},
+        {oi, INT64, 1, 0, "i"}, {oj, INT64, 1, 0, "j"}, {om, FLOAT64, 2, 1, "m"}, {od, FLOAT64, 1, 1, "d"}};
+    enum { n = 7 };
+    Py_buffer v[n];
+    if (get_arrays(want, n, v) != 0)
         return NULL;
-    }
     const double *X = v[0].buf, *N = v[1].buf, *H = v[2].buf;
     const int64_t *I = v[3].buf, *J = v[4].buf;
     double *M = v[5].buf, *D = v[6].buf;
