@@ -115,6 +115,22 @@ def _raycasting_scene(V, F):
     return scene
 
 
+def surface_query(V, F):
+    """A function ``Q -> (points, faces)``: the closest points of ``(k, 3)`` queries on ``(V, F)`` and their faces.
+
+    The scene is built once, for many queries on one surface.
+    """
+    import open3d as o3d
+
+    scene = _raycasting_scene(V, F)
+
+    def closest(Q):
+        ans = scene.compute_closest_points(o3d.core.Tensor(np.ascontiguousarray(Q, np.float32)))
+        return ans["points"].numpy().astype(np.float64), ans["primitive_ids"].numpy().astype(np.int64)
+
+    return closest
+
+
 def ray_hits(V, F, origins, directions):
     """Distance along each ray to the first hit on ``(V, F)`` (``inf`` where none), ``(k,) float``."""
     return first_hits(V, F, origins, directions)[0]

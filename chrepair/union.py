@@ -23,6 +23,9 @@ the input lacks:
   point of ``O`` there): a mirror image bulging out over original surface is
   asymmetry of the object (a plinth, hair, a raised arm), not missing data;
 - pieces that are thin (height < ``min_height``) or small are dropped too;
+- each remaining piece is seated (:func:`seat_piece`): a small rigid motion,
+  fitted on the mirrored surface around it that lies on original surface,
+  moves it onto the object where the missing part begins;
 - each remaining piece is split by a grid into patches, and each patch gives
   a convex hull of its vertices, their closest points on ``O``, and the
   invented faces of ``O`` it covers; ``K`` is the union of those hulls, each
@@ -39,6 +42,7 @@ from scipy.spatial import cKDTree
 
 from . import backends as _backends
 from . import mesh as _mesh
+from .align import apply_transform
 from .errors import MeshError
 
 
@@ -58,6 +62,13 @@ class CompletionRegion:
     seated: float = 1.0
     #: convex hulls ``K`` is made of for this piece
     patches: int = 1
+    #: rigid correction (4 x 4) seating this piece's mirror image on the surface around it
+    seat: list = dataclasses.field(default_factory=lambda: np.eye(4).tolist())
+    #: the motion it was seated by (``SEAT_MODELS``), None when not moved
+    seat_model: object = None
+    #: its rotation (degrees) and the largest displacement of the piece's vertices (input units)
+    seat_rotation_deg: float = 0.0
+    seat_displacement: float = 0.0
 
     def to_dict(self):
         return dataclasses.asdict(self)
@@ -113,7 +124,7 @@ def replaceable_faces(O_V, O_F, real_points, on_break, tau):
     return invented, invented | on_break[nearest]
 
 
-def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, overlap=None, invented_O=None, replaceable_O=None, patch_size=None):
+def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, overlap=None, invented_O=None, replaceable_O=None, patch_size=None, seat=True, surface=None):
     """The hulls ``K`` where the reflection ``R`` fills data missing from ``O``.
 
     Parameters
@@ -140,6 +151,10 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     patch_size : float, optional
         Edge of the grid cells a piece is split into, one convex hull per
         cell (default ``2 * min_height``).
+    seat : bool
+        Seat each piece on the surface around it (:func:`seat_piece`).
+    surface : callable, optional
+        :func:`chrepair.backends.surface_query` of ``O``, when the caller has it.
 
     Returns
     -------
@@ -165,6 +180,7 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     idx, labels = _mesh.face_components(R_F, evidence)
     _, R_areas = _mesh.face_normals_and_areas(R_V, R_F)
     hulls, regions = [], []
+    O_normals = None
     invented_idx, invented_labels = _mesh.face_components(O_F, invented_O)
     for lab in np.unique(labels):
         faces = idx[labels == lab]
@@ -173,13 +189,198 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         seated = float(R_areas[faces][replaceable_O[nearest_face[faces]]].sum()) / max(area, 1e-300)
         if height < min_height or area < min_area or seated < SEATED_SHARE:
             continue
-        piece_hulls = _patch_hulls(O_V, O_F, R_V, R_F, faces, overlap, patch_size, _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels))
+        if seat and O_normals is None:
+            O_normals = _mesh.face_normals_and_areas(O_V, O_F)[0]
+            surface = _backends.surface_query(O_V, O_F) if surface is None else surface
+        T, model = seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, ~replaceable_O[nearest_face], tau, 2.0 * min_height, surface, O_normals) if seat else (np.eye(4), None)
+        piece_V = R_V if model is None else apply_transform(R_V, T)
+        piece_hulls = _patch_hulls(O_V, O_F, piece_V, R_F, faces, overlap, patch_size, _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels))
         if not piece_hulls:
             continue
         hulls += piece_hulls
         hull_volume = float(_backends.manifold_union(piece_hulls).volume())
-        regions.append(CompletionRegion(int(len(faces)), area, height, hull_volume, seated, len(piece_hulls)))
+        rotation = _rotation_deg(T[:3, :3])
+        piece_points = R_V[np.unique(R_F[faces])]
+        shift = float(np.linalg.norm(apply_transform(piece_points, T) - piece_points, axis=1).max())
+        regions.append(CompletionRegion(int(len(faces)), area, height, hull_volume, seated, len(piece_hulls), T.tolist(), model, rotation, shift))
     return hulls, regions
+
+
+def _rotation_deg(R):
+    """Angle of the rotation matrix ``R``, in degrees."""
+    return float(np.degrees(np.arccos(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0))))
+
+
+#: bounds of a piece's seating correction: its rotation (degrees) and the
+#: shift of its ring's centre (``tau`` s)
+SEAT_MAX_DEG = 3.0
+SEAT_MAX_SHIFT = 1.0
+#: fewest ring faces that can seat a piece
+SEAT_MIN_FACES = 30
+#: the motions a piece may be seated by, from the most constrained
+SEAT_MODELS = ("translation", "damped", "rigid")
+#: share of the ring's loss a motion must remove to be kept: a clear fit, not
+#: the fitting of a reconstruction's own small asymmetry
+SEAT_MIN_GAIN = 0.1
+
+
+def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width, surface=None, O_normals=None, iterations=20):
+    """A small rigid correction seating one piece of the mirror image on the real surface around it.
+
+    The aligned mirror image fits the object as a whole; an approximately
+    symmetric object (a face, a posed figure) or a plane a degree off leaves
+    it a little off the real surface where a missing part begins, so the
+    piece stands out of or sinks into the object beyond its rim.  The *ring*
+    — the faces of ``R`` within ``ring_width`` of the piece that lie on
+    original surface (within ``tau`` of a real point, nearest to a face
+    that is not replaceable) — is registered to ``O`` by Tukey-weighted
+    point-to-plane steps (scale ``tau``), and the piece moves with it.
+
+    A ring is a narrow band, so a rotation about it is weakly determined and
+    swings the far end of the piece.  Three motions are fitted — a
+    translation; a rigid motion damped by the piece's own displacement (the
+    mean squared displacement of its vertices costs as much as the ring's
+    weighted mean squared residual); a free rigid motion — and the one whose
+    ring has the lowest Tukey loss is kept if it removes at least
+    ``SEAT_MIN_GAIN`` of the loss, turns the piece by at most
+    ``SEAT_MAX_DEG`` and moves the ring's centre by at most
+    ``SEAT_MAX_SHIFT * tau``.
+
+    Parameters
+    ----------
+    O_V, O_F : arrays
+        The object.
+    R_V, R_F : arrays
+        The aligned reflection.
+    faces : (k,) int
+        The piece's faces of ``R``.
+    d_real_R : (len(R_F),) float
+        Distance of each face of ``R`` to the nearest real input point.
+    on_original : (len(R_F),) bool
+        Faces of ``R`` whose closest face of ``O`` is original surface.
+    tau : float
+        Tukey scale of the residuals and unit of the shift bound.
+    ring_width : float
+        How far from the piece the ring reaches.
+    surface : callable, optional
+        :func:`chrepair.backends.surface_query` of ``O`` (built once per object).
+    O_normals : (len(O_F), 3) float, optional
+        Unit face normals of ``O``, when the caller has them.
+
+    Returns
+    -------
+    T : (4, 4) float
+        Proper rigid transform; the identity when the ring is too small or no
+        motion within the bounds brings it closer.
+    model : str or None
+        Which motion was kept.
+
+    Example
+    -------
+    A box's "mirror image" raised by 0.004: the piece (its right side) is lowered back.
+
+    >>> import manifold3d
+    >>> from chrepair import backends
+    >>> V, F = backends.from_manifold(manifold3d.Manifold.cube([2, 2, 2], True).refine(8))
+    >>> R_V = V + [0, 0, 0.004]
+    >>> C = R_V[F].mean(axis=1)
+    >>> T, model = seat_piece(V, F, R_V, F, np.flatnonzero(C[:, 0] > 0.9), np.zeros(len(F)), C[:, 0] < 0.9, 0.01, 0.5)
+    >>> model, T[:3, 3].round(6).tolist()
+    ('translation', [0.0, 0.0, -0.004])
+    """
+    identity = np.eye(4)
+    C = R_V[R_F].mean(axis=1)
+    candidates = np.flatnonzero((d_real_R <= tau) & on_original)
+    if len(candidates) < SEAT_MIN_FACES:
+        return identity, None
+    near = cKDTree(R_V[np.unique(R_F[faces])]).query(C[candidates], distance_upper_bound=ring_width)[0] <= ring_width
+    ring = candidates[near]
+    if len(ring) < SEAT_MIN_FACES:
+        return identity, None
+    if surface is None:
+        surface = _backends.surface_query(O_V, O_F)
+    O_N = _mesh.face_normals_and_areas(O_V, O_F)[0] if O_normals is None else O_normals
+    _, area = _mesh.face_normals_and_areas(R_V, R_F[ring])
+    P = C[ring]
+    centre = (P * area[:, None]).sum(axis=0) / area.sum()
+    X = R_V[np.unique(R_F[faces])] - centre
+
+    def residuals(T):
+        Q = apply_transform(P, T)
+        q, f = surface(Q)
+        n = O_N[f]
+        return Q, ((Q - q) * n).sum(axis=1), n
+
+    def loss(r):
+        # Tukey's biweight: a residual beyond tau costs what tau costs
+        u = np.minimum((r / tau) ** 2, 1.0)
+        return float((area * (1.0 - (1.0 - u) ** 3)).sum())
+
+    _, r0, _ = residuals(identity)
+    best, best_loss, best_model = identity, (1.0 - SEAT_MIN_GAIN) * loss(r0), None
+    for model in SEAT_MODELS:
+        T = identity
+        for _ in range(iterations):
+            Q, r, n = residuals(T)
+            w = area * np.where(np.abs(r) < tau, (1.0 - (r / tau) ** 2) ** 2, 0.0)
+            if w.sum() <= 0:
+                break
+            J = np.hstack([np.cross(Q - centre, n), n])
+            A = (J * w[:, None]).T @ J
+            b = -(J * w[:, None]).T @ r
+            if model == "translation":
+                A3 = A[3:, 3:] + 1e-9 * max(np.trace(A[3:, 3:]), 1e-300) * np.eye(3)
+                x = np.concatenate([np.zeros(3), np.linalg.solve(A3, b[3:])])
+            else:
+                if model == "damped":
+                    # the cost of the piece's displacement from where the mirror put it
+                    Y = apply_transform(X + centre, T)
+                    D = Y - (X + centre)
+                    weight = w.sum() / len(X)
+                    A = A + weight * _displacement_gram(Y - centre)
+                    b = b - weight * np.concatenate([np.cross(Y - centre, D).sum(axis=0), D.sum(axis=0)])
+                A = A + 1e-9 * max(np.trace(A), 1e-300) * np.eye(6)
+                x = np.linalg.solve(A, b)
+            step = np.eye(4)
+            step[:3, :3] = _rotation(x[:3])
+            step[:3, 3] = centre - step[:3, :3] @ centre + x[3:]
+            T = step @ T
+            if np.linalg.norm(x[:3]) < 1e-7 and np.linalg.norm(x[3:]) < 1e-5 * tau:
+                break
+        angle = _rotation_deg(T[:3, :3])
+        shift = float(np.linalg.norm(apply_transform(centre[None], T)[0] - centre))
+        if angle > SEAT_MAX_DEG or shift > SEAT_MAX_SHIFT * tau:
+            continue
+        candidate_loss = loss(residuals(T)[1])
+        if candidate_loss < best_loss:
+            best, best_loss, best_model = T, candidate_loss, model
+    return best, best_model
+
+
+def _displacement_gram(X):
+    """``J^T J`` of the displacements ``w x X + t`` of the points ``X`` with respect to ``(w, t)``, ``(6, 6)``."""
+    n = len(X)
+    S = X.T @ X  # sum of x x^T
+    s = X.sum(axis=0)
+    G = np.zeros((6, 6))
+    # |w x x|^2 summed: w^T (|x|^2 I - x x^T) w
+    G[:3, :3] = np.trace(S) * np.eye(3) - S
+    # cross terms: (w x x) . t = w . (x x t) -> sum is [s]_x
+    K = np.array([[0, -s[2], s[1]], [s[2], 0, -s[0]], [-s[1], s[0], 0]])
+    G[:3, 3:] = K
+    G[3:, :3] = K.T
+    G[3:, 3:] = n * np.eye(3)
+    return G
+
+
+def _rotation(w):
+    """Rotation matrix of the rotation vector ``w`` (Rodrigues)."""
+    theta = float(np.linalg.norm(w))
+    if theta < 1e-15:
+        return np.eye(3)
+    k = w / theta
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
 
 
 def _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels):
@@ -236,7 +437,7 @@ def _grown(hull, distance):
     return _backends.manifold_hull((P[:, None, :] + corners[None]).reshape(-1, 3))
 
 
-def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None, invented_O=None, replaceable_O=None):
+def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_area, weld_tolerance=None, invented_O=None, replaceable_O=None, seat=True):
     """``(O − K) ∪ (R ∩ K)`` for each aligned reflection ``R`` in turn.
 
     Parameters
@@ -245,7 +446,7 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
         Watertight, outward object.
     reflections : list of (V, F)
         Aligned reflections (outward).
-    real_points, tau, min_height, min_area, invented_O, replaceable_O
+    real_points, tau, min_height, min_area, invented_O, replaceable_O, seat
         See :func:`completion_regions`.
 
     Returns
@@ -270,18 +471,28 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
         all_regions = []
         for k, (R_V, R_F) in enumerate(reflections):
             R = _backends.to_manifold(R_V, R_F, f"reflection {k}")
-            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, invented_O=invented_O, replaceable_O=replaceable_O)
+            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, invented_O=invented_O, replaceable_O=replaceable_O, seat=seat)
             all_regions.append(regions)
             if not hulls:
                 continue
-            # neighbouring hulls share faces; grown a little they overlap in
-            # volume instead, and their union has no coincident inner faces
-            K = _backends.manifold_union([_grown(h, 0.2 * grow) for h in hulls])
-            # R is clipped by a slightly larger K, so the mirrored piece
-            # overlaps the remaining object in a thin shell instead of
-            # sharing K's faces with it (shared faces leave pinched seams).
-            K_big = _backends.manifold_union([_grown(h, grow) for h in hulls])
-            replica = (replica - K) + (R ^ K_big)
+            # the pieces seated by the same correction (the unseated ones: none) are filled together
+            groups = {}
+            start = 0
+            for region in regions:
+                key = tuple(np.asarray(region.seat, float).ravel())
+                groups.setdefault(key, []).extend(hulls[start:start + region.patches])
+                start += region.patches
+            for key, group in groups.items():
+                T = np.asarray(key, float).reshape(4, 4)
+                R_T = R if np.array_equal(T, np.eye(4)) else R.transform(T[:3])
+                # neighbouring hulls share faces; grown a little they overlap in
+                # volume instead, and their union has no coincident inner faces
+                K = _backends.manifold_union([_grown(h, 0.2 * grow) for h in group])
+                # R is clipped by a slightly larger K, so the mirrored piece
+                # overlaps the remaining object in a thin shell instead of
+                # sharing K's faces with it (shared faces leave pinched seams).
+                K_big = _backends.manifold_union([_grown(h, grow) for h in group])
+                replica = (replica - K) + (R_T ^ K_big)
     except MeshError as exc:
         raise UnionError(str(exc)) from None
     import manifold3d

@@ -8,11 +8,12 @@ the object when that face is original surface.
 import manifold3d
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 
-from chrepair import backends, breaks
+from chrepair import backends, breaks, union
 from chrepair import mesh as M
 from chrepair.align import reflect_mesh
-from chrepair.union import completion_regions, compose_replica, replaceable_faces
+from chrepair.union import completion_regions, compose_replica, replaceable_faces, seat_piece
 
 
 def _box(lo, hi):
@@ -147,3 +148,56 @@ def test_a_cut_end_is_restored_and_the_bump_over_original_surface_is_not_mirrore
     assert V[:, 0].max() == pytest.approx(2.0, abs=0.01)
     right_top = V[(V[:, 0] > 0.45) & (V[:, 0] < 1.15)][:, 2].max()
     assert right_top < 1.0 * np.sqrt(1 - (0.45 / 2.0) ** 2) + 0.01  # no bump mirrored onto the right
+
+
+def _cut_ellipsoid_and_its_mirror_image(lift):
+    """The bumped ellipsoid with its right end broken off, and its mirror image across x = 0 raised by ``lift`` tau."""
+    whole = _bumped_ellipsoid()
+    O_V, O_F = backends.from_manifold(whole - _box([1.4, -2, -2], [3, 2, 2]))
+    real, _, face = M.sample_surface(O_V, O_F, 60000, seed=1)
+    on_break = breaks.break_faces(O_V, O_F, tolerance=1e-4 * M.bbox_diagonal(O_V))
+    L = _lengths(O_V)
+    invented, replaceable = replaceable_faces(O_V, O_F, real, on_break[face], L["tau"])
+    R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
+    return whole, (O_V, O_F), (R_V + [0.0, 0.0, lift * L["tau"]], R_F), real, invented, replaceable, L
+
+
+@pytest.mark.parametrize("seat", [True, False])
+def test_a_mirror_image_slightly_off_is_seated_on_the_surface_around_the_missing_end(seat):
+    # the mirror image of an object lies a little off it (a plane a fraction of a degree off, an
+    # approximate symmetry); the restored end is moved with the mirrored surface around it
+    whole, (O_V, O_F), (R_V, R_F), real, invented, replaceable, L = _cut_ellipsoid_and_its_mirror_image(0.4)
+    V, F, regions, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.002 * M.surface_area(O_V, O_F),
+                                       invented_O=invented, replaceable_O=replaceable, seat=seat)
+    backends.to_manifold(V, F)
+    (region,) = regions[0]
+    W_V, W_F = backends.from_manifold(whole)
+    end = V[:, 0] > 1.55
+    _, _, d = backends.closest_on_surface(W_V, W_F, V[end], signed=False)
+    lift = 0.4 * L["tau"]
+    if seat:
+        assert region.seat_model in ("translation", "damped", "rigid") and region.seat_rotation_deg < 0.5
+        assert region.seat_displacement == pytest.approx(lift, rel=0.3)
+        assert d.max() < 0.15 * lift  # on the whole object
+    else:
+        assert region.seat_model is None and d.max() > 0.7 * lift  # where the mirror put it
+
+
+@pytest.mark.parametrize("lift", [2.0, 4.0])
+def test_a_piece_is_never_seated_beyond_its_bounds(lift):
+    # farther than tau from the surface around it, a piece may only be nudged, a proper rotation
+    # within SEAT_MAX_DEG that moves its ring's centre by at most SEAT_MAX_SHIFT tau
+    _, (O_V, O_F), (R_V, R_F), real, invented, replaceable, L = _cut_ellipsoid_and_its_mirror_image(lift)
+    C = R_V[R_F].mean(axis=1)
+    d_real = cKDTree(real).query(C)[0]
+    _, nearest, _ = backends.closest_on_surface(O_V, O_F, C, signed=False)
+    piece = np.flatnonzero(C[:, 0] > 1.45)
+    T, _ = seat_piece(O_V, O_F, R_V, R_F, piece, d_real, ~replaceable[nearest], L["tau"], 2 * L["min_height"])
+    assert np.linalg.det(T[:3, :3]) == pytest.approx(1.0, abs=1e-12)
+    assert np.degrees(np.arccos(np.clip((np.trace(T[:3, :3]) - 1) / 2, -1, 1))) <= union.SEAT_MAX_DEG
+    ring = (C[:, 0] > 1.45 - 2 * L["min_height"]) & (C[:, 0] < 1.4) & (d_real <= L["tau"])
+    centre = C[ring].mean(axis=0)
+    assert np.linalg.norm(T[:3, :3] @ centre + T[:3, 3] - centre) <= 1.05 * union.SEAT_MAX_SHIFT * L["tau"]
+    # a ring too small to tell where the piece sits: it stays
+    T, model = seat_piece(O_V, O_F, R_V, R_F, piece, np.zeros(len(R_F)), np.arange(len(R_F)) < union.SEAT_MIN_FACES - 1, L["tau"], 2 * L["min_height"])
+    assert model is None and np.array_equal(T, np.eye(4))
