@@ -79,6 +79,67 @@ def cut_halfspace(V, F, normal, share):
     return (*_backends.from_manifold(out), region)
 
 
+def cut_rough(V, F, normal, share, amplitude=0.005, seed=0, resolution=96):
+    """Break off ``share`` of the surface along a rough fracture instead of a plane.
+
+    The cut of :func:`cut_halfspace`, made by a slab whose near face is
+    displaced along ``normal`` by a smooth random relief (a sum of 12 plane
+    waves of wavelengths around a sixth of the diagonal, RMS ``amplitude``
+    diagonals), as a scanned stone or ceramic fracture is rough where a saw
+    cut is flat.  The mesh must be closed (a boolean cut).
+
+    Returns
+    -------
+    V, F : arrays
+        The broken mesh.
+    region : dict
+        The plane cut's region (the fracture lies within a few ``amplitude``
+        of it).
+
+    Example
+    -------
+    An ellipsoid broken flat has a break surface; broken rough, none is found:
+
+    >>> import trimesh
+    >>> from chrepair import breaks
+    >>> egg = trimesh.creation.icosphere(subdivisions=4)
+    >>> egg.vertices *= [1.0, 0.8, 0.6]
+    >>> Vc, Fc, _ = cut_halfspace(egg.vertices, egg.faces, [0, 0, 1.0], 0.3)
+    >>> bool(breaks.break_faces(Vc, Fc).any())
+    True
+    >>> Vb, Fb, region = cut_rough(egg.vertices, egg.faces, [0, 0, 1.0], 0.3, resolution=32)
+    >>> bool(breaks.break_faces(Vb, Fb).any())
+    False
+    """
+    import manifold3d
+
+    n, c = halfspace_region(V, F, normal, share)
+    region = {"type": "halfspace", "normal": n.tolist(), "offset": c, "rough": float(amplitude)}
+    diag = _mesh.bbox_diagonal(V)
+    m = _backends.to_manifold(V, F)
+    u = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
+    u /= np.linalg.norm(u)
+    w = np.cross(n, u)
+    size = 2.0 * diag
+    slab = manifold3d.Manifold.cube([size, size, size], True).refine(resolution).to_mesh()
+    P = np.asarray(slab.vert_properties, float)[:, :3]
+    rng = np.random.default_rng(seed)
+    k = rng.normal(size=(12, 2)) * 6.0 / diag
+    phase = rng.uniform(0, 2 * np.pi, 12)
+    weight = rng.normal(size=12)
+    relief = np.sin(P[:, :2] @ k.T + phase) @ weight / np.sqrt(12)
+    depth = P[:, 2] + 0.5 * size  # 0 on the slab's near face
+    along = depth + amplitude * diag * relief * np.clip(1.0 - 4.0 * depth / size, 0.0, 1.0)
+    center = 0.5 * (V.min(axis=0) + V.max(axis=0))
+    base = center + (c - center @ n) * n
+    Q = base + P[:, :1] * u + P[:, 1:2] * w + along[:, None] * n
+    tri = np.asarray(slab.tri_verts, np.int64)
+    if np.linalg.det(np.stack([u, w, n], axis=1)) < 0:
+        tri = tri[:, ::-1]
+    cutter = _backends.to_manifold(Q, tri, "rough cutter")
+    return (*_backends.from_manifold(m - cutter), region)
+
+
 def cut_spheres(V, F, centers, shares):
     """Remove balls around ``centers``, each holding its ``shares`` of the surface."""
     import manifold3d

@@ -419,6 +419,14 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
             f"the mirror image adds nothing the input lacks; {run.report.areas['added'] / run.report.areas['replica']:.1%} of the replica's surface "
             "is Poisson's surface closing the input's holes, not restored by symmetry"
         )
+    left_out = [r for rs in run.report.union.get("not_seated", []) for r in rs]
+    if left_out:
+        share = sum(r["area"] for r in left_out) / _mesh.surface_area(O_V, O_F)
+        run.report.warnings.append(
+            f"the mirror image stands out of the input over {share:.1%} of its surface (up to {max(r['height'] for r in left_out) * scale:.3g} mm) "
+            "where the input's surface is not a break face: left as the input — the object's own asymmetry, or a rough fracture "
+            "face, which chrepair does not recognise as a break (only flat and spherical ones)"
+        )
     twins = run.report.union.get("mirror_twins", 0)
     if twins:
         run.report.warnings.append(

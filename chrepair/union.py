@@ -124,7 +124,7 @@ def replaceable_faces(O_V, O_F, real_points, on_break, tau):
     return invented, invented | on_break[nearest]
 
 
-def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, overlap=None, invented_O=None, replaceable_O=None, patch_size=None, seat=True, surface=None):
+def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, overlap=None, invented_O=None, replaceable_O=None, patch_size=None, seat=True, surface=None, not_seated=None):
     """The hulls ``K`` where the reflection ``R`` fills data missing from ``O``.
 
     Parameters
@@ -155,6 +155,12 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         Seat each piece on the surface around it (:func:`seat_piece`).
     surface : callable, optional
         :func:`chrepair.backends.surface_query` of ``O``, when the caller has it.
+    not_seated : list, optional
+        Receives a :class:`CompletionRegion` (``patches = 0``) for each piece
+        of evidence high and large enough that is left out because it is not
+        seated: the mirror image standing out over original surface (the
+        object's asymmetry, or a break the input's surface does not show as
+        one).
 
     Returns
     -------
@@ -188,6 +194,8 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         height = float(d_real_R[faces].max())
         seated = float(R_areas[faces][replaceable_O[nearest_face[faces]]].sum()) / max(area, 1e-300)
         if height < min_height or area < min_area or seated < SEATED_SHARE:
+            if not_seated is not None and height >= min_height and area >= min_area:
+                not_seated.append(CompletionRegion(int(len(faces)), area, height, 0.0, seated, 0))
             continue
         if seat and O_normals is None:
             O_normals = _mesh.face_normals_and_areas(O_V, O_F)[0]
@@ -456,7 +464,9 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
     regions : list of list of CompletionRegion
         Per reflection.
     info : dict
-        Clean-up done on the boolean result.
+        Clean-up done on the boolean result, and per reflection the pieces of
+        evidence left out as not seated (``not_seated``: dicts of
+        :class:`CompletionRegion`).
 
     Raises
     ------
@@ -468,10 +478,12 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
     grow = 0.1 * tau
     try:
         replica = _backends.to_manifold(O_V, O_F, "merged mesh")
-        all_regions = []
+        all_regions, not_seated = [], []
         for k, (R_V, R_F) in enumerate(reflections):
             R = _backends.to_manifold(R_V, R_F, f"reflection {k}")
-            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, invented_O=invented_O, replaceable_O=replaceable_O, seat=seat)
+            left_out = []
+            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, invented_O=invented_O, replaceable_O=replaceable_O, seat=seat, not_seated=left_out)
+            not_seated.append([r.to_dict() for r in left_out])
             all_regions.append(regions)
             if not hulls:
                 continue
@@ -514,4 +526,5 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
     # 1e-6 of the diagonal towards its own faces, so welding keeps the
     # manifold's topology.
     V, F, pinched = _mesh.separate_coincident_vertices(V, F, 1e-6 * _mesh.bbox_diagonal(O_V))
-    return V, F, all_regions, {"sliver_shells_removed": dropped, "weld_tolerance": weld_tolerance, "pinched_vertices_separated": int(pinched)}
+    return V, F, all_regions, {"sliver_shells_removed": dropped, "weld_tolerance": weld_tolerance, "pinched_vertices_separated": int(pinched),
+                               "not_seated": not_seated}

@@ -217,6 +217,32 @@ def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_pat
     assert (d <= 0.0025 * diag).mean() > 0.97
 
 
+def test_a_rough_fracture_is_not_taken_for_a_break_and_the_report_says_what_was_left_out(mesh_path, tmp_path, reference_planes):
+    # only flat and spherical break faces are recognised: over a rough one the mirror image stands
+    # out of original-looking surface and is not added, and the user is told how much
+    V, F = load_mesh(mesh_path("spot.obj"))
+    ref = np.asarray(reference_planes["spot.obj"]["normal"])
+    direction = ref * np.cos(np.radians(20)) + np.array([1.0, 0, 0]) * np.sin(np.radians(20))
+    Vc, Fc, _ = damage.cut_rough(V, F, direction, 0.25)
+    src = tmp_path / "spot-broken.ply"
+    trimesh.Trimesh(Vc, Fc).export(src)
+    # its reflections landing on the fracture count against the plane (it is no known cap): forced,
+    # as the repair would be were the score above min_score
+    report = repair([src], None, RepairOptions(force=True))
+    left_out = [r for rs in report.union["not_seated"] for r in rs]
+    share = sum(r["area"] for r in left_out) / M.surface_area(Vc, Fc)
+    assert share > 0.15 and max(r["seated"] for r in left_out) < 0.25
+    (warning,) = [w for w in report.warnings if "stands out of the input" in w]
+    assert f"{share:.1%}" in warning and "rough fracture" in warning
+    # the same break made flat is restored, with nothing left out
+    Vp, Fp, _ = damage.cut_halfspace(V, F, direction, 0.25)
+    flat = tmp_path / "spot-cut.ply"
+    trimesh.Trimesh(Vp, Fp).export(flat)
+    report = repair([flat], None, RepairOptions())
+    assert report.union["not_seated"] == [[]] and any(report.regions)
+    assert not [w for w in report.warnings if "stands out of the input" in w]
+
+
 def test_no_symmetry_found_writes_no_replica(tmp_path):
     src = tmp_path / "sphere.stl"
     trimesh.creation.icosphere(subdivisions=4).export(src)
