@@ -20,8 +20,9 @@ the input lacks:
   a Poisson cap is no evidence of the original surface);
 - a connected piece of ``S`` counts only when it is *seated* on replaceable
   surface (at least ``SEATED_SHARE``, a quarter, of its area has its closest
-  point of ``O`` there): a mirror image bulging out over original surface is
-  asymmetry of the object (a plinth, hair, a raised arm), not missing data;
+  point of ``O``, or the first point of ``O`` beneath it, there): a mirror
+  image bulging out over original surface is asymmetry of the object (a
+  plinth, hair, a raised arm), not missing data;
 - pieces that are thin (height < ``min_height``) or small are dropped too;
 - each remaining piece is seated (:func:`seat_piece`): a small rigid motion,
   fitted on the mirrored surface around it that lies on original surface,
@@ -184,15 +185,22 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     # the mirror image of invented surface (a Poisson bridge or cap) is no evidence of the original
     evidence = (d_real_R > tau) & ((sd_O > 0) | invented_O[nearest_face]) & ~invented_O
     idx, labels = _mesh.face_components(R_F, evidence)
-    _, R_areas = _mesh.face_normals_and_areas(R_V, R_F)
+    R_normals, R_areas = _mesh.face_normals_and_areas(R_V, R_F)
+    # what a piece of evidence covers: its closest point of O, or the first point of O beneath it
+    # (along its inward normal) -- over a deep dent (a ball-shaped break) the restored surface is
+    # closer to the rim than to the dent's floor it covers
+    over_replaceable = replaceable_O[nearest_face]
+    if len(idx):
+        _, beneath = _backends.first_hits(O_V, O_F, R_centroids, -R_normals)
+        over_replaceable = over_replaceable | ((beneath >= 0) & replaceable_O[np.maximum(beneath, 0)])
     hulls, regions = [], []
-    O_normals = None
+    O_normals = ring_faces = None
     invented_idx, invented_labels = _mesh.face_components(O_F, invented_O)
     for lab in np.unique(labels):
         faces = idx[labels == lab]
         area = float(R_areas[faces].sum())
         height = float(d_real_R[faces].max())
-        seated = float(R_areas[faces][replaceable_O[nearest_face[faces]]].sum()) / max(area, 1e-300)
+        seated = float(R_areas[faces][over_replaceable[faces]].sum()) / max(area, 1e-300)
         if height < min_height or area < min_area or seated < SEATED_SHARE:
             if not_seated is not None and height >= min_height and area >= min_area:
                 not_seated.append(CompletionRegion(int(len(faces)), area, height, 0.0, seated, 0))
@@ -200,7 +208,12 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         if seat and O_normals is None:
             O_normals = _mesh.face_normals_and_areas(O_V, O_F)[0]
             surface = _backends.surface_query(O_V, O_F) if surface is None else surface
-        T, model = seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, ~replaceable_O[nearest_face], tau, 2.0 * min_height, surface, O_normals) if seat else (np.eye(4), None)
+        if seat and ring_faces is None:
+            # the ring lies on original surface, clear of the break's rim by tau: a mirrored face
+            # hovering over the rim would be fitted onto the rim
+            rim = cKDTree(O_V[O_F[replaceable_O]].mean(axis=1)).query(R_centroids, distance_upper_bound=tau)[0] <= tau if replaceable_O.any() else np.zeros(len(R_F), bool)
+            ring_faces = ~over_replaceable & ~rim
+        T, model = seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, ring_faces, tau, 2.0 * min_height, surface, O_normals, ~replaceable_O) if seat else (np.eye(4), None)
         piece_V = R_V if model is None else apply_transform(R_V, T)
         piece_hulls = _patch_hulls(O_V, O_F, piece_V, R_F, faces, overlap, patch_size, _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels))
         if not piece_hulls:
@@ -225,14 +238,18 @@ SEAT_MAX_DEG = 3.0
 SEAT_MAX_SHIFT = 1.0
 #: fewest ring faces that can seat a piece
 SEAT_MIN_FACES = 30
-#: the motions a piece may be seated by, from the most constrained
-SEAT_MODELS = ("translation", "damped", "rigid")
+#: the motions a piece may be seated by ("rigid", a free rigid motion, can be
+#: added: on a narrow ring it overfits, docs/repair.md §5)
+SEAT_MODELS = ("translation", "damped")
 #: share of the ring's loss a motion must remove to be kept: a clear fit, not
 #: the fitting of a reconstruction's own small asymmetry
 SEAT_MIN_GAIN = 0.1
+#: a ring closer than this (RMS residual, ``tau`` s) already fits: an exactly
+#: symmetric object's mirror image is left exactly where the mirror puts it
+SEAT_MIN_RESIDUAL = 0.05
 
 
-def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width, surface=None, O_normals=None, iterations=20):
+def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width, surface=None, O_normals=None, O_original=None, iterations=20):
     """A small rigid correction seating one piece of the mirror image on the real surface around it.
 
     The aligned mirror image fits the object as a whole; an approximately
@@ -240,19 +257,20 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
     it a little off the real surface where a missing part begins, so the
     piece stands out of or sinks into the object beyond its rim.  The *ring*
     — the faces of ``R`` within ``ring_width`` of the piece that lie on
-    original surface (within ``tau`` of a real point, nearest to a face
-    that is not replaceable) — is registered to ``O`` by Tukey-weighted
+    original surface (within ``tau`` of a real point, and ``on_original``) —
+    is registered to the original faces of ``O`` by Tukey-weighted
     point-to-plane steps (scale ``tau``), and the piece moves with it.
 
     A ring is a narrow band, so a rotation about it is weakly determined and
-    swings the far end of the piece.  Three motions are fitted — a
-    translation; a rigid motion damped by the piece's own displacement (the
-    mean squared displacement of its vertices costs as much as the ring's
-    weighted mean squared residual); a free rigid motion — and the one whose
+    swings the far end of the piece: no free rotation is fitted.  Two
+    motions are — a translation, and a rigid motion damped by the piece's
+    own displacement (the mean squared displacement of its vertices costs as
+    much as the ring's weighted mean squared residual) — and the one whose
     ring has the lowest Tukey loss is kept if it removes at least
     ``SEAT_MIN_GAIN`` of the loss, turns the piece by at most
     ``SEAT_MAX_DEG`` and moves the ring's centre by at most
-    ``SEAT_MAX_SHIFT * tau``.
+    ``SEAT_MAX_SHIFT * tau``.  A ring already within ``SEAT_MIN_RESIDUAL``
+    tau of the surface (RMS) is not moved.
 
     Parameters
     ----------
@@ -265,7 +283,9 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
     d_real_R : (len(R_F),) float
         Distance of each face of ``R`` to the nearest real input point.
     on_original : (len(R_F),) bool
-        Faces of ``R`` whose closest face of ``O`` is original surface.
+        Faces of ``R`` over original surface of ``O`` (in :func:`completion_regions`:
+        neither their closest point nor the point beneath them on a
+        replaceable face, and farther than ``tau`` from every one).
     tau : float
         Tukey scale of the residuals and unit of the shift bound.
     ring_width : float
@@ -274,6 +294,10 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
         :func:`chrepair.backends.surface_query` of ``O`` (built once per object).
     O_normals : (len(O_F), 3) float, optional
         Unit face normals of ``O``, when the caller has them.
+    O_original : (len(O_F),) bool, optional
+        Faces of ``O`` that are original surface (default: all); a ring face
+        whose closest point falls elsewhere (on the break it borders) counts
+        for nothing in that step.
 
     Returns
     -------
@@ -317,7 +341,10 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
         Q = apply_transform(P, T)
         q, f = surface(Q)
         n = O_N[f]
-        return Q, ((Q - q) * n).sum(axis=1), n
+        r = ((Q - q) * n).sum(axis=1)
+        if O_original is not None:
+            r = np.where(O_original[f], r, 2.0 * tau)  # beyond the Tukey scale: no weight, the full loss
+        return Q, r, n
 
     def loss(r):
         # Tukey's biweight: a residual beyond tau costs what tau costs
@@ -325,6 +352,8 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
         return float((area * (1.0 - (1.0 - u) ** 3)).sum())
 
     _, r0, _ = residuals(identity)
+    if np.sqrt((area * r0 * r0).sum() / area.sum()) < SEAT_MIN_RESIDUAL * tau:
+        return identity, None
     best, best_loss, best_model = identity, (1.0 - SEAT_MIN_GAIN) * loss(r0), None
     for model in SEAT_MODELS:
         T = identity

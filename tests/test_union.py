@@ -201,3 +201,23 @@ def test_a_piece_is_never_seated_beyond_its_bounds(lift):
     # a ring too small to tell where the piece sits: it stays
     T, model = seat_piece(O_V, O_F, R_V, R_F, piece, np.zeros(len(R_F)), np.arange(len(R_F)) < union.SEAT_MIN_FACES - 1, L["tau"], 2 * L["min_height"])
     assert model is None and np.array_equal(T, np.eye(4))
+
+
+def test_a_deep_dent_is_restored_whole():
+    # a ball-shaped break: its mirror image is nearer the dent's rim (original surface) than the
+    # dent's floor it covers, so it is seated by what lies beneath it along its inward normal
+    body = manifold3d.Manifold.sphere(1.0, 96).scale([2.0, 1.0, 1.0])
+    O_V, O_F = backends.from_manifold(body - manifold3d.Manifold.sphere(0.6, 96).translate([1.0, 0.0, 0.85]))
+    real, _, face = M.sample_surface(O_V, O_F, 60000, seed=1)
+    on_break = breaks.break_faces(O_V, O_F, tolerance=1e-4 * M.bbox_diagonal(O_V))
+    L = _lengths(O_V)
+    invented, replaceable = replaceable_faces(O_V, O_F, real, on_break[face], L["tau"])
+    R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
+    V, F, regions, info = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.002 * M.surface_area(O_V, O_F),
+                                          invented_O=invented, replaceable_O=replaceable)
+    backends.to_manifold(V, F)
+    (region,) = regions[0]
+    assert region.seated > 0.9 and info["not_seated"] == [[]]
+    assert M.signed_volume(V, F) == pytest.approx(body.volume(), rel=1e-5)
+    # exactly symmetric: the mirror image is not moved
+    assert region.seat_model is None
