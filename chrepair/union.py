@@ -285,7 +285,8 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
     on_original : (len(R_F),) bool
         Faces of ``R`` over original surface of ``O`` (in :func:`completion_regions`:
         neither their closest point nor the point beneath them on a
-        replaceable face, and farther than ``tau`` from every one).
+        replaceable face, and farther than ``tau`` from every replaceable
+        face's centroid).
     tau : float
         Tukey scale of the residuals and unit of the shift bound.
     ring_width : float
