@@ -153,7 +153,7 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
     plain = reg.evaluate_registration(source, target, scales[-1] * diag, np.eye(4))
     R, t = T[:3, :3], T[:3, 3]
     det = float(np.linalg.det(R))
-    angle = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2))))
+    angle = rotation_deg(R)
     S = reflection_matrix(n, d)
     M = T @ S
     pn, pd = mirror_plane_of(M[:3, :3], M[:3, 3])
@@ -186,6 +186,11 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
         reason=reason,
         plain_fitness=float(plain.fitness),
     )
+
+
+def rotation_deg(R):
+    """Angle of the rotation matrix ``R`` (3 x 3), in degrees."""
+    return math.degrees(math.acos(max(-1.0, min(1.0, (float(np.trace(R)) - 1) / 2))))
 
 
 def apply_transform(V, T):

@@ -115,22 +115,6 @@ def _raycasting_scene(V, F):
     return scene
 
 
-def surface_query(V, F):
-    """A function ``Q -> (points, faces)``: the closest points of ``(k, 3)`` queries on ``(V, F)`` and their faces.
-
-    The scene is built once, for many queries on one surface.
-    """
-    import open3d as o3d
-
-    scene = _raycasting_scene(V, F)
-
-    def closest(Q):
-        ans = scene.compute_closest_points(o3d.core.Tensor(np.ascontiguousarray(Q, np.float32)))
-        return ans["points"].numpy().astype(np.float64), ans["primitive_ids"].numpy().astype(np.int64)
-
-    return closest
-
-
 def ray_hits(V, F, origins, directions):
     """Distance along each ray to the first hit on ``(V, F)`` (``inf`` where none), ``(k,) float``."""
     return first_hits(V, F, origins, directions)[0]
@@ -155,6 +139,54 @@ def decimate(V, F, reduction):
     return _mesh.clean(Vd.astype(np.float64), Fd.astype(np.int64))
 
 
+class SurfaceQueries:
+    """Closest points, inside tests and ray hits on one surface, its open3d scene built once.
+
+    For many queries on the same surface (a scene costs about 0.2 s at 350k
+    faces); :func:`closest_on_surface` and :func:`first_hits` build one per call.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box()
+    >>> surface = SurfaceQueries(box.vertices, box.faces)
+    >>> _, _, d = surface.closest(np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0]]))
+    >>> d.round(3).tolist()   # signed: negative inside
+    [-0.5, 1.5]
+    >>> t, _ = surface.first_hits(np.array([[2.0, 0, 0]]), np.array([[-1.0, 0, 0]]))
+    >>> t.round(3).tolist()
+    [1.5]
+    """
+
+    def __init__(self, V, F):
+        self._scene = _raycasting_scene(V, F)
+
+    def closest(self, Q, signed=True):
+        """Exact closest points of ``Q``: see :func:`closest_on_surface`."""
+        import open3d as o3d
+
+        q = o3d.core.Tensor(np.ascontiguousarray(Q, np.float32))
+        ans = self._scene.compute_closest_points(q)
+        points = ans["points"].numpy().astype(np.float64)
+        face = ans["primitive_ids"].numpy().astype(np.int64)
+        dist = np.linalg.norm(points - np.asarray(Q, float), axis=1)
+        if signed:
+            # a ray-parity occupancy test decides the sign; it is robust on closed meshes
+            occ = self._scene.compute_occupancy(q, nsamples=3).numpy() > 0.5
+            dist = np.where(occ, -dist, dist)
+        return points, face, dist
+
+    def first_hits(self, origins, directions):
+        """The first face each ray hits: see :func:`first_hits`."""
+        import open3d as o3d
+
+        rays = np.concatenate([origins, directions], axis=1).astype(np.float32)
+        hit = self._scene.cast_rays(o3d.core.Tensor(rays))
+        t = hit["t_hit"].numpy().astype(np.float64)
+        face = hit["primitive_ids"].numpy().astype(np.int64)
+        return t, np.where(np.isfinite(t), face, -1)
+
+
 def first_hits(V, F, origins, directions):
     """The first face each ray hits on ``(V, F)`` and the distance to it.
 
@@ -165,13 +197,7 @@ def first_hits(V, F, origins, directions):
     face : (k,) int
         ``-1`` where the ray hits nothing.
     """
-    import open3d as o3d
-
-    rays = np.concatenate([origins, directions], axis=1).astype(np.float32)
-    hit = _raycasting_scene(V, F).cast_rays(o3d.core.Tensor(rays))
-    t = hit["t_hit"].numpy().astype(np.float64)
-    face = hit["primitive_ids"].numpy().astype(np.int64)
-    return t, np.where(np.isfinite(t), face, -1)
+    return SurfaceQueries(V, F).first_hits(origins, directions)
 
 
 def closest_on_surface(V, F, Q, signed=True):
@@ -194,19 +220,7 @@ def closest_on_surface(V, F, Q, signed=True):
     distance : (k,) float
         Unsigned distance, or signed when ``signed``.
     """
-    import open3d as o3d
-
-    scene = _raycasting_scene(V, F)
-    q = o3d.core.Tensor(np.ascontiguousarray(Q, np.float32))
-    ans = scene.compute_closest_points(q)
-    points = ans["points"].numpy().astype(np.float64)
-    face = ans["primitive_ids"].numpy().astype(np.int64)
-    dist = np.linalg.norm(points - np.asarray(Q, float), axis=1)
-    if signed:
-        # a ray-parity occupancy test decides the sign; it is robust on closed meshes
-        occ = scene.compute_occupancy(q, nsamples=3).numpy() > 0.5
-        dist = np.where(occ, -dist, dist)
-    return points, face, dist
+    return SurfaceQueries(V, F).closest(Q, signed)
 
 
 def manifold_hull(points):

@@ -10,6 +10,7 @@ import numpy as np
 
 from . import backends as _backends
 from . import mesh as _mesh
+from .planes import in_plane_axes
 
 
 def tilted(normal, degrees, seed=None):
@@ -117,9 +118,7 @@ def cut_rough(V, F, normal, share, amplitude=0.005, seed=0, resolution=96):
     region = {"type": "halfspace", "normal": n.tolist(), "offset": c, "rough": float(amplitude)}
     diag = _mesh.bbox_diagonal(V)
     m = _backends.to_manifold(V, F)
-    u = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
-    u /= np.linalg.norm(u)
-    w = np.cross(n, u)
+    u, w = in_plane_axes(n)
     size = 2.0 * diag
     slab = manifold3d.Manifold.cube([size, size, size], True).refine(resolution).to_mesh()
     P = np.asarray(slab.vert_properties, float)[:, :3]

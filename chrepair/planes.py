@@ -74,6 +74,20 @@ def mirror_plane_of(A, b):
     return n, float(-0.5 * n @ b)
 
 
+def in_plane_axes(n):
+    """Two unit vectors ``(t1, t2)`` spanning the plane of normal ``n`` (unit), ``t2 = n x t1``.
+
+    Example
+    -------
+    >>> t1, t2 = in_plane_axes(np.array([0.0, 0.0, 1.0]))
+    >>> t1.tolist(), t2.tolist()
+    ([0.0, 1.0, 0.0], [-1.0, 0.0, 0.0])
+    """
+    t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
+    t1 /= np.linalg.norm(t1)
+    return t1, np.cross(n, t1)
+
+
 def plane_angle_deg(n1, n2):
     """Angle between two planes' normals in degrees, ignoring orientation."""
     c = abs(float(np.dot(n1, n2)) / (np.linalg.norm(n1) * np.linalg.norm(n2)))

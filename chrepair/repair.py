@@ -421,7 +421,7 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
         )
     left_out = [r for rs in run.report.union.get("not_seated", []) for r in rs]
     if left_out:
-        share = sum(r["area"] for r in left_out) / _mesh.surface_area(O_V, O_F)
+        share = sum(r["area"] for r in left_out) * scale**2 / run.report.areas["merged"]
         run.report.warnings.append(
             f"the mirror image stands out of the input over {share:.1%} of its surface (up to {max(r['height'] for r in left_out) * scale:.3g} mm) "
             "where the input's surface is not a break face: left as the input — the object's own asymmetry, or a rough fracture "

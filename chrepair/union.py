@@ -43,7 +43,7 @@ from scipy.spatial import cKDTree
 
 from . import backends as _backends
 from . import mesh as _mesh
-from .align import apply_transform
+from .align import apply_transform, rotation_deg
 from .errors import MeshError
 
 
@@ -154,8 +154,9 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         cell (default ``2 * min_height``).
     seat : bool
         Seat each piece on the surface around it (:func:`seat_piece`).
-    surface : callable, optional
-        :func:`chrepair.backends.surface_query` of ``O``, when the caller has it.
+    surface : chrepair.backends.SurfaceQueries, optional
+        Of ``O``, when the caller has it (every closest point, inside test and
+        ray on ``O`` is asked of it).
     not_seated : list, optional
         Receives a :class:`CompletionRegion` (``patches = 0``) for each piece
         of evidence high and large enough that is left out because it is not
@@ -179,9 +180,11 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         patch_size = 2.0 * min_height
     if len(R_F) != len(O_F):
         raise ValueError(f"completion_regions: the reflection must be the mirror image of the object face for face ({len(R_F)} faces, the object {len(O_F)})")
+    if surface is None:
+        surface = _backends.SurfaceQueries(O_V, O_F)
     R_centroids = R_V[R_F].mean(axis=1)
     d_real_R = real_tree.query(R_centroids)[0]
-    _, nearest_face, sd_O = _backends.closest_on_surface(O_V, O_F, R_centroids, signed=True)
+    _, nearest_face, sd_O = surface.closest(R_centroids, signed=True)
     # the mirror image of invented surface (a Poisson bridge or cap) is no evidence of the original
     evidence = (d_real_R > tau) & ((sd_O > 0) | invented_O[nearest_face]) & ~invented_O
     idx, labels = _mesh.face_components(R_F, evidence)
@@ -191,7 +194,7 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     # closer to the rim than to the dent's floor it covers
     over_replaceable = replaceable_O[nearest_face]
     if len(idx):
-        _, beneath = _backends.first_hits(O_V, O_F, R_centroids, -R_normals)
+        _, beneath = surface.first_hits(R_centroids, -R_normals)
         over_replaceable = over_replaceable | ((beneath >= 0) & replaceable_O[np.maximum(beneath, 0)])
     hulls, regions = [], []
     O_normals = ring_faces = None
@@ -207,7 +210,6 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
             continue
         if seat and O_normals is None:
             O_normals = _mesh.face_normals_and_areas(O_V, O_F)[0]
-            surface = _backends.surface_query(O_V, O_F) if surface is None else surface
         if seat and ring_faces is None:
             # the ring lies on original surface, clear of the break's rim by tau: a mirrored face
             # hovering over the rim would be fitted onto the rim
@@ -215,21 +217,16 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
             ring_faces = ~over_replaceable & ~rim
         T, model = seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, ring_faces, tau, 2.0 * min_height, surface, O_normals, ~replaceable_O) if seat else (np.eye(4), None)
         piece_V = R_V if model is None else apply_transform(R_V, T)
-        piece_hulls = _patch_hulls(O_V, O_F, piece_V, R_F, faces, overlap, patch_size, _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels))
+        piece_hulls = _patch_hulls(surface, O_V, O_F, piece_V, R_F, faces, overlap, patch_size, _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels))
         if not piece_hulls:
             continue
         hulls += piece_hulls
         hull_volume = float(_backends.manifold_union(piece_hulls).volume())
-        rotation = _rotation_deg(T[:3, :3])
+        rotation = rotation_deg(T[:3, :3])
         piece_points = R_V[np.unique(R_F[faces])]
         shift = float(np.linalg.norm(apply_transform(piece_points, T) - piece_points, axis=1).max())
         regions.append(CompletionRegion(int(len(faces)), area, height, hull_volume, seated, len(piece_hulls), T.tolist(), model, rotation, shift))
     return hulls, regions
-
-
-def _rotation_deg(R):
-    """Angle of the rotation matrix ``R``, in degrees."""
-    return float(np.degrees(np.arccos(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0))))
 
 
 #: bounds of a piece's seating correction: its rotation (degrees) and the
@@ -291,8 +288,8 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
         Tukey scale of the residuals and unit of the shift bound.
     ring_width : float
         How far from the piece the ring reaches.
-    surface : callable, optional
-        :func:`chrepair.backends.surface_query` of ``O`` (built once per object).
+    surface : chrepair.backends.SurfaceQueries, optional
+        Of ``O`` (built once per object).
     O_normals : (len(O_F), 3) float, optional
         Unit face normals of ``O``, when the caller has them.
     O_original : (len(O_F),) bool, optional
@@ -331,7 +328,7 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
     if len(ring) < SEAT_MIN_FACES:
         return identity, None
     if surface is None:
-        surface = _backends.surface_query(O_V, O_F)
+        surface = _backends.SurfaceQueries(O_V, O_F)
     O_N = _mesh.face_normals_and_areas(O_V, O_F)[0] if O_normals is None else O_normals
     _, area = _mesh.face_normals_and_areas(R_V, R_F[ring])
     P = C[ring]
@@ -340,7 +337,7 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
 
     def residuals(T):
         Q = apply_transform(P, T)
-        q, f = surface(Q)
+        q, f, _ = surface.closest(Q, signed=False)
         n = O_N[f]
         r = ((Q - q) * n).sum(axis=1)
         if O_original is not None:
@@ -385,7 +382,7 @@ def seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, on_original, tau, ring_width
             T = step @ T
             if np.linalg.norm(x[:3]) < 1e-7 and np.linalg.norm(x[3:]) < 1e-5 * tau:
                 break
-        angle = _rotation_deg(T[:3, :3])
+        angle = rotation_deg(T[:3, :3])
         shift = float(np.linalg.norm(apply_transform(centre[None], T)[0] - centre))
         if angle > SEAT_MAX_DEG or shift > SEAT_MAX_SHIFT * tau:
             continue
@@ -431,7 +428,7 @@ def _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels
     return invented_idx[np.isin(invented_labels, cap_labels)]
 
 
-def _patch_hulls(O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_faces):
+def _patch_hulls(surface, O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_faces):
     """Convex hulls filling the space between one piece of evidence and ``O``, a hull per grid cell.
 
     The faces of the piece are grouped by the grid cell (edge
@@ -447,7 +444,7 @@ def _patch_hulls(O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_faces):
     _, group = _mesh.unique_rows(np.floor(C / patch_size).astype(np.int64), return_inverse=True)
     verts, corner = np.unique(R_F[faces], return_inverse=True)
     corner = corner.reshape(-1, 3)
-    closest, _, _ = _backends.closest_on_surface(O_V, O_F, R_V[verts], signed=False)
+    closest, _, _ = surface.closest(R_V[verts], signed=False)
     step = closest - R_V[verts]
     length = np.linalg.norm(step, axis=1, keepdims=True)
     below = closest + overlap * step / np.maximum(length, 1e-300)
@@ -508,11 +505,12 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
     grow = 0.1 * tau
     try:
         replica = _backends.to_manifold(O_V, O_F, "merged mesh")
+        surface = _backends.SurfaceQueries(O_V, O_F)
         all_regions, not_seated = [], []
         for k, (R_V, R_F) in enumerate(reflections):
             R = _backends.to_manifold(R_V, R_F, f"reflection {k}")
             left_out = []
-            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, invented_O=invented_O, replaceable_O=replaceable_O, seat=seat, not_seated=left_out)
+            hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_area, invented_O=invented_O, replaceable_O=replaceable_O, seat=seat, surface=surface, not_seated=left_out)
             not_seated.append([r.to_dict() for r in left_out])
             all_regions.append(regions)
             if not hulls:

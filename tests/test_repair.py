@@ -188,13 +188,20 @@ def test_a_correction_that_lowers_the_mirror_score_is_not_applied(mesh_path, ref
     assert np.allclose(Rv, reflect_points(V, plane.n, plane.d)) and al["reflection_det"] == pytest.approx(-1.0)
 
 
-def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_path, reference_planes):
-    V, F = load_mesh(mesh_path("cow.obj"))
-    ref = np.asarray(reference_planes["cow.obj"]["normal"])
+def _broken(mesh_path, reference_planes, tmp_path, name, cut, filename):
+    """``name`` with a quarter of its surface removed by ``cut`` (a ``chrepair.damage`` cut) on a side
+    20 deg from its symmetry plane, written to ``tmp_path / filename``: the mesh, the broken one, the region, the file."""
+    V, F = load_mesh(mesh_path(name))
+    ref = np.asarray(reference_planes[name]["normal"])
     direction = ref * np.cos(np.radians(20)) + np.array([1.0, 0, 0]) * np.sin(np.radians(20))
-    Vc, Fc, region = damage.cut_halfspace(V, F, direction, 0.25)
-    src = tmp_path / "cow-cut.ply"
+    Vc, Fc, region = cut(V, F, direction, 0.25)
+    src = tmp_path / filename
     trimesh.Trimesh(Vc, Fc).export(src)
+    return (V, F), (Vc, Fc), region, src
+
+
+def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_path, reference_planes):
+    (V, F), (Vc, Fc), region, src = _broken(mesh_path, reference_planes, tmp_path, "cow.obj", damage.cut_halfspace, "cow-cut.ply")
     report = repair([src], tmp_path / "out", RepairOptions(units="cm"))
     assert report.merge["skipped"]  # a watertight input keeps its exact surface
     assert report.scale_to_output == 10.0
@@ -220,12 +227,7 @@ def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_pat
 def test_a_rough_fracture_is_not_taken_for_a_break_and_the_report_says_what_was_left_out(mesh_path, tmp_path, reference_planes):
     # only flat and spherical break faces are recognised: over a rough one the mirror image stands
     # out of original-looking surface and is not added, and the user is told how much
-    V, F = load_mesh(mesh_path("spot.obj"))
-    ref = np.asarray(reference_planes["spot.obj"]["normal"])
-    direction = ref * np.cos(np.radians(20)) + np.array([1.0, 0, 0]) * np.sin(np.radians(20))
-    Vc, Fc, _ = damage.cut_rough(V, F, direction, 0.25)
-    src = tmp_path / "spot-broken.ply"
-    trimesh.Trimesh(Vc, Fc).export(src)
+    _, (Vc, Fc), _, src = _broken(mesh_path, reference_planes, tmp_path, "spot.obj", damage.cut_rough, "spot-broken.ply")
     # its reflections landing on the fracture count against the plane (it is no known cap): forced,
     # as the repair would be were the score above min_score
     report = repair([src], None, RepairOptions(force=True))
@@ -235,9 +237,7 @@ def test_a_rough_fracture_is_not_taken_for_a_break_and_the_report_says_what_was_
     (warning,) = [w for w in report.warnings if "stands out of the input" in w]
     assert f"{share:.1%}" in warning and "rough fracture" in warning
     # the same break made flat is restored, with nothing left out
-    Vp, Fp, _ = damage.cut_halfspace(V, F, direction, 0.25)
-    flat = tmp_path / "spot-cut.ply"
-    trimesh.Trimesh(Vp, Fp).export(flat)
+    *_, flat = _broken(mesh_path, reference_planes, tmp_path, "spot.obj", damage.cut_halfspace, "spot-cut.ply")
     report = repair([flat], None, RepairOptions())
     assert report.union["not_seated"] == [[]] and any(report.regions)
     assert not [w for w in report.warnings if "stands out of the input" in w]

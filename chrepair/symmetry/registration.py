@@ -8,7 +8,7 @@ surface onto itself (``docs/algorithm.md`` §5, §6).
 import numpy as np
 from scipy.spatial import Delaunay
 
-from ..planes import reflect_points
+from ..planes import in_plane_axes, reflect_points
 from .nearest import NearestSamples
 
 #: A reflected sample matches a sample whose normal agrees this well (cosine):
@@ -206,9 +206,7 @@ class MirrorRegistration:
             w = np.where((np.abs(u) < 1) & normal_ok & (dist < 3 * c), (1 - u**2) ** 2, 0.0)
             if np.count_nonzero(w) < MIN_WEIGHTED_MATCHES:
                 break
-            t1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
-            t1 /= np.linalg.norm(t1)
-            t2 = np.cross(n, t1)
+            t1, t2 = in_plane_axes(n)
             s = P @ n + d
             J = np.empty((len(res), 3))
             for col, t in enumerate((t1, t2)):
