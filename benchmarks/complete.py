@@ -128,10 +128,12 @@ def run_speed(args):
     return 0
 
 
-def _cut_case(V, F, name, case, level, n_ref, P, dense, work, depth):
-    """A half-space cut 20 deg from the symmetry plane: the input file, the ground truth and the baselines' inputs."""
+def _cut_case(V, F, name, case, level, n_ref, P, dense, work, depth, rough=False):
+    """A half-space cut 20 deg from the symmetry plane, flat or along a rough fracture
+    (:func:`chrepair.damage.cut_rough`): the input file, the ground truth and the baselines' inputs."""
     diag = _mesh.bbox_diagonal(V)
-    Vc, Fc, region = damage.cut_halfspace(V, F, damage.tilted(n_ref, 20.0), level / 100.0)
+    cut = damage.cut_rough if rough else damage.cut_halfspace
+    Vc, Fc, region = cut(V, F, damage.tilted(n_ref, 20.0), level / 100.0)
     nrm, off = np.asarray(region["normal"]), region["offset"]
     src = work / f"{Path(name).stem}-{case}.ply"
     trimesh.Trimesh(Vc, Fc, process=False).export(src)
@@ -211,10 +213,10 @@ def run_complete(args):
         diag = _mesh.bbox_diagonal(V)
         P, _, _ = _mesh.sample_surface(V, F, 40000, seed=9)
         dense, _, _ = _mesh.sample_surface(V, F, 200000, seed=10)
-        cases = [(f"cut-{lv}", lv) for lv in args.levels] + ([("fragments", None)] if args.fragments else [])
+        cases = [(f"cut-{lv}", lv) for lv in args.levels] + [(f"rough-{lv}", lv) for lv in args.rough] + ([("fragments", None)] if args.fragments else [])
         for case, level in cases:
             if level is not None:
-                data = _cut_case(V, F, name, case, level, n_ref, P, dense, work, args.depth)
+                data = _cut_case(V, F, name, case, level, n_ref, P, dense, work, args.depth, rough=case.startswith("rough"))
             else:
                 data = _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, args.depth)
             for method, result, elapsed, facts in _methods(data, name, case, args.depth, n_ref, d_ref, V):
@@ -298,6 +300,7 @@ def main(argv=None):
     parser.add_argument("--meshes", default=str(common.default_meshes()))
     parser.add_argument("--names", nargs="+", help="only these meshes (default: the bilateral ones)")
     parser.add_argument("--levels", type=int, nargs="+", default=[10, 25, 40])
+    parser.add_argument("--rough", type=int, nargs="*", default=[25], help="levels of the rough-fracture cuts (chrepair.damage.cut_rough)")
     parser.add_argument("--no-fragments", dest="fragments", action="store_false")
     parser.add_argument("--depth", type=int, default=7)
     parser.add_argument("--work", default="bench-out", help="folder for the damaged inputs")

@@ -7,12 +7,16 @@ damaged, not where its original surface is: the detector sets it aside
 (:mod:`chrepair.symmetry.caps`), and the union may cover it with mirrored
 surface, never the object's original surface (:mod:`chrepair.union`).
 
-Only exact planes and spheres are found (vertices within a small tolerance
-of one fitted surface): a rough, scanned fracture face is not, and is then
-treated as original surface (``docs/repair.md``).
+Exact planes and spheres are found by fitting one surface to a region
+(:func:`flat_regions`, :func:`spherical_regions`); a rough fracture face,
+which is neither, by its shape and its rim (:func:`fracture_regions`): a
+large region lying near one plane whose rim is a sharp crease, where the
+object's original surface breaks off (``docs/repair.md``).
 """
 import numpy as np
 import scipy.sparse as sp
+
+from scipy.spatial import cKDTree
 
 from . import mesh as _mesh
 
@@ -162,8 +166,157 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pai
     return spherical
 
 
+def _sphere_directions(count):
+    """``count`` unit vectors spread evenly over the sphere (a Fibonacci lattice), ``(count, 3)``."""
+    k = np.arange(count) + 0.5
+    polar = np.arccos(1.0 - 2.0 * k / count)
+    azimuth = np.pi * (1.0 + 5.0 ** 0.5) * k
+    return np.c_[np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)]
+
+
+def _grow_near_plane(seed, Nf, A, C, pairs, smooth, free, max_angle_deg, relief, min_relief):
+    """The edge-connected region around ``seed`` lying near one plane, refitted four times: faces, normal, offset.
+
+    A face belongs when its normal is within ``max_angle_deg`` of the plane's
+    and its centroid within the band of the plane (``relief`` at first, then
+    four times the region's RMS distance, at least ``min_relief``); faces
+    connect across ``smooth`` pairs only, so the region stops at a crease.
+    """
+    region = seed
+    band = relief
+    cos_max = np.cos(np.radians(max_angle_deg))
+    for step in range(4):
+        n = (Nf[region] * A[region, None]).sum(axis=0)
+        n /= np.linalg.norm(n)
+        h = C[region] @ n
+        d = float((h * A[region]).sum() / A[region].sum())
+        if step:
+            rms = np.sqrt(((h - d) ** 2 * A[region]).sum() / A[region].sum())
+            band = float(np.clip(4.0 * rms, min_relief, relief))
+        near = free & (Nf @ n > cos_max) & (np.abs(C @ n - d) < band)
+        if not (near & region).any():
+            return None, n, d
+        idx = np.flatnonzero(near)
+        local = np.full(len(near), -1)
+        local[idx] = np.arange(len(idx))
+        joined = smooth & near[pairs[:, 0]] & near[pairs[:, 1]]
+        label = _mesh.face_labels(len(idx), local[pairs[joined]])
+        start = region[idx]
+        best = np.argmax(np.bincount(label[start], A[idx][start], label.max() + 1))
+        region = np.zeros(len(near), bool)
+        region[idx[label == best]] = True
+    return region, n, d
+
+
+def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, min_faces=50, directions=400, peaks=24, known=None):
+    """Faces on rough fracture faces: large regions near one plane, bounded by a sharp crease.
+
+    A break through a stone or a ceramic leaves a face that is rough but lies
+    near one plane, and meets the original surface at a sharp edge; original
+    surface that lies near a plane over as large an area turns away from it
+    smoothly.  Candidate planes are the largest bins of the faces' (normal
+    direction, offset) histogram; around each, the faces whose normals lie
+    within ``max_angle_deg`` of the plane's and whose centroids lie in a band
+    of it, joined across edges whose dihedral angle is below ``crease_deg``,
+    form a region, refitted a few times.  A region counts when it holds at
+    least ``min_share`` of the area and ``min_faces`` faces, its RMS distance
+    to its plane is at most ``max_rms``, and at least ``crease_share`` of its
+    rim's length is a crease (dihedral above ``crease_deg``); the rim a region
+    shares with one already accepted does not count (two break faces meeting
+    at an edge are found one after the other; original surface next to a
+    break face is not).  Lengths are relative to the bounding-box diagonal.
+    Faces ``known`` as breaks already (exact planes and spheres) are not
+    looked at again and count as accepted.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    min_share, max_angle_deg, relief, min_relief, max_rms, crease_deg, crease_share, min_faces, directions, peaks
+        As above; ``relief`` is the widest band (and the histogram's offset
+        bin), ``directions`` the normal bins, ``peaks`` the bins tried.
+
+    Returns
+    -------
+    fracture : (m,) bool
+
+    Example
+    -------
+    An ellipsoid broken along a wavy surface: the break is found, and
+    nothing on the whole ellipsoid:
+
+    >>> import numpy as np, trimesh
+    >>> from chrepair import damage
+    >>> egg = trimesh.creation.icosphere(subdivisions=4)
+    >>> egg.vertices *= [1.0, 0.8, 0.6]
+    >>> Vb, Fb, region = damage.cut_rough(egg.vertices, egg.faces, [0, 0, 1.0], 0.3, resolution=32)
+    >>> found = fracture_regions(Vb, Fb)
+    >>> bool(found.any()), bool((Vb[Fb[found]] @ [0, 0, 1.0] > region["offset"] - 0.1).all())
+    (True, True)
+    >>> bool(fracture_regions(egg.vertices, egg.faces).any())
+    False
+    """
+    V = np.asarray(V, float)
+    F = np.asarray(F)
+    m = len(F)
+    known = np.zeros(m, bool) if known is None else np.asarray(known, bool)
+    if known.shape != (m,):
+        raise ValueError("fracture_regions: known must be one flag per face")
+    fracture = np.zeros(m, bool)
+    if m == 0:
+        return fracture
+    scale = max(_mesh.bbox_diagonal(V), 1e-300)
+    relief, min_relief, max_rms = relief * scale, min_relief * scale, max_rms * scale
+    Nf, A = _mesh.face_normals_and_areas(V, F)
+    C = V[F].mean(axis=1)
+    table = _mesh.EdgeTable(F)
+    same = table.edge[1:] == table.edge[:-1]
+    pairs = np.c_[table.face[:-1][same], table.face[1:][same]]
+    shared = table.key[:-1][same]
+    edge_length = np.linalg.norm(V[shared[:, 0]] - V[shared[:, 1]], axis=1)
+    smooth = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) > np.cos(np.radians(crease_deg))
+    total = A.sum()
+
+    D = _sphere_directions(directions)
+    direction = cKDTree(D).query(Nf)[1]
+    offset = np.floor(np.einsum("ij,ij->i", C, D[direction]) / relief).astype(np.int64)
+    offset -= offset.min()
+    _, bin_of = np.unique(direction * (offset.max() + 1) + offset, return_inverse=True)
+    bin_area = np.bincount(bin_of, A)
+    free = ~known
+    regions = []
+    for b in np.argsort(-bin_area, kind="stable")[:peaks]:
+        if bin_area[b] < 0.25 * min_share * total:
+            break
+        seed = (bin_of == b) & free
+        if not seed.any():
+            continue
+        region, n, d = _grow_near_plane(seed, Nf, A, C, pairs, smooth, free, max_angle_deg, relief, min_relief)
+        if region is None or A[region].sum() < min_share * total or region.sum() < min_faces:
+            continue
+        free &= ~region
+        h = C[region] @ n - d
+        if np.sqrt((h ** 2 * A[region]).sum() / A[region].sum()) <= max_rms:
+            regions.append(region)
+
+    def crease_of(region):
+        inside = region[pairs]
+        accepted = fracture | known
+        rim = (inside[:, 0] != inside[:, 1]) & ~(accepted[pairs[:, 0]] | accepted[pairs[:, 1]])
+        length = edge_length[rim]
+        return float(length[~smooth[rim]].sum() / max(length.sum(), 1e-300))
+
+    while regions:
+        share = [crease_of(r) for r in regions]
+        best = int(np.argmax(share))
+        if share[best] < crease_share:
+            break
+        fracture |= regions.pop(best)
+    return fracture
+
+
 def break_faces(V, F, tolerance=1e-4, min_share=0.02):
-    """Faces on a break surface: :func:`flat_regions` or :func:`spherical_regions`, ``(m,) bool``.
+    """Faces on a break surface: :func:`flat_regions`, :func:`spherical_regions` or :func:`fracture_regions`, ``(m,) bool``.
 
     Parameters
     ----------
@@ -199,5 +352,6 @@ def break_faces(V, F, tolerance=1e-4, min_share=0.02):
     diag = max(_mesh.bbox_diagonal(V[used]), 1e-300)
     Vn = (V[used] - V[used].mean(axis=0)) / diag
     pairs = _mesh.face_adjacency(Fn)
-    flat = flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag, pairs=pairs)
-    return flat | spherical_regions(Vn, Fn, min_share, tolerance=10.0 * tolerance / diag, pairs=pairs)
+    exact = flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag, pairs=pairs)
+    exact |= spherical_regions(Vn, Fn, min_share, tolerance=10.0 * tolerance / diag, pairs=pairs)
+    return exact | fracture_regions(Vn, Fn, min_share, known=exact)

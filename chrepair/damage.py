@@ -87,7 +87,8 @@ def cut_rough(V, F, normal, share, amplitude=0.005, seed=0, resolution=96):
     displaced along ``normal`` by a smooth random relief (a sum of 12 plane
     waves of wavelengths around a sixth of the diagonal, RMS ``amplitude``
     diagonals), as a scanned stone or ceramic fracture is rough where a saw
-    cut is flat.  The mesh must be closed (a boolean cut).
+    cut is flat (:func:`chrepair.breaks.fracture_regions` finds such faces).
+    The mesh must be closed (a boolean cut).
 
     Returns
     -------
@@ -99,18 +100,19 @@ def cut_rough(V, F, normal, share, amplitude=0.005, seed=0, resolution=96):
 
     Example
     -------
-    An ellipsoid broken flat has a break surface; broken rough, none is found:
+    An ellipsoid broken flat has a flat break surface; broken rough, it has
+    none, but a rough fracture face:
 
     >>> import trimesh
     >>> from chrepair import breaks
     >>> egg = trimesh.creation.icosphere(subdivisions=4)
     >>> egg.vertices *= [1.0, 0.8, 0.6]
     >>> Vc, Fc, _ = cut_halfspace(egg.vertices, egg.faces, [0, 0, 1.0], 0.3)
-    >>> bool(breaks.break_faces(Vc, Fc).any())
+    >>> bool(breaks.flat_regions(Vc, Fc).any())
     True
     >>> Vb, Fb, region = cut_rough(egg.vertices, egg.faces, [0, 0, 1.0], 0.3, resolution=32)
-    >>> bool(breaks.break_faces(Vb, Fb).any())
-    False
+    >>> bool(breaks.flat_regions(Vb, Fb).any()), bool(breaks.fracture_regions(Vb, Fb).any())
+    (False, True)
     """
     import manifold3d
 
@@ -189,7 +191,9 @@ def damage_cases(V, F, ref, level):
 
     Yields ``(kind, V, F)``.  Kinds: ``broken-half-15/30`` (half-space cut with
     its normal 15/30 deg from the symmetry normal: one side alone loses
-    geometry), ``oblique-60/90`` (half-space cuts at 60/90 deg), ``sphere-a/b``
+    geometry), ``oblique-60/90`` (half-space cuts at 60/90 deg), ``rough-15``
+    (the 15 deg cut along a rough fracture, :func:`cut_rough`; closed meshes
+    only), ``sphere-a/b``
     (a ball around a surface point) and ``both-sides`` (two balls, one on each
     side of the plane, at unrelated places).
     """
@@ -202,6 +206,12 @@ def damage_cases(V, F, ref, level):
         direction = tilted(n_ref if seed % 2 else -n_ref, tilt, seed)
         Vc, Fc, _ = cut_halfspace(V, F, direction, share)
         yield kind, Vc, Fc
+    try:
+        Vc, Fc, _ = cut_rough(V, F, tilted(n_ref, 15, 5), share)
+    except ValueError:  # an open mesh: a boolean cannot break it
+        pass
+    else:
+        yield "rough-15", Vc, Fc
     P, _, _ = _mesh.sample_surface(V, F, 2000, seed=7)
     side = P @ n_ref + ref["offset"]
     rng = np.random.default_rng(level)

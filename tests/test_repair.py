@@ -224,23 +224,41 @@ def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_pat
     assert (d <= 0.0025 * diag).mean() > 0.97
 
 
-def test_a_rough_fracture_is_not_taken_for_a_break_and_the_report_says_what_was_left_out(mesh_path, tmp_path, reference_planes):
-    # only flat and spherical break faces are recognised: over a rough one the mirror image stands
-    # out of original-looking surface and is not added, and the user is told how much
-    _, (Vc, Fc), _, src = _broken(mesh_path, reference_planes, tmp_path, "spot.obj", damage.cut_rough, "spot-broken.ply")
-    # its reflections landing on the fracture count against the plane (it is no known cap): forced,
-    # as the repair would be were the score above min_score
-    report = repair([src], None, RepairOptions(force=True))
-    left_out = [r for rs in report.union["not_seated"] for r in rs]
-    share = sum(r["area"] for r in left_out) / M.surface_area(Vc, Fc)
-    assert share > 0.15 and max(r["seated"] for r in left_out) < 0.25
-    (warning,) = [w for w in report.warnings if "stands out of the input" in w]
-    assert f"{share:.1%}" in warning and "rough fracture" in warning
-    # the same break made flat is restored, with nothing left out
-    *_, flat = _broken(mesh_path, reference_planes, tmp_path, "spot.obj", damage.cut_halfspace, "spot-cut.ply")
-    report = repair([flat], None, RepairOptions())
+def test_a_rough_fracture_is_a_break_and_is_restored_as_a_flat_cut_is(mesh_path, tmp_path, reference_planes):
+    # a rough fracture face near one plane, bounded by a crease (chrepair.breaks.fracture_regions):
+    # the detector sets it aside as it does a flat cap, and the mirror image replaces it
+    (V, F), (Vc, Fc), region, src = _broken(mesh_path, reference_planes, tmp_path, "spot.obj", damage.cut_rough, "spot-broken.ply")
+    report = repair([src], tmp_path / "out", RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and not report.verdict.get("forced")
     assert report.union["not_seated"] == [[]] and any(report.regions)
     assert not [w for w in report.warnings if "stands out of the input" in w]
+    # what the break took is back: the complete spot's lost surface lies on the replica
+    diag = M.bbox_diagonal(V)
+    P, _, _ = M.sample_surface(V, F, 30000, seed=3)
+    lost = P[P @ np.asarray(region["normal"]) >= region["offset"] + 0.02 * diag]
+    Vr, Fr = load_mesh(tmp_path / "out" / "replica.ply")
+    _, _, d = backends.closest_on_surface(Vr, Fr, lost, signed=False)
+    assert len(lost) > 3000 and (d <= 0.01 * diag).mean() > 0.9
+
+
+def test_mirror_image_standing_out_of_original_surface_is_left_out_and_reported(tmp_path):
+    # an ellipsoid with a knob on one side, mirrored across the plane between the sides: the knob's
+    # mirror image stands out of original surface, which is never replaced; the user is told how much
+    import manifold3d
+
+    body = manifold3d.Manifold.sphere(1.0, 96).scale([1.0, 0.7, 0.5])
+    knob = manifold3d.Manifold.sphere(0.3, 48).translate([0.95, 0.0, 0.0])
+    V, F = backends.from_manifold(body + knob)
+    src = tmp_path / "knob.ply"
+    trimesh.Trimesh(V, F).export(src)
+    report = repair([src], None, RepairOptions(plane=(1.0, 0.0, 0.0, 0.0), force=True))
+    left_out = [r for rs in report.union["not_seated"] for r in rs]
+    share = sum(r["area"] for r in left_out) / M.surface_area(V, F)
+    assert not any(report.regions) and left_out and max(r["seated"] for r in left_out) < 0.25
+    knob_outside = M.surface_area(*backends.from_manifold(knob - body)) / M.surface_area(V, F)
+    assert 0.5 * knob_outside < share < 1.5 * knob_outside
+    (warning,) = [w for w in report.warnings if "stands out of the input" in w]
+    assert f"{share:.1%}" in warning
 
 
 def test_no_symmetry_found_writes_no_replica(tmp_path):

@@ -8,7 +8,7 @@ not original surface, so the detector sets such samples aside
 """
 import numpy as np
 
-from ..breaks import flat_regions, spherical_regions
+from ..breaks import flat_regions, fracture_regions, spherical_regions
 from ..mesh import face_adjacency
 
 
@@ -40,15 +40,17 @@ def cap_masks(Vn, Fn, sample_face, ablation, stats, face_geometry=None):
     if ablation.ignore_caps == "off":
         return registered, scored
     pairs = face_adjacency(Fn)
-    flat = flat_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)[sample_face]
-    dome = spherical_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)[sample_face]
-    cap = flat | dome
+    flat_faces = flat_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)
+    dome_faces = spherical_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)
+    rough = fracture_regions(Vn, Fn, known=flat_faces | dome_faces)[sample_face]
+    flat, dome = flat_faces[sample_face], dome_faces[sample_face]
+    cap = flat | dome | rough
     stats["cap_share"] = float(cap.mean())
     if 0 < cap.mean() <= ablation.cap_max_share:
         if ablation.ignore_caps == "all":
             registered = ~cap
         elif ablation.ignore_caps == "mixed":
-            registered, scored = ~flat, ~dome
+            registered, scored = ~(flat | rough), ~(dome | rough)
         else:
             scored = ~cap
     return registered, scored

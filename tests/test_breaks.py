@@ -1,0 +1,57 @@
+"""Break surfaces: rough fracture faces found where they are, and nowhere on whole objects."""
+import numpy as np
+import pytest
+import trimesh
+
+from chrepair import backends, breaks, damage
+from chrepair import mesh as M
+from chrepair.io import load_mesh
+
+
+def _fracture_truth(V, F, Vb, Fb):
+    """Faces of the broken mesh not on the whole one's surface (the fracture), and their areas."""
+    _, _, d = backends.closest_on_surface(V, F, Vb[Fb].mean(axis=1), signed=False)
+    _, A = M.face_normals_and_areas(Vb, Fb)
+    return d > 1e-4 * M.bbox_diagonal(V), A
+
+
+@pytest.mark.parametrize("share", [0.25, 0.4])
+def test_a_rough_fracture_of_an_ellipsoid_is_found_whole_and_alone(share):
+    egg = trimesh.creation.icosphere(subdivisions=5)
+    V, F = egg.vertices * [1.0, 0.8, 0.6], egg.faces
+    Vb, Fb, _ = damage.cut_rough(V, F, [0.3, 0.2, 1.0], share)
+    truth, A = _fracture_truth(V, F, Vb, Fb)
+    found = breaks.fracture_regions(Vb, Fb)
+    assert not breaks.flat_regions(Vb, Fb).any()  # no exact plane: the relief is real
+    assert A[found & truth].sum() > 0.97 * A[truth].sum()
+    assert A[found & ~truth].sum() < 0.005 * A.sum()
+
+
+def test_two_rough_breaks_meeting_at_an_edge_are_both_found():
+    egg = trimesh.creation.icosphere(subdivisions=5)
+    V, F = egg.vertices * [1.0, 0.8, 0.6], egg.faces
+    Vb, Fb, _ = damage.cut_rough(V, F, [0.0, 0.0, 1.0], 0.2, seed=1)
+    Vb, Fb, _ = damage.cut_rough(Vb, Fb, [1.0, 0.0, 0.0], 0.2, seed=2)
+    truth, A = _fracture_truth(V, F, Vb, Fb)
+    found = breaks.fracture_regions(Vb, Fb)
+    N, _ = M.face_normals_and_areas(Vb, Fb)
+    for axis in (0, 2):  # the break facing +x and the one facing +z, each found
+        face = truth & (N[:, axis] > 0.9)
+        assert A[found & face].sum() > 0.95 * A[face].sum()
+    assert A[found & ~truth].sum() < 0.005 * A.sum()
+
+
+@pytest.mark.parametrize("name", ["cow.obj", "homer.obj", "stanford-bunny.obj", "armadillo.obj", "max-planck.obj", "teapot.obj"])
+def test_no_fracture_on_a_whole_object(mesh_path, name):
+    V, F = load_mesh(mesh_path(name))
+    assert not breaks.fracture_regions(V, F).any()
+
+
+def test_a_region_bounded_smoothly_is_no_fracture():
+    # a flattened ellipsoid's broad sides lie within the band of a plane over a large area, but
+    # turn away from it smoothly: no crease, no fracture
+    egg = trimesh.creation.icosphere(subdivisions=5)
+    V = egg.vertices * [1.0, 1.0, 0.08]
+    assert not breaks.fracture_regions(V, egg.faces).any()
+    # it is the rim that tells: without the crease test the sides are taken
+    assert breaks.fracture_regions(V, egg.faces, crease_share=0.0).any()
