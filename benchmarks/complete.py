@@ -1,8 +1,10 @@
 """Completion benchmark: ``python -m benchmarks.complete`` (``--speed-only``: the repair's speed).
 
 For each bilateral shared mesh: cut 10, 25 and 40 % of the surface on one
-side (a half-space cut whose normal is 20 deg from the symmetry normal), and
-a fragment case (split into four pieces, one dropped); run the repair and
+side (a half-space cut whose normal is 20 deg from the symmetry normal), the
+25 % cut made along a rough fracture instead (``rough-25``,
+:func:`chrepair.damage.cut_rough`; the baselines' open mesh then keeps the
+fracture, which is no exact plane to delete), and a fragment case (split into four pieces, one dropped); run the repair and
 two baselines a user would try:
 
 - Poisson alone: the cut's flat cap deleted and the hole closed by screened

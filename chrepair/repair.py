@@ -424,8 +424,8 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
         share = sum(r["area"] for r in left_out) * scale**2 / run.report.areas["merged"]
         run.report.warnings.append(
             f"the mirror image stands out of the input over {share:.1%} of its surface (up to {max(r['height'] for r in left_out) * scale:.3g} mm) "
-            "where the input's surface is not a break face: left as the input — the object's own asymmetry, or a rough fracture "
-            "face, which chrepair does not recognise as a break (only flat and spherical ones)"
+            "where the input's surface is not a break face: left as the input — the object's own asymmetry, or a fracture "
+            "face not recognised as a break (chrepair finds flat and spherical ones, and rough ones near a plane with a sharp rim)"
         )
     twins = run.report.union.get("mirror_twins", 0)
     if twins:
