@@ -3,7 +3,8 @@
 Cases (from the shared meshes, :mod:`chrepair.damage`):
 
 - ``symmetric``: every mesh with a reference plane, complete and with 25 and
-  40 % cut away (a broken half 15 deg from the plane and a ball): a repair
+  40 % cut away (a broken half 15 deg from the plane, the same broken along a
+  rough fracture on closed meshes, and a ball): a repair
   is expected; a refusal is a miss, an accepted plane more than 5 deg or 2 %
   of the diagonal off is a *wrong plane accepted*, the worst outcome;
 - ``not-symmetric``: the meshes planes.json lists as not symmetric, complete
@@ -56,13 +57,17 @@ SUCCESS_ANGLE, SUCCESS_OFFSET = 5.0, 0.02
 ADDED_LIMIT = 0.01
 
 
-def symmetric_cases(meshes_dir, refs, names, levels):
+#: the damage kinds of the symmetric group (``chrepair.damage.damage_cases``; rough-15 on closed meshes)
+SYMMETRIC_KINDS = ("complete", "broken-half-15", "rough-15", "sphere-a")
+
+
+def symmetric_cases(meshes_dir, refs, names, levels, kinds=SYMMETRIC_KINDS):
     """``(group, name, kind, (V, F), ref, hand_plane)`` for the symmetric meshes."""
     for name in names:
         V, F = load_mesh(meshes_dir / name)
         for level in levels:
             for kind, Vc, Fc in damage.damage_cases(V, F, refs[name], level):
-                if kind in ("complete", "broken-half-15", "sphere-a"):
+                if kind in kinds:
                     yield "symmetric", name, f"{level}%-{kind}", (V, Vc, Fc), refs[name], None
 
 
@@ -264,6 +269,7 @@ def main(argv=None):
     parser.add_argument("--levels", type=int, nargs="+", default=[0, 25, 40])
     parser.add_argument("--groups", nargs="+", default=["symmetric", "fragments", "not-symmetric", "fragments-not-symmetric", "two-objects", "hand-plane", "nothing-to-restore"])
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="the fragment sets' seeds")
+    parser.add_argument("--kinds", nargs="+", default=list(SYMMETRIC_KINDS), help="the symmetric group's damage kinds")
     parser.add_argument("--work", default="bench-out/refusal", help="folder for the case inputs")
     parser.add_argument("--sweep", action="store_true", help="also tabulate other thresholds")
     parser.add_argument("--out", help="write all rows as JSON here")
@@ -280,7 +286,7 @@ def main(argv=None):
     work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
     generators = {
-        "symmetric": lambda: symmetric_cases(meshes_dir, refs, names, args.levels),
+        "symmetric": lambda: symmetric_cases(meshes_dir, refs, names, args.levels, args.kinds),
         "hand-plane": lambda: hand_plane_cases(meshes_dir, refs, names),
         "nothing-to-restore": lambda: nothing_to_restore_cases(meshes_dir, refs, names),
         "not-symmetric": lambda: other_cases(meshes_dir, sorted(planes_json.get("no_symmetry", {})), []),
