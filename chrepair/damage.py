@@ -80,7 +80,7 @@ def cut_halfspace(V, F, normal, share):
     return (*_backends.from_manifold(out), region)
 
 
-def cut_rough(V, F, normal, share, amplitude=0.005, seed=0, resolution=96):
+def cut_rough(V, F, normal, share, amplitude=0.005, seed=0, resolution=96, grain=0.0):
     """Break off ``share`` of the surface along a rough fracture instead of a plane.
 
     The cut of :func:`cut_halfspace`, made by a slab whose near face is
@@ -88,7 +88,10 @@ def cut_rough(V, F, normal, share, amplitude=0.005, seed=0, resolution=96):
     waves of wavelengths around a sixth of the diagonal, RMS ``amplitude``
     diagonals), as a scanned stone or ceramic fracture is rough where a saw
     cut is flat (:func:`chrepair.breaks.fracture_regions` finds such faces).
-    The mesh must be closed (a boolean cut).
+    ``grain`` (diagonals) adds an independent random displacement of that
+    RMS to every vertex of the relief: a fracture jagged at the scale of its
+    faces (``resolution`` cells across twice the diagonal).  The mesh must be
+    closed (a boolean cut).
 
     Returns
     -------
@@ -131,6 +134,8 @@ def cut_rough(V, F, normal, share, amplitude=0.005, seed=0, resolution=96):
     relief = np.sin(P[:, :2] @ k.T + phase) @ weight / np.sqrt(12)
     depth = P[:, 2] + 0.5 * size  # 0 on the slab's near face
     along = depth + amplitude * diag * relief * np.clip(1.0 - 4.0 * depth / size, 0.0, 1.0)
+    if grain > 0:
+        along = along + grain * diag * rng.normal(size=len(P)) * np.clip(1.0 - 4.0 * depth / size, 0.0, 1.0)
     center = 0.5 * (V.min(axis=0) + V.max(axis=0))
     base = center + (c - center @ n) * n
     Q = base + P[:, :1] * u + P[:, 1:2] * w + along[:, None] * n
