@@ -1,9 +1,11 @@
-"""Caps (beyond the paper): large flat and spherical regions, which neither confirm nor refute a plane.
+"""Caps (beyond the paper): large flat and spherical regions and rough fracture faces, which neither confirm nor refute a plane.
 
 A cut leaves a cap: a planar face (a saw cut, a half-space cut) or a
-spherical one.  Every plane perpendicular to a flat region maps it onto
-itself, every plane through a sphere's centre maps the sphere, and a cap is
-not original surface, so the detector sets such samples aside
+spherical one; a break leaves a rough fracture face near one plane
+(:func:`chrepair.breaks.fracture_regions`).  Every plane perpendicular to a
+flat region maps it onto itself, every plane through a sphere's centre maps
+the sphere, a rough face's relief maps onto nothing, and none of them is
+original surface, so the detector sets such samples aside
 (``Ablation.ignore_caps``, ``docs/algorithm.md`` §5).
 """
 import numpy as np
@@ -31,9 +33,11 @@ def cap_masks(Vn, Fn, sample_face, ablation, stats, face_geometry=None):
     Returns
     -------
     registered : (k,) bool
-        Samples the registration uses (flat caps are left out with ``"mixed"``).
+        Samples the registration uses (flat caps and rough fracture faces are
+        left out with ``"mixed"``).
     scored : (k,) bool
-        Samples the score reflects.
+        Samples the score reflects (spherical caps and rough fracture faces
+        are not, with ``"mixed"``).
     """
     registered = np.ones(len(sample_face), bool)
     scored = np.ones(len(sample_face), bool)

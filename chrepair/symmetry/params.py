@@ -101,8 +101,9 @@ class Ablation:
         cut's cap, a sawn face, a dome: every plane perpendicular to a flat
         face maps it onto itself, every plane through a sphere's centre the
         sphere) are set aside.  ``"mixed"``: flat ones out of the
-        registration, spherical ones not scored; ``"score"``: neither
-        scored; ``"all"``: both out; ``"off"``: used like any surface.
+        registration, spherical ones not scored, rough fracture faces
+        (``chrepair.breaks.fracture_regions``) neither; ``"score"``: none
+        scored; ``"all"``: all out; ``"off"``: used like any surface.
     cap_max_share : float
         Caps are set aside only while they hold at most this share of the
         samples (a box or a machined part is mostly flat: its faces are the
