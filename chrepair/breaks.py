@@ -174,13 +174,14 @@ def _sphere_directions(count):
     return np.c_[np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)]
 
 
-def _grow_near_plane(seed, Nf, A, C, pairs, smooth, free, max_angle_deg, relief, min_relief):
+def _grow_near_plane(seed, Nf, A, C, pairs, joinable, free, max_angle_deg, relief, min_relief):
     """The edge-connected region around ``seed`` lying near one plane, refitted four times: faces, normal, offset.
 
     A face belongs when its normal is within ``max_angle_deg`` of the plane's
     and its centroid within the band of the plane (``relief`` at first, then
     four times the region's RMS distance, at least ``min_relief``); faces
-    connect across ``smooth`` pairs only, so the region stops at a crease.
+    connect across ``joinable`` pairs only, so the region stops at a sharp
+    crease (a jagged fracture's own edges are joinable).
     """
     region = seed
     band = relief
@@ -199,7 +200,7 @@ def _grow_near_plane(seed, Nf, A, C, pairs, smooth, free, max_angle_deg, relief,
         idx = np.flatnonzero(near)
         local = np.full(len(near), -1)
         local[idx] = np.arange(len(idx))
-        joined = smooth & near[pairs[:, 0]] & near[pairs[:, 1]]
+        joined = joinable & near[pairs[:, 0]] & near[pairs[:, 1]]
         label = _mesh.face_labels(len(idx), local[pairs[joined]])
         start = region[idx]
         best = np.argmax(np.bincount(label[start], A[idx][start], label.max() + 1))
@@ -208,7 +209,15 @@ def _grow_near_plane(seed, Nf, A, C, pairs, smooth, free, max_angle_deg, relief,
     return region, n, d
 
 
-def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, min_faces=50, directions=400, peaks=24, known=None):
+def _outer_rim(region, pairs, A):
+    """Which ``pairs`` join ``region`` to the largest (by area ``A``) edge-connected part of the rest, ``(p,) bool``."""
+    outside = ~region
+    label = _mesh.face_labels(len(region), pairs[outside[pairs[:, 0]] & outside[pairs[:, 1]]])
+    rest = outside & (label == np.argmax(np.bincount(label[outside], A[outside], label.max() + 1)))
+    return (region[pairs[:, 0]] & rest[pairs[:, 1]]) | (region[pairs[:, 1]] & rest[pairs[:, 0]])
+
+
+def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, join_deg=45.0, min_faces=50, directions=400, peaks=24, known=None):
     """Faces on rough fracture faces: large regions near one plane, bounded by a sharp crease.
 
     A break through a stone or a ceramic leaves a face that is rough but lies
@@ -217,14 +226,17 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     smoothly.  Candidate planes are the largest bins of the faces' (normal
     direction, offset) histogram; around each, the faces whose normals lie
     within ``max_angle_deg`` of the plane's and whose centroids lie in a band
-    of it, joined across edges whose dihedral angle is below ``crease_deg``,
+    of it, joined across edges whose dihedral angle is below ``join_deg``,
     form a region, refitted a few times.  A region counts when it holds at
     least ``min_share`` of the area and ``min_faces`` faces, its RMS distance
     to its plane is at most ``max_rms``, and at least ``crease_share`` of its
-    rim's length is a crease (dihedral above ``crease_deg``); the rim a region
-    shares with one already accepted does not count (two break faces meeting
-    at an edge are found one after the other; original surface next to a
-    break face is not).  Lengths are relative to the bounding-box diagonal.
+    rim's length is a crease (dihedral above ``crease_deg``).  The rim is the
+    region's border with the rest of the surface (the largest part of what
+    is not the region): the holes a jagged fracture's steepest faces leave
+    inside it are not rim.  The rim a region shares with one already
+    accepted does not count (two break faces meeting at an edge are found
+    one after the other; original surface next to a break face is not).
+    Lengths are relative to the bounding-box diagonal.
     Faces ``known`` as breaks already (exact planes and spheres) are not
     looked at again and count as accepted.
 
@@ -232,7 +244,7 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     ----------
     V : (n, 3) float
     F : (m, 3) int
-    min_share, max_angle_deg, relief, min_relief, max_rms, crease_deg, crease_share, min_faces, directions, peaks
+    min_share, max_angle_deg, relief, min_relief, max_rms, crease_deg, crease_share, join_deg, min_faces, directions, peaks
         As above; ``relief`` is the widest band (and the histogram's offset
         bin), ``directions`` the normal bins, ``peaks`` the bins tried.
 
@@ -274,7 +286,9 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     pairs = np.c_[table.face[:-1][same], table.face[1:][same]]
     shared = table.key[:-1][same]
     edge_length = np.linalg.norm(V[shared[:, 0]] - V[shared[:, 1]], axis=1)
-    smooth = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) > np.cos(np.radians(crease_deg))
+    cos_pair = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]])
+    crease = cos_pair <= np.cos(np.radians(crease_deg))
+    joinable = cos_pair > np.cos(np.radians(join_deg))
     total = A.sum()
 
     D = _sphere_directions(directions)
@@ -291,27 +305,26 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
         seed = (bin_of == b) & free
         if not seed.any():
             continue
-        region, n, d = _grow_near_plane(seed, Nf, A, C, pairs, smooth, free, max_angle_deg, relief, min_relief)
+        region, n, d = _grow_near_plane(seed, Nf, A, C, pairs, joinable, free, max_angle_deg, relief, min_relief)
         if region is None or A[region].sum() < min_share * total or region.sum() < min_faces:
             continue
         free &= ~region
         h = C[region] @ n - d
         if np.sqrt((h ** 2 * A[region]).sum() / A[region].sum()) <= max_rms:
-            regions.append(region)
+            regions.append((region, _outer_rim(region, pairs, A)))
 
-    def crease_of(region):
-        inside = region[pairs]
+    def crease_of(rim):
         accepted = fracture | known
-        rim = (inside[:, 0] != inside[:, 1]) & ~(accepted[pairs[:, 0]] | accepted[pairs[:, 1]])
+        rim = rim & ~(accepted[pairs[:, 0]] | accepted[pairs[:, 1]])
         length = edge_length[rim]
-        return float(length[~smooth[rim]].sum() / max(length.sum(), 1e-300))
+        return float(length[crease[rim]].sum() / max(length.sum(), 1e-300))
 
     while regions:
-        share = [crease_of(r) for r in regions]
+        share = [crease_of(rim) for _, rim in regions]
         best = int(np.argmax(share))
         if share[best] < crease_share:
             break
-        fracture |= regions.pop(best)
+        fracture |= regions.pop(best)[0]
     return fracture
 
 

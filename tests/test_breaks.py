@@ -55,3 +55,20 @@ def test_a_region_bounded_smoothly_is_no_fracture():
     assert not breaks.fracture_regions(V, egg.faces).any()
     # it is the rim that tells: without the crease test the sides are taken
     assert breaks.fracture_regions(V, egg.faces, crease_share=0.0).any()
+
+
+def test_a_jagged_fracture_is_found_whole():
+    # a fracture jagged at the scale of its faces: its steepest faces fall out of the region and
+    # leave holes, which are not its rim; its own edges up to 45 deg do not split it
+    egg = trimesh.creation.icosphere(subdivisions=5)
+    V, F = egg.vertices * [1.0, 0.8, 0.6], egg.faces
+    Vb, Fb, _ = damage.cut_rough(V, F, [0.3, 0.2, 1.0], 0.25, resolution=192, grain=0.001)
+    truth, A = _fracture_truth(V, F, Vb, Fb)
+    N, _ = M.face_normals_and_areas(Vb, Fb)
+    pairs = M.face_adjacency(Fb)
+    inner = pairs[truth[pairs].all(axis=1)]
+    dihedral = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", N[inner[:, 0]], N[inner[:, 1]]), -1.0, 1.0)))
+    assert np.percentile(dihedral, 90) > 15.0  # jagged indeed
+    found = breaks.fracture_regions(Vb, Fb)
+    assert A[found & truth].sum() > 0.9 * A[truth].sum()
+    assert A[found & ~truth].sum() < 0.005 * A.sum()
