@@ -210,14 +210,20 @@ def _grow_near_plane(seed, Nf, A, C, pairs, joinable, free, max_angle_deg, relie
 
 
 def _outer_rim(region, pairs, A):
-    """Which ``pairs`` join ``region`` to the largest (by area ``A``) edge-connected part of the rest, ``(p,) bool``."""
+    """Which ``pairs`` join ``region`` to the largest (by area ``A``) edge-connected part of the rest
+    that borders it, ``(p,) bool``: not to the holes inside it, nor to other objects of the mesh."""
+    inside = region[pairs]
+    border = inside[:, 0] != inside[:, 1]
     outside = ~region
     label = _mesh.face_labels(len(region), pairs[outside[pairs[:, 0]] & outside[pairs[:, 1]]])
-    rest = outside & (label == np.argmax(np.bincount(label[outside], A[outside], label.max() + 1)))
+    across = np.where(inside[border, 0], pairs[border, 1], pairs[border, 0])
+    area = np.bincount(label[outside], A[outside], label.max() + 1)
+    bordering = np.unique(label[across])
+    rest = outside & (label == bordering[np.argmax(area[bordering])])
     return (region[pairs[:, 0]] & rest[pairs[:, 1]]) | (region[pairs[:, 1]] & rest[pairs[:, 0]])
 
 
-def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, join_deg=45.0, min_faces=50, directions=400, peaks=24, known=None):
+def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, join_deg=45.0, min_faces=50, directions=400, peaks=24, known=None, table=None):
     """Faces on rough fracture faces: large regions near one plane, bounded by a sharp crease.
 
     A break through a stone or a ceramic leaves a face that is rough but lies
@@ -281,7 +287,7 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     relief, min_relief, max_rms = relief * scale, min_relief * scale, max_rms * scale
     Nf, A = _mesh.face_normals_and_areas(V, F)
     C = V[F].mean(axis=1)
-    table = _mesh.EdgeTable(F)
+    table = _mesh.EdgeTable(F) if table is None else table
     same = table.edge[1:] == table.edge[:-1]
     pairs = np.c_[table.face[:-1][same], table.face[1:][same]]
     shared = table.key[:-1][same]
@@ -364,7 +370,8 @@ def break_faces(V, F, tolerance=1e-4, min_share=0.02):
     Fn = Fn.reshape(F.shape)
     diag = max(_mesh.bbox_diagonal(V[used]), 1e-300)
     Vn = (V[used] - V[used].mean(axis=0)) / diag
-    pairs = _mesh.face_adjacency(Fn)
+    table = _mesh.EdgeTable(Fn)
+    pairs = table.face_pairs()
     exact = flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag, pairs=pairs)
     exact |= spherical_regions(Vn, Fn, min_share, tolerance=10.0 * tolerance / diag, pairs=pairs)
-    return exact | fracture_regions(Vn, Fn, min_share, known=exact)
+    return exact | fracture_regions(Vn, Fn, min_share, known=exact, table=table)

@@ -11,7 +11,7 @@ original surface, so the detector sets such samples aside
 import numpy as np
 
 from ..breaks import flat_regions, fracture_regions, spherical_regions
-from ..mesh import face_adjacency
+from ..mesh import EdgeTable
 
 
 def cap_masks(Vn, Fn, sample_face, ablation, stats, face_geometry=None):
@@ -43,10 +43,11 @@ def cap_masks(Vn, Fn, sample_face, ablation, stats, face_geometry=None):
     scored = np.ones(len(sample_face), bool)
     if ablation.ignore_caps == "off":
         return registered, scored
-    pairs = face_adjacency(Fn)
+    table = EdgeTable(Fn)
+    pairs = table.face_pairs()
     flat_faces = flat_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)
     dome_faces = spherical_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)
-    rough = fracture_regions(Vn, Fn, known=flat_faces | dome_faces)[sample_face]
+    rough = fracture_regions(Vn, Fn, known=flat_faces | dome_faces, table=table)[sample_face]
     flat, dome = flat_faces[sample_face], dome_faces[sample_face]
     cap = flat | dome | rough
     stats["cap_share"] = float(cap.mean())

@@ -1,4 +1,5 @@
-"""Closed meshes broken at 25 % along a flat cut and along a rough fracture (``damage.cut_rough``): what the repair restores and reports.
+"""Closed meshes broken at 25 % along a flat cut, a rough fracture (``damage.cut_rough``) and a jagged one
+(``grain`` 0.2 % of the diagonal): what the repair restores and reports.
 
     CHREPAIR_SHARED=... python docs/bench-logs/rough-fracture.py cow.obj spot.obj homer.obj
 """
@@ -20,7 +21,8 @@ for name in sys.argv[1:]:
     V, F = load_mesh(meshes / name)
     ref = np.asarray(refs[name]["normal"], float)
     direction = damage.tilted(ref, 20.0)
-    for kind, cut in (("flat", damage.cut_halfspace), ("rough", damage.cut_rough)):
+    jagged = lambda V, F, n, share: damage.cut_rough(V, F, n, share, grain=0.002)
+    for kind, cut in (("flat", damage.cut_halfspace), ("rough", damage.cut_rough), ("jagged", jagged)):
         Vc, Fc, _ = cut(V, F, direction, 0.25)
         work = Path("/tmp/rough-fracture")
         work.mkdir(exist_ok=True)
