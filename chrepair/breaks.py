@@ -214,6 +214,8 @@ def _outer_rim(region, pairs, A):
     that borders it, ``(p,) bool``: not to the holes inside it, nor to other objects of the mesh."""
     inside = region[pairs]
     border = inside[:, 0] != inside[:, 1]
+    if not border.any():  # the region is a whole part of the mesh (a flat open sheet): no rim
+        return border
     outside = ~region
     label = _mesh.face_labels(len(region), pairs[outside[pairs[:, 0]] & outside[pairs[:, 1]]])
     across = np.where(inside[border, 0], pairs[border, 1], pairs[border, 0])

@@ -72,3 +72,15 @@ def test_a_jagged_fracture_is_found_whole():
     found = breaks.fracture_regions(Vb, Fb)
     assert A[found & truth].sum() > 0.9 * A[truth].sum()
     assert A[found & ~truth].sum() < 0.005 * A.sum()
+
+
+def test_a_flat_open_sheet_is_no_fracture():
+    # the whole sheet lies on one plane and has no rim with the rest of a surface: not a break
+    # (and no error; an open scan of a flat tile is a valid input)
+    g = np.linspace(0.0, 1.0, 30)
+    X, Y = np.meshgrid(g, g)
+    V = np.c_[X.ravel(), Y.ravel(), np.zeros(900)]
+    a = (np.arange(29)[:, None] * 30 + np.arange(29)[None, :]).ravel()
+    F = np.r_[np.c_[a, a + 1, a + 31], np.c_[a, a + 31, a + 30]]
+    assert not breaks.fracture_regions(V, F).any()
+    assert breaks.break_faces(V, F).all()  # an exact plane: flat_regions' job
