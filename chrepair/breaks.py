@@ -225,7 +225,7 @@ def _outer_rim(region, pairs, A):
     return (region[pairs[:, 0]] & rest[pairs[:, 1]]) | (region[pairs[:, 1]] & rest[pairs[:, 0]])
 
 
-def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, join_deg=45.0, min_faces=50, directions=400, peaks=24, known=None, table=None):
+def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, join_deg=45.0, min_faces=50, directions=400, peaks=24, known=None, table=None, face_geometry=None):
     """Faces on rough fracture faces: large regions near one plane, bounded by a sharp crease.
 
     A break through a stone or a ceramic leaves a face that is rough but lies
@@ -240,8 +240,8 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     to its plane is at most ``max_rms``, and at least ``crease_share`` of its
     rim's length is a crease (dihedral above ``crease_deg``).  The rim is the
     region's border with the rest of the surface (the largest part of what
-    is not the region): the holes a jagged fracture's steepest faces leave
-    inside it are not rim.  The rim a region shares with one already
+    is not the region among those bordering it): the holes a jagged
+    fracture's steepest faces leave inside it are not rim.  The rim a region shares with one already
     accepted does not count (two break faces meeting at an edge are found
     one after the other; original surface next to a break face is not).
     Lengths are relative to the bounding-box diagonal.
@@ -255,6 +255,12 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     min_share, max_angle_deg, relief, min_relief, max_rms, crease_deg, crease_share, join_deg, min_faces, directions, peaks
         As above; ``relief`` is the widest band (and the histogram's offset
         bin), ``directions`` the normal bins, ``peaks`` the bins tried.
+    known : (m,) bool, optional
+        Faces already found on break surfaces.
+    table : chrepair.mesh.EdgeTable, optional
+        The edge table of ``F``, when already built.
+    face_geometry : ((m, 3) float, (m,) float), optional
+        :func:`chrepair.mesh.face_normals_and_areas` of ``(V, F)``, when already computed.
 
     Returns
     -------
@@ -287,12 +293,9 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
         return fracture
     scale = max(_mesh.bbox_diagonal(V), 1e-300)
     relief, min_relief, max_rms = relief * scale, min_relief * scale, max_rms * scale
-    Nf, A = _mesh.face_normals_and_areas(V, F)
+    Nf, A = _mesh.face_normals_and_areas(V, F) if face_geometry is None else face_geometry
     C = V[F].mean(axis=1)
-    table = _mesh.EdgeTable(F) if table is None else table
-    same = table.edge[1:] == table.edge[:-1]
-    pairs = np.c_[table.face[:-1][same], table.face[1:][same]]
-    shared = table.key[:-1][same]
+    pairs, shared = (_mesh.EdgeTable(F) if table is None else table).face_pairs_and_edges()
     edge_length = np.linalg.norm(V[shared[:, 0]] - V[shared[:, 1]], axis=1)
     cos_pair = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]])
     crease = cos_pair <= np.cos(np.radians(crease_deg))
@@ -374,6 +377,7 @@ def break_faces(V, F, tolerance=1e-4, min_share=0.02):
     Vn = (V[used] - V[used].mean(axis=0)) / diag
     table = _mesh.EdgeTable(Fn)
     pairs = table.face_pairs()
-    exact = flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag, pairs=pairs)
-    exact |= spherical_regions(Vn, Fn, min_share, tolerance=10.0 * tolerance / diag, pairs=pairs)
-    return exact | fracture_regions(Vn, Fn, min_share, known=exact, table=table)
+    geometry = _mesh.face_normals_and_areas(Vn, Fn)
+    exact = flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag, pairs=pairs, face_geometry=geometry)
+    exact |= spherical_regions(Vn, Fn, min_share, tolerance=10.0 * tolerance / diag, pairs=pairs, face_geometry=geometry)
+    return exact | fracture_regions(Vn, Fn, min_share, known=exact, table=table, face_geometry=geometry)

@@ -182,6 +182,29 @@ def removed_share(V, F, regions, samples=40000, seed=2):
     return float(inside.mean())
 
 
+def break_surface(V, F, Vd, Fd, tolerance=1e-4):
+    """Faces of the damaged mesh ``(Vd, Fd)`` off the whole one's surface ``(V, F)``: the break a cut made.
+
+    A boolean cut keeps the whole mesh's faces where they were; the faces
+    whose centroid lies farther than ``tolerance`` diagonals of ``V`` from
+    its surface are the cap or fracture (the ground truth of a break test).
+
+    Returns
+    -------
+    broken : (md,) bool
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box()
+    >>> Vd, Fd, _ = cut_halfspace(box.vertices, box.faces, [1.0, 0, 0], 0.2)
+    >>> int(break_surface(box.vertices, box.faces, Vd, Fd).sum())  # the cut's square cap
+    2
+    """
+    _, _, d = _backends.closest_on_surface(V, F, np.asarray(Vd)[np.asarray(Fd)].mean(axis=1), signed=False)
+    return d > tolerance * _mesh.bbox_diagonal(V)
+
+
 def damage_cases(V, F, ref, level):
     """The damaged versions of one mesh at one level (share of surface removed).
 

@@ -263,8 +263,12 @@ class EdgeTable:
 
     def face_pairs(self):
         """Pairs of faces that share an edge, ``(p, 2) int`` (consecutive faces of each edge)."""
+        return self.face_pairs_and_edges()[0]
+
+    def face_pairs_and_edges(self):
+        """:meth:`face_pairs` and the undirected edge ``(p, 2) int`` each pair shares."""
         same = self.edge[1:] == self.edge[:-1]
-        return np.c_[self.face[:-1][same], self.face[1:][same]]
+        return np.c_[self.face[:-1][same], self.face[1:][same]], self.key[:-1][same]
 
     def counts(self):
         """``(open, non_manifold, reversed_faces)``: open edges (one face), edges of more than two

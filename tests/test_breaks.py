@@ -3,16 +3,14 @@ import numpy as np
 import pytest
 import trimesh
 
-from chrepair import backends, breaks, damage
+from chrepair import breaks, damage
 from chrepair import mesh as M
 from chrepair.io import load_mesh
 
 
 def _fracture_truth(V, F, Vb, Fb):
     """Faces of the broken mesh not on the whole one's surface (the fracture), and their areas."""
-    _, _, d = backends.closest_on_surface(V, F, Vb[Fb].mean(axis=1), signed=False)
-    _, A = M.face_normals_and_areas(Vb, Fb)
-    return d > 1e-4 * M.bbox_diagonal(V), A
+    return damage.break_surface(V, F, Vb, Fb), M.face_normals_and_areas(Vb, Fb)[1]
 
 
 @pytest.mark.parametrize("share", [0.25, 0.4])

@@ -47,7 +47,7 @@ def cap_masks(Vn, Fn, sample_face, ablation, stats, face_geometry=None):
     pairs = table.face_pairs()
     flat_faces = flat_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)
     dome_faces = spherical_regions(Vn, Fn, pairs=pairs, face_geometry=face_geometry)
-    rough = fracture_regions(Vn, Fn, known=flat_faces | dome_faces, table=table)[sample_face]
+    rough = fracture_regions(Vn, Fn, known=flat_faces | dome_faces, table=table, face_geometry=face_geometry)[sample_face]
     flat, dome = flat_faces[sample_face], dome_faces[sample_face]
     cap = flat | dome | rough
     stats["cap_share"] = float(cap.mean())

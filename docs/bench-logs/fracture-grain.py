@@ -9,7 +9,7 @@ import numpy as np
 
 sys.path.insert(0, ".")
 from benchmarks import common
-from chrepair import backends, breaks, damage
+from chrepair import breaks, damage
 from chrepair import mesh as M
 from chrepair.io import load_mesh
 
@@ -22,8 +22,7 @@ for name in sys.argv[1:]:
     for resolution in (96, 192):
         for grain in (0.0, 0.001, 0.002):
             Vc, Fc, _ = damage.cut_rough(V, F, damage.tilted(np.asarray(refs[name]["normal"]), 20.0), 0.25, resolution=resolution, grain=grain)
-            _, _, dist = backends.closest_on_surface(V, F, Vc[Fc].mean(axis=1), signed=False)
-            truth = dist > 1e-4 * M.bbox_diagonal(V)
+            truth = damage.break_surface(V, F, Vc, Fc)
             N, A = M.face_normals_and_areas(Vc, Fc)
             pairs = M.face_adjacency(Fc)
             inner = pairs[truth[pairs].all(axis=1)]

@@ -12,7 +12,7 @@ import numpy as np
 
 sys.path.insert(0, ".")
 from benchmarks import common
-from chrepair import backends, breaks, damage
+from chrepair import breaks, damage
 from chrepair import mesh as M
 from chrepair.io import load_mesh
 
@@ -36,8 +36,7 @@ for name in sys.argv[1:]:
             except ValueError as exc:  # an open mesh
                 print(f"| {name} | rough {share:.0%} | not closed: {exc} |", flush=True)
                 break
-            _, _, dist = backends.closest_on_surface(V, F, Vc[Fc].mean(axis=1), signed=False)
-            truth = dist > 1e-4 * M.bbox_diagonal(V)
+            truth = damage.break_surface(V, F, Vc, Fc)
             _, Ac = M.face_normals_and_areas(Vc, Fc)
             t = time.perf_counter()
             found = breaks.fracture_regions(Vc, Fc)

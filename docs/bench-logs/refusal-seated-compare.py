@@ -2,22 +2,8 @@
 
     python docs/bench-logs/refusal-seated-compare.py docs/bench-logs/refusal-seated.json
 """
-import json, sys
-sys.path.insert(0, ".")
-from benchmarks.refusal import decide
-from chrepair.verdict import Thresholds
-old = {(r['group'], r['mesh'], r['kind']): r for r in json.load(open('docs/bench-logs/refusal-correction-score.json'))}
-th = Thresholds()
-same = 0
-new = [r for f in sys.argv[1:] for r in json.load(open(f))]
-for r in new:
-    o = old[(r['group'], r['mesh'], r['kind'])]
-    dv = (decide(o, th), decide(r, th))
-    keys = ['score', 'overlap', 'angle', 'fitness', 'added_share', 'mirrored_share']
-    diffs = {k: (round(o.get(k) or 0, 4), round(r.get(k) or 0, 4)) for k in keys if abs((o.get(k) or 0) - (r.get(k) or 0)) > 1e-9}
-    chg = [r.get('printable'), o.get('printable')]
-    if diffs or dv[0] != dv[1] or o.get('forced_reasons') != r.get('forced_reasons') or chg[0] != chg[1]:
-        print(r['group'], r['mesh'], r['kind'], 'verdict', dv[0] or 'repaired', '->', dv[1] or 'repaired', diffs, o.get('forced_reasons'), '->', r.get('forced_reasons'), 'printable', o.get('printable'), '->', r.get('printable'))
-    else:
-        same += 1
-print('identical rows', same, 'of', len(new))
+import runpy
+import sys
+
+compare = runpy.run_path("docs/bench-logs/refusal-compare.py")["compare"]
+compare("docs/bench-logs/refusal-correction-score.json", sys.argv[1:])
