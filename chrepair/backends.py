@@ -302,16 +302,42 @@ def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
     V, F : arrays
         The whole mesh, the selected part remeshed.
     """
+    return _in_meshlab_process("remeshing", V, F, mask, params=np.array([rings, target_length, max_distance, iterations], np.float64))
+
+
+def refill_faces(V, F, mask, rings):
+    """The faces ``mask`` and ``rings`` rings of faces around them cut out and the holes closed (MeshLab's hole filling).
+
+    For a fold of the surface that crosses itself more than a remeshing held
+    near the surface can undo.  It runs in the remeshing's process
+    (:func:`remesh_faces`, for the same reason).
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    mask : (m,) bool
+    rings : int
+
+    Returns
+    -------
+    V, F : arrays
+        Check the result: the filling is not guaranteed to close every hole
+        or to keep from crossing the rest.
+    """
+    return _in_meshlab_process("hole filling", V, F, mask, refill=np.array([rings], np.int64))
+
+
+def _in_meshlab_process(what, V, F, mask, **params):
     import io
     import subprocess
     import sys
 
     buf = io.BytesIO()
-    np.savez(buf, V=np.asarray(V, np.float64), F=np.asarray(F, np.int64), mask=np.asarray(mask, bool),
-             params=np.array([rings, target_length, max_distance, iterations], np.float64))
+    np.savez(buf, V=np.asarray(V, np.float64), F=np.asarray(F, np.int64), mask=np.asarray(mask, bool), **params)
     proc = subprocess.run([sys.executable, "-m", "chrepair._remesh_process"], input=buf.getvalue(), capture_output=True)
     if proc.returncode != 0:
-        raise RuntimeError(f"MeshLab's remeshing failed in its process (exit {proc.returncode}): {proc.stderr.decode(errors='replace')[-800:]}")
+        raise RuntimeError(f"MeshLab's {what} failed in its process (exit {proc.returncode}): {proc.stderr.decode(errors='replace')[-800:]}")
     out = np.load(io.BytesIO(proc.stdout))
     return out["V"], out["F"]
 

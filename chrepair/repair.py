@@ -22,7 +22,7 @@ from . import mesh as _mesh
 from ._json import jsonable
 from .align import align_reflection, apply_transform, reflect_mesh
 from .check import check_mesh, is_solid
-from .seams import clean_seams
+from .seams import REFILL_RINGS, clean_seams
 from .io import load_inputs, write_text_atomic
 from .merge import merge
 from .planes import reflection_matrix
@@ -502,7 +502,8 @@ def _checked_replica(V, F, scale, diag, union_info, original):
     collapsed, distinct vertices that share a position are moved apart by
     1e-6 of the diagonal, and faces that cross their neighbours are remeshed
     locally (:mod:`chrepair.seams`), but not those the input ``original =
-    (V, F)`` crosses itself with.  The written geometry is checked and
+    (V, F)`` crosses itself with; what still crosses is cut out and the holes
+    filled.  The written geometry is checked and
     reported; its defects are warnings and make the replica not printable.
     """
     solid, fields = is_solid(V * scale, F)
@@ -531,8 +532,14 @@ def _checked_replica(V, F, scale, diag, union_info, original):
             f"({(check.self_intersecting_faces - seams.inherited) / check.faces:.2%}) "
             "are flagged as self-intersecting (sliver triangles along the seams between the object and its mirror image)"
         )
+    if seams.refilled_crossing:
+        own = f", {seams.refilled_inherited} of them where the input itself did" if seams.refilled_inherited else ""
+        warnings.append(
+            f"{seams.refilled_crossing} faces that crossed each other{own} were cut out (with up to {max(REFILL_RINGS)} rings of faces around them) "
+            f"and the holes filled (MeshLab's hole filling): the surface there moved by up to {seams.refill_moved * diag * scale:.3g} mm"
+        )
     if seams.inherited:
-        warnings.append(f"{seams.inherited} faces of the replica cross each other where the input already did (left as scanned)")
+        warnings.append(f"{seams.inherited} faces of the replica cross each other where the input already did")
     return Vmm, F, check, warnings
 
 

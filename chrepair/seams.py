@@ -11,8 +11,13 @@ rounds, each wider, and a round that would leave the mesh not closed and
 2-manifold, or crossing itself no less, is not kept.
 
 Faces that cross because the input already crossed itself there (a scan's
-own defect, kept as it is where the replica is the input surface) are not
-seams: they are left alone, and counted apart.
+own defect) are not seams: the remeshing leaves them alone, and they are
+counted apart.  What still crosses after the rounds — a fold of the scan, or
+its mirror image, which a remeshing held within a small distance of the
+surface cannot undo — is cut out, with rings of faces around it where that is
+not enough, and the holes are closed (MeshLab's hole filling), as a MeshLab
+user prepares a scan for printing; never where that would move the surface
+by more than :data:`REFILL_MAX_MOVE`.  The report says how far it moved.
 """
 import dataclasses
 
@@ -28,6 +33,14 @@ ROUNDS = ((3, 1e-4), (5, 3e-4), (7, 3e-4))
 #: a crossing face whose centroid lies this close (bbox diagonals) to the centroid of a
 #: crossing face of the original is the original's (float32 rounding moves it by ~1e-7)
 INHERITED_DISTANCE = 1e-5
+#: rings of faces cut out around the faces still crossing, step after step, each on what the
+#: last left crossing: the smallest cut first, so that as little of the surface as possible is
+#: replaced by the filling
+REFILL_RINGS = (0, 1, 1, 2, 2, 3, 3)
+#: the refill may move the surface by at most this (bbox diagonals, both ways): a fold of a scan
+#: is shallow (the shared cow's, along its middle, 1.6 %); where a part passes through another
+#: the filling would reshape the object (two boxes through each other: 15 %), and is not kept
+REFILL_MAX_MOVE = 0.02
 
 
 @dataclasses.dataclass
@@ -39,6 +52,13 @@ class SeamReport:
     rounds: int
     inherited: int = 0
     original_crossing: object = None
+    #: faces crossing before the cut-out refill (0: none was needed or none was kept), how many of
+    #: them were the input's own, the refill's steps kept, and the largest distance (diagonals)
+    #: between the surface before and after it
+    refilled_crossing: int = 0
+    refilled_inherited: int = 0
+    refill_steps: int = 0
+    refill_moved: float = 0.0
 
     def to_dict(self):
         return dataclasses.asdict(self)
@@ -72,7 +92,8 @@ def clean_seams(V, F, diag, original=None):
     report : SeamReport
         ``crossing_before`` / ``crossing_after``: every crossing face, the
         inherited ones (``inherited``, after) included; ``original_crossing``:
-        the original's own count, when it was tested.
+        the original's own count, when it was tested; ``refill_*``: the
+        cut-out refill after the rounds, when one was kept.
 
     Example
     -------
@@ -117,4 +138,34 @@ def clean_seams(V, F, diag, original=None):
         seam2 = seams_of(V2, F2, crossing2)
         if seam2.sum() < seam.sum():
             V, F, crossing, seam = V2, F2, crossing2, seam2
-    return V, F, SeamReport(before, int(crossing.sum()), rounds, int(crossing.sum() - seam.sum()), original_crossing)
+    refill = {}
+    if crossing.any():
+        V, F, crossing, seam, refill = _refilled(V, F, crossing, seam, diag, seams_of)
+    return V, F, SeamReport(before, int(crossing.sum()), rounds, int(crossing.sum() - seam.sum()), original_crossing, **refill)
+
+
+def _refilled(V, F, crossing, seam, diag, seams_of):
+    """The faces still crossing cut out and the holes closed, step by step (:data:`REFILL_RINGS`); a step is kept
+    when it leaves the mesh closed, 2-manifold and crossing itself less, within :data:`REFILL_MAX_MOVE` of the
+    surface before the first step (both ways)."""
+    V0, F0, before, inherited = V, F, int(crossing.sum()), int(crossing.sum() - seam.sum())
+    original = _backends.SurfaceQueries(V0, F0)
+    steps, moved = 0, 0.0
+    for rings in REFILL_RINGS:
+        if not crossing.any():
+            break
+        V2, F2 = _backends.refill_faces(V, F, crossing, rings)
+        V2, F2 = _mesh.weld(V2.astype(np.float32).astype(np.float64), F2)
+        if _mesh.EdgeTable(F2).counts() != (0, 0, 0):
+            continue
+        crossing2 = _backends.self_intersecting_mask(V2, F2)
+        if not crossing2.sum() < crossing.sum():
+            continue
+        # how far the surface moved: both ways, vertex to surface
+        moved2 = max(original.closest(V2, signed=False)[2].max(), _backends.closest_on_surface(V2, F2, V0, signed=False)[2].max()) / diag
+        if moved2 <= REFILL_MAX_MOVE:
+            V, F, crossing, steps, moved = V2, F2, crossing2, steps + 1, moved2
+    if not steps:
+        return V, F, crossing, seam, {}
+    info = {"refilled_crossing": before, "refilled_inherited": inherited, "refill_steps": steps, "refill_moved": float(moved)}
+    return V, F, crossing, seams_of(V, F, crossing), info

@@ -2,7 +2,9 @@ import numpy as np
 import trimesh
 
 from chrepair import backends
-from chrepair.seams import clean_seams
+from chrepair import mesh as M
+from chrepair.io import load_mesh
+from chrepair.seams import REFILL_MAX_MOVE, clean_seams
 
 
 def _crossing_boxes():
@@ -22,7 +24,29 @@ def test_crossings_the_input_already_has_are_left_alone_and_counted_apart():
     V2, F2, report = clean_seams(V, F, 4.0, original=(V, F))
     assert report.rounds == 0 and report.crossing_before == report.crossing_after == crossing
     assert report.inherited == crossing and report.original_crossing == crossing
+    # cutting the crossing faces out and filling the holes would reshape the boxes (15 % of the
+    # diagonal): not kept
+    assert report.refill_steps == 0 and report.refilled_crossing == 0
     assert len(F2) == len(F) and np.allclose(np.sort(V2, axis=0), np.sort(V, axis=0))
+
+
+def test_a_scans_own_fold_is_cut_out_and_filled_so_the_replica_can_be_printed(mesh_path):
+    # the shared cow crosses itself along its middle (82 faces, 1.8 % of its surface): a fold no
+    # remeshing held near the surface undoes; cut out and filled, the mesh is a closed 2-manifold
+    # crossing itself nowhere, and all but a sliver of its surface stays where it was
+    V, F = load_mesh(mesh_path("cow.obj"))
+    V, F = M.weld(V, F)
+    diag = M.bbox_diagonal(V)
+    crossing = int(backends.self_intersecting_mask(V, F).sum())
+    assert crossing == 82
+    V2, F2, report = clean_seams(V, F, diag, original=(V, F))
+    assert report.refilled_crossing == report.refilled_inherited == crossing and report.refill_steps >= 1
+    assert report.crossing_after == 0 and report.inherited == 0
+    assert M.EdgeTable(F2).counts() == (0, 0, 0) and not backends.self_intersecting_mask(V2, F2).any()
+    assert 0 < report.refill_moved <= REFILL_MAX_MOVE
+    assert abs(M.signed_volume(V2, F2) / M.signed_volume(V, F) - 1) < 2e-3
+    P, _, _ = M.sample_surface(V2, F2, 20000)
+    assert np.mean(backends.closest_on_surface(V, F, P, signed=False)[2] > 0.0025 * diag) < 0.01
 
 
 def test_crossings_the_input_does_not_have_are_seams_and_remeshed():
