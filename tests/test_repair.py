@@ -331,3 +331,18 @@ def test_an_input_too_large_for_the_memory_is_refused_before_any_work(tmp_path, 
     assert "decimate the scan" in capsys.readouterr().err
     assert not out.exists()
     assert repair_module.available_memory() is None or repair_module.available_memory() > 0
+
+
+def test_a_scan_that_crosses_itself_is_made_printable_and_the_report_says_how(mesh_path, tmp_path):
+    # the shared cow crosses itself along its middle (82 faces): its replica was repaired but not
+    # printable; the fold is cut out and filled, and the report says so and how far it moved
+    V, F = load_mesh(mesh_path("cow.obj"))
+    report = repair([mesh_path("cow.obj")], tmp_path / "out")
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"] and report.verdict["reasons"] == []
+    seams = report.union["seams"]
+    assert seams["original_crossing"] == 82 and seams["refilled_inherited"] == 82 and seams["crossing_after"] == 0
+    assert 0 < seams["refill_moved"] <= 0.02
+    assert any("were cut out" in w and "82 of them where the input itself did" in w for w in report.warnings)
+    Vs, Fs = M.weld(*load_mesh(tmp_path / "out" / "replica.stl"))
+    assert M.EdgeTable(Fs).counts() == (0, 0, 0) and not backends.self_intersecting_mask(Vs, Fs).any()
+    assert M.signed_volume(Vs, Fs) == pytest.approx(M.signed_volume(V, F), rel=2e-3)
