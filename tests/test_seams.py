@@ -47,6 +47,9 @@ def test_a_scans_own_fold_is_cut_out_and_filled_so_the_replica_can_be_printed(me
     assert abs(M.signed_volume(V2, F2) / M.signed_volume(V, F) - 1) < 2e-3
     P, _, _ = M.sample_surface(V2, F2, 20000)
     assert np.mean(backends.closest_on_surface(V, F, P, signed=False)[2] > 0.0025 * diag) < 0.01
+    # the filling runs in a fresh process: the same input gives the same mesh
+    V3, F3, _ = clean_seams(V, F, diag, original=(V, F))
+    assert np.array_equal(V3, V2) and np.array_equal(F3, F2)
 
 
 def test_crossings_the_input_does_not_have_are_seams_and_remeshed():
