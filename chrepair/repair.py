@@ -22,7 +22,7 @@ from . import mesh as _mesh
 from ._json import jsonable
 from .align import align_reflection, apply_transform, reflect_mesh
 from .check import check_mesh, is_solid
-from .seams import REFILL_RINGS, clean_seams
+from .seams import clean_seams
 from .io import load_inputs, write_text_atomic
 from .merge import merge
 from .planes import reflection_matrix
@@ -535,7 +535,7 @@ def _checked_replica(V, F, scale, diag, union_info, original):
     if seams.refilled_crossing:
         own = f", {seams.refilled_inherited} of them where the input itself did" if seams.refilled_inherited else ""
         warnings.append(
-            f"{seams.refilled_crossing} faces that crossed each other{own} were cut out (with up to {max(REFILL_RINGS)} rings of faces around them) "
+            f"{seams.refilled_crossing} faces that crossed each other{own} were cut out (with up to {seams.refill_rings} ring(s) of faces around them) "
             f"and the holes filled (MeshLab's hole filling): the surface there moved by up to {seams.refill_moved * diag * scale:.3g} mm"
         )
     if seams.inherited:

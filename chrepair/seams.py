@@ -53,11 +53,12 @@ class SeamReport:
     inherited: int = 0
     original_crossing: object = None
     #: faces crossing before the cut-out refill (0: none was needed or none was kept), how many of
-    #: them were the input's own, the refill's steps kept, and the largest distance (diagonals)
-    #: between the surface before and after it
+    #: them were the input's own, the refill's steps kept and the most rings cut out around them in
+    #: one, and the largest distance (diagonals) between the surface before and after it
     refilled_crossing: int = 0
     refilled_inherited: int = 0
     refill_steps: int = 0
+    refill_rings: int = 0
     refill_moved: float = 0.0
 
     def to_dict(self):
@@ -146,17 +147,20 @@ def clean_seams(V, F, diag, original=None):
 
 def _refilled(V, F, crossing, seam, diag, seams_of):
     """The faces still crossing cut out and the holes closed, step by step (:data:`REFILL_RINGS`); a step is kept
-    when it leaves the mesh closed, 2-manifold and crossing itself less, within :data:`REFILL_MAX_MOVE` of the
-    surface before the first step (both ways)."""
+    when it leaves the mesh closed, 2-manifold, in as many parts and crossing itself less, within
+    :data:`REFILL_MAX_MOVE` of the surface before the first step (both ways)."""
     V0, F0, before, inherited = V, F, int(crossing.sum()), int(crossing.sum() - seam.sum())
     original = _backends.SurfaceQueries(V0, F0)
-    steps, moved = 0, 0.0
+    parts = _parts(V0, F0)
+    steps, widest, moved = 0, 0, 0.0
     for rings in REFILL_RINGS:
         if not crossing.any():
             break
         V2, F2 = _backends.refill_faces(V, F, crossing, rings)
         V2, F2 = _mesh.weld(V2.astype(np.float32).astype(np.float64), F2)
-        if _mesh.EdgeTable(F2).counts() != (0, 0, 0):
+        # the filling may close the two rims of a band cut out along a seam each on its own: the
+        # mesh is closed but falls apart (the cow's 25 % broken half), which the part count tells
+        if _mesh.EdgeTable(F2).counts() != (0, 0, 0) or _parts(V2, F2) != parts:
             continue
         crossing2 = _backends.self_intersecting_mask(V2, F2)
         if not crossing2.sum() < crossing.sum():
@@ -164,8 +168,14 @@ def _refilled(V, F, crossing, seam, diag, seams_of):
         # how far the surface moved: both ways, vertex to surface
         moved2 = max(original.closest(V2, signed=False)[2].max(), _backends.closest_on_surface(V2, F2, V0, signed=False)[2].max()) / diag
         if moved2 <= REFILL_MAX_MOVE:
-            V, F, crossing, steps, moved = V2, F2, crossing2, steps + 1, moved2
+            V, F, crossing, steps, widest, moved = V2, F2, crossing2, steps + 1, max(widest, rings), moved2
     if not steps:
         return V, F, crossing, seam, {}
-    info = {"refilled_crossing": before, "refilled_inherited": inherited, "refill_steps": steps, "refill_moved": float(moved)}
+    info = {"refilled_crossing": before, "refilled_inherited": inherited, "refill_steps": steps, "refill_rings": widest, "refill_moved": float(moved)}
     return V, F, crossing, seams_of(V, F, crossing), info
+
+
+def _parts(V, F):
+    """Number of connected parts of the faces (by shared vertices)."""
+    labels = _mesh.component_labels(F, len(V))
+    return len(np.unique(labels[np.asarray(F).ravel()]))

@@ -346,3 +346,20 @@ def test_a_scan_that_crosses_itself_is_made_printable_and_the_report_says_how(me
     Vs, Fs = M.weld(*load_mesh(tmp_path / "out" / "replica.stl"))
     assert M.EdgeTable(Fs).counts() == (0, 0, 0) and not backends.self_intersecting_mask(Vs, Fs).any()
     assert M.signed_volume(Vs, Fs) == pytest.approx(M.signed_volume(V, F), rel=2e-3)
+
+
+def test_a_refill_that_would_split_the_replica_is_not_kept(mesh_path, reference_planes, tmp_path):
+    # the cow's 25 % broken half crosses itself along the seam between the body and its mirror
+    # image (439 faces after the remeshing); cut out, the band's two rims were filled each on its
+    # own and the replica came out in two pieces, reported printable. The part count refuses that:
+    # the replica stays in one piece and the verdict says it is not printable
+    V, F = load_mesh(mesh_path("cow.obj"))
+    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, reference_planes["cow.obj"], 25))
+    src = tmp_path / "cow-broken.ply"
+    trimesh.Trimesh(*cases["broken-half-15"], process=False).export(src)
+    report = repair([src], tmp_path / "out")
+    assert report.verdict["verdict"] == "repaired" and not report.verdict["printable"]
+    assert [r["rule"] for r in report.verdict["reasons"]] == ["self-intersecting"]
+    Vs, Fs = M.weld(*load_mesh(tmp_path / "out" / "replica.stl"))
+    labels = M.component_labels(Fs, len(Vs))
+    assert len(np.unique(labels[Fs.ravel()])) == 1
