@@ -305,7 +305,7 @@ def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
     return _in_meshlab_process("remeshing", V, F, mask, params=np.array([rings, target_length, max_distance, iterations], np.float64))
 
 
-def refill_faces(V, F, mask, rings):
+def refill_faces(V, F, mask, rings, timeout=None):
     """The faces ``mask`` and ``rings`` rings of faces around them cut out and the holes closed (MeshLab's hole filling).
 
     For a fold of the surface that crosses itself more than a remeshing held
@@ -318,24 +318,33 @@ def refill_faces(V, F, mask, rings):
     F : (m, 3) int
     mask : (m,) bool
     rings : int
+    timeout : float, optional
+        Seconds after which the process is killed and None returned:
+        MeshLab's ear cutting can loop without end on some hole rims (the
+        horse's broken half, cut out along its seam: over 8 minutes).
 
     Returns
     -------
-    V, F : arrays
+    V, F : arrays, or None after ``timeout``
         Check the result: the filling is not guaranteed to close every hole
         or to keep from crossing the rest.
     """
-    return _in_meshlab_process("hole filling", V, F, mask, refill=np.array([rings], np.int64))
+    import subprocess
+
+    try:
+        return _in_meshlab_process("hole filling", V, F, mask, timeout=timeout, refill=np.array([rings], np.int64))
+    except subprocess.TimeoutExpired:
+        return None
 
 
-def _in_meshlab_process(what, V, F, mask, **params):
+def _in_meshlab_process(what, V, F, mask, timeout=None, **params):
     import io
     import subprocess
     import sys
 
     buf = io.BytesIO()
     np.savez(buf, V=np.asarray(V, np.float64), F=np.asarray(F, np.int64), mask=np.asarray(mask, bool), **params)
-    proc = subprocess.run([sys.executable, "-m", "chrepair._remesh_process"], input=buf.getvalue(), capture_output=True)
+    proc = subprocess.run([sys.executable, "-m", "chrepair._remesh_process"], input=buf.getvalue(), capture_output=True, timeout=timeout)
     if proc.returncode != 0:
         raise RuntimeError(f"MeshLab's {what} failed in its process (exit {proc.returncode}): {proc.stderr.decode(errors='replace')[-800:]}")
     out = np.load(io.BytesIO(proc.stdout))

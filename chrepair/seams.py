@@ -41,6 +41,10 @@ REFILL_RINGS = (0, 1, 1, 2, 2, 3, 3)
 #: is shallow (the shared cow's, along its middle, 1.6 %); where a part passes through another
 #: the filling would reshape the object (two boxes through each other: 15 %), and is not kept
 REFILL_MAX_MOVE = 0.02
+#: seconds a refill step may take, plus as many per million faces (the cow's take under 2 s):
+#: MeshLab's hole filling can loop without end on some rims (the horse's broken half, cut out
+#: along its seam: over 8 minutes); the refill then stops
+REFILL_TIMEOUT = 20.0
 
 
 @dataclasses.dataclass
@@ -60,6 +64,8 @@ class SeamReport:
     refill_steps: int = 0
     refill_rings: int = 0
     refill_moved: float = 0.0
+    #: the refill stopped because a step's hole filling did not finish in REFILL_TIMEOUT
+    refill_timed_out: bool = False
 
     def to_dict(self):
         return dataclasses.asdict(self)
@@ -152,12 +158,15 @@ def _refilled(V, F, crossing, seam, diag, seams_of):
     V0, F0, before, inherited = V, F, int(crossing.sum()), int(crossing.sum() - seam.sum())
     original = _backends.SurfaceQueries(V0, F0)
     parts = _parts(V0, F0)
-    steps, widest, moved = 0, 0, 0.0
+    steps, widest, moved, timed_out = 0, 0, 0.0, False
     for rings in REFILL_RINGS:
         if not crossing.any():
             break
-        V2, F2 = _backends.refill_faces(V, F, crossing, rings)
-        V2, F2 = _mesh.weld(V2.astype(np.float32).astype(np.float64), F2)
+        filled = _backends.refill_faces(V, F, crossing, rings, timeout=REFILL_TIMEOUT * (1.0 + len(F) / 1e6))
+        if filled is None:
+            timed_out = True
+            break
+        V2, F2 = _mesh.weld(filled[0].astype(np.float32).astype(np.float64), filled[1])
         # the filling may close the two rims of a band cut out along a seam each on its own: the
         # mesh is closed but falls apart (the cow's 25 % broken half), which the part count tells
         if _mesh.EdgeTable(F2).counts() != (0, 0, 0) or _parts(V2, F2) != parts:
@@ -170,8 +179,9 @@ def _refilled(V, F, crossing, seam, diag, seams_of):
         if moved2 <= REFILL_MAX_MOVE:
             V, F, crossing, steps, widest, moved = V2, F2, crossing2, steps + 1, max(widest, rings), moved2
     if not steps:
-        return V, F, crossing, seam, {}
-    info = {"refilled_crossing": before, "refilled_inherited": inherited, "refill_steps": steps, "refill_rings": widest, "refill_moved": float(moved)}
+        return V, F, crossing, seam, {"refill_timed_out": timed_out}
+    info = {"refilled_crossing": before, "refilled_inherited": inherited, "refill_steps": steps, "refill_rings": widest, "refill_moved": float(moved),
+            "refill_timed_out": timed_out}
     return V, F, crossing, seams_of(V, F, crossing), info
 
 

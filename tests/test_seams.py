@@ -57,3 +57,17 @@ def test_crossings_the_input_does_not_have_are_seams_and_remeshed():
     _, _, report = clean_seams(V, F, 4.0, original=box_a)  # the input: box a alone, which crosses nothing
     assert report.original_crossing == 0 and report.inherited == 0
     assert report.rounds >= 1 and report.crossing_before > 0
+
+
+def test_a_refill_that_does_not_finish_in_time_is_stopped_and_reported(mesh_path, monkeypatch):
+    # MeshLab's hole filling can loop without end on some rims (the horse's broken half): the step's
+    # process is killed after its time, the mesh is left as it was and the report says so
+    import chrepair.seams as seams
+
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
+    mask = backends.self_intersecting_mask(V, F)
+    assert backends.refill_faces(V, F, mask, 0, timeout=1e-3) is None
+    monkeypatch.setattr(seams, "REFILL_TIMEOUT", 1e-3)
+    V2, F2, report = clean_seams(V, F, M.bbox_diagonal(V), original=(V, F))
+    assert report.refill_timed_out and report.refill_steps == 0 and report.crossing_after == 82
+    assert len(F2) == len(F)
