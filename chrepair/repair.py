@@ -538,6 +538,8 @@ def _checked_replica(V, F, scale, diag, union_info, original):
             f"{seams.refilled_crossing} faces that crossed each other{own} were cut out (with up to {seams.refill_rings} ring(s) of faces around them) "
             f"and the holes filled (MeshLab's hole filling): the surface there moved by up to {seams.refill_moved * diag * scale:.3g} mm"
         )
+    if seams.refill_timed_out:
+        warnings.append("cutting out the crossing faces was stopped: MeshLab's hole filling did not finish in its time (chrepair.seams.REFILL_TIMEOUT)")
     if seams.inherited:
         warnings.append(f"{seams.inherited} faces of the replica cross each other where the input already did")
     return Vmm, F, check, warnings
