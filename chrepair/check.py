@@ -128,8 +128,6 @@ def _solid_fields(V, F):
     """Welded mesh and the fields :attr:`CheckReport.solid` depends on (the cheap part of the check)."""
     Vw, Fw = _mesh.weld(V, F)
     open_edges, non_manifold, reversed_facets = _mesh.EdgeTable(Fw).counts()
-    labels = _mesh.component_labels(Fw, len(Vw))
-    referenced = np.bincount(Fw.reshape(-1), minlength=len(Vw)) > 0
     try:
         _, status = _backends.manifold_with_status(V, F)
     except MeshError as exc:  # nothing left to build a manifold from
@@ -138,7 +136,7 @@ def _solid_fields(V, F):
         "open_edges": open_edges,
         "non_manifold_edges": non_manifold,
         "reversed_facets": reversed_facets,
-        "parts": int(len(np.unique(labels[referenced]))),
+        "parts": _mesh.part_count(Fw, len(Vw)),
         "volume": _mesh.signed_volume(Vw, Fw),
         "coincident_vertices": int(len(V) - len(Vw)),
         "watertight": open_edges == 0 and non_manifold == 0 and reversed_facets == 0,

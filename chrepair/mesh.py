@@ -300,6 +300,19 @@ def component_labels(F, n):
     return connected_components(adjacency(F, n), directed=False)[1]
 
 
+def part_count(F, n):
+    """Number of connected parts (by shared vertices) of the faces ``F`` over ``n`` vertices; unused vertices do not count.
+
+    Example
+    -------
+    >>> part_count(np.array([[0, 1, 2], [3, 4, 5]]), 7)
+    2
+    """
+    F = np.asarray(F)
+    referenced = np.bincount(F.reshape(-1), minlength=n) > 0
+    return int(len(np.unique(component_labels(F, n)[referenced])))
+
+
 def ring_adjacency(F, n, rings):
     """Vertices within ``rings`` edges of each vertex (no diagonal), sparse ``(n, n)``."""
     F = np.asarray(F)

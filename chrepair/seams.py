@@ -157,7 +157,7 @@ def _refilled(V, F, crossing, seam, diag, seams_of):
     :data:`REFILL_MAX_MOVE` of the surface before the first step (both ways)."""
     V0, F0, before, inherited = V, F, int(crossing.sum()), int(crossing.sum() - seam.sum())
     original = _backends.SurfaceQueries(V0, F0)
-    parts = _parts(V0, F0)
+    parts = _mesh.part_count(F0, len(V0))
     steps, widest, moved, timed_out = 0, 0, 0.0, False
     for rings in REFILL_RINGS:
         if not crossing.any():
@@ -169,7 +169,7 @@ def _refilled(V, F, crossing, seam, diag, seams_of):
         V2, F2 = _mesh.weld(filled[0].astype(np.float32).astype(np.float64), filled[1])
         # the filling may close the two rims of a band cut out along a seam each on its own: the
         # mesh is closed but falls apart (the cow's 25 % broken half), which the part count tells
-        if _mesh.EdgeTable(F2).counts() != (0, 0, 0) or _parts(V2, F2) != parts:
+        if _mesh.EdgeTable(F2).counts() != (0, 0, 0) or _mesh.part_count(F2, len(V2)) != parts:
             continue
         crossing2 = _backends.self_intersecting_mask(V2, F2)
         if not crossing2.sum() < crossing.sum():
@@ -184,8 +184,3 @@ def _refilled(V, F, crossing, seam, diag, seams_of):
             "refill_timed_out": timed_out}
     return V, F, crossing, seams_of(V, F, crossing), info
 
-
-def _parts(V, F):
-    """Number of connected parts of the faces (by shared vertices)."""
-    labels = _mesh.component_labels(F, len(V))
-    return len(np.unique(labels[np.asarray(F).ravel()]))

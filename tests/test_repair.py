@@ -361,5 +361,4 @@ def test_a_refill_that_would_split_the_replica_is_not_kept(mesh_path, reference_
     assert report.verdict["verdict"] == "repaired" and not report.verdict["printable"]
     assert [r["rule"] for r in report.verdict["reasons"]] == ["self-intersecting"]
     Vs, Fs = M.weld(*load_mesh(tmp_path / "out" / "replica.stl"))
-    labels = M.component_labels(Fs, len(Vs))
-    assert len(np.unique(labels[Fs.ravel()])) == 1
+    assert M.part_count(Fs, len(Vs)) == 1
