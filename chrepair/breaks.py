@@ -71,6 +71,14 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
     return flat
 
 
+#: a concave spherical region is grown over faces whose normals lie within this of its sphere's radius
+SPHERE_GROW_DEG = 10.0
+#: area-weighted mean cosine between a region's normals and the direction to its centre above which it is concave
+SPHERE_CONCAVE_COS = 0.9
+#: a concave region this share of ``min_share`` or larger is grown, and counts when the grown region is large enough
+SPHERE_SEED_SHARE = 0.25
+
+
 def _vertex_spheres(V, F, rings):
     """Least-squares sphere through each vertex's ``rings``-neighbourhood: centres, radii, RMS distance."""
     n = len(V)
@@ -107,6 +115,15 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pai
     a region counts when its area is at least ``min_share`` of the surface and
     one sphere fitted to all its vertices passes within ``2 tolerance`` x
     radius of each.
+
+    A concave region (its faces turned towards the sphere's centre: the cap
+    a ball-shaped cut leaves) is then grown over the neighbouring faces that
+    lie on its sphere (every vertex within ``2 tolerance`` x radius, the
+    normal within :data:`SPHERE_GROW_DEG` of the radius): a 2-ring fit fails
+    on the faces within two rings of the cap's rim, which on a coarse scan
+    is most of the cap.  Grown this way, a concave region of at least
+    :data:`SPHERE_SEED_SHARE` x ``min_share`` counts when its grown area
+    reaches ``min_share``.
 
     Parameters
     ----------
@@ -149,20 +166,38 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pai
         return (np.linalg.norm(center[i] - center[j], axis=-1) < tol) & (np.abs(radius[i] - radius[j]) < tol)
 
     on_sphere = good[F].all(axis=1) & agree(F[:, 0], F[:, 1]) & agree(F[:, 0], F[:, 2])
-    pairs = _mesh.face_adjacency(F) if pairs is None else pairs
-    pairs = pairs[on_sphere[pairs[:, 0]] & on_sphere[pairs[:, 1]]]
+    pairs_all = _mesh.face_adjacency(F) if pairs is None else pairs
+    pairs = pairs_all[on_sphere[pairs_all[:, 0]] & on_sphere[pairs_all[:, 1]]]
     pairs = pairs[agree(F[pairs[:, 0], 0], F[pairs[:, 1], 0])]
-    _, A = _mesh.face_normals_and_areas(V, F) if face_geometry is None else face_geometry
+    Nf, A = _mesh.face_normals_and_areas(V, F) if face_geometry is None else face_geometry
+    centroids = V[F].mean(axis=1)
+    # a mesh whose faces turn inwards (negative volume) has its normals flipped
+    outward = -1.0 if _mesh.signed_volume(V, F) < 0 else 1.0
     spherical = np.zeros(len(F), bool)
-    for faces in _mesh.large_face_regions(F, A, pairs, min_share):
+    for faces in _mesh.large_face_regions(F, A, pairs, SPHERE_SEED_SHARE * min_share):
         if not on_sphere[faces].all():
             continue
         X = V[np.unique(F[faces])]
         origin = X.mean(axis=0)
         q = np.linalg.lstsq(np.c_[2.0 * (X - origin), np.ones(len(X))], np.einsum("ij,ij->i", X - origin, X - origin), rcond=None)[0]
-        r = np.sqrt(q[3] + q[:3] @ q[:3])
-        if np.abs(np.linalg.norm(X - origin - q[:3], axis=1) - r).max() <= 2.0 * tolerance * r:
-            spherical[faces] = True
+        c, r = origin + q[:3], np.sqrt(q[3] + q[:3] @ q[:3])
+        if np.abs(np.linalg.norm(X - c, axis=1) - r).max() > 2.0 * tolerance * r:
+            continue
+        radial = centroids - c
+        radial /= np.maximum(np.linalg.norm(radial, axis=1, keepdims=True), 1e-300)
+        # concave: the outward normals point at the centre (the cap of a removed ball)
+        inward = outward * float(A[faces] @ -np.einsum("ij,ij->i", radial[faces], Nf[faces])) / max(float(A[faces].sum()), 1e-300)
+        if inward < SPHERE_CONCAVE_COS:
+            if A[faces].sum() >= min_share * A.sum():
+                spherical[faces] = True
+            continue
+        near = np.abs(np.linalg.norm(V - c, axis=1) - r) <= 2.0 * tolerance * r
+        on = near[F].all(axis=1) & (np.abs(np.einsum("ij,ij->i", radial, Nf)) >= np.cos(np.radians(SPHERE_GROW_DEG)))
+        on[faces] = True
+        label = _mesh.face_labels(len(F), pairs_all[on[pairs_all[:, 0]] & on[pairs_all[:, 1]]])
+        grown = on & np.isin(label, label[faces])
+        if A[grown].sum() >= min_share * A.sum():
+            spherical |= grown
     return spherical
 
 

@@ -82,3 +82,33 @@ def test_a_flat_open_sheet_is_no_fracture():
     F = np.r_[np.c_[a, a + 1, a + 31], np.c_[a, a + 31, a + 30]]
     assert not breaks.fracture_regions(V, F).any()
     assert breaks.break_faces(V, F).all()  # an exact plane: flat_regions' job
+
+
+@pytest.mark.parametrize("flip", [False, True])
+def test_a_ball_cut_from_a_coarse_scan_is_found_whole(mesh_path, flip, monkeypatch):
+    # max-planck's 40 % ball: on a scan this coarse most of the cap lies within two rings of its
+    # rim, where the vertices' 2-ring fits take in the bust; the fitted cap grows over them
+    V, F = load_mesh(mesh_path("max-planck.obj"))
+    P, _, _ = M.sample_surface(V, F, 2000, seed=7)
+    Vb, Fb, _ = damage.cut_spheres(V, F, [P[np.random.default_rng(40).integers(len(P))]], [0.4])
+    if flip:  # wound inwards: concavity read against the volume's sign
+        Fb = Fb[:, ::-1]
+    truth, A = _fracture_truth(V, F, Vb, Fb)
+    found = breaks.spherical_regions(Vb, Fb)
+    assert A[found & truth].sum() > 0.97 * A[truth].sum()
+    assert A[found & ~truth].sum() < 0.001 * A.sum()
+    # without the growth (no face's normal lies exactly along its radius) most of the cap is lost
+    monkeypatch.setattr(breaks, "SPHERE_GROW_DEG", 0.0)
+    assert A[breaks.spherical_regions(Vb, Fb) & truth].sum() < 0.8 * A[truth].sum()
+
+
+def test_a_convex_dome_is_not_grown_over_the_object(mesh_path, reference_planes, monkeypatch):
+    # the teapot cut across its plane: its lid's dome, original surface, fits a sphere over 2-3 %
+    # of the surface; it is not a ball's cap and is not grown over the body's curve around it
+    V, F = load_mesh(mesh_path("teapot.obj"))
+    (_, Vc, Fc), = [c for c in damage.damage_cases(V, F, reference_planes["teapot.obj"], 40) if c[0] == "oblique-90"]
+    _, A = M.face_normals_and_areas(Vc, Fc)
+    share = A[breaks.spherical_regions(Vc, Fc)].sum() / A.sum()
+    assert 0.02 < share < 0.03
+    monkeypatch.setattr(breaks, "SPHERE_CONCAVE_COS", -1.0)  # every region taken for a cap: grown
+    assert A[breaks.spherical_regions(Vc, Fc)].sum() / A.sum() > 0.06
