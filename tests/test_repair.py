@@ -362,3 +362,27 @@ def test_a_refill_that_would_split_the_replica_is_not_kept(mesh_path, reference_
     assert [r["rule"] for r in report.verdict["reasons"]] == ["self-intersecting"]
     Vs, Fs = M.weld(*load_mesh(tmp_path / "out" / "replica.stl"))
     assert M.part_count(Fs, len(Vs)) == 1
+
+
+def test_a_ball_cut_from_a_coarse_scan_is_restored(mesh_path, tmp_path, reference_planes):
+    # cheburashka's 25 % ball: its cap, most of it within two rings of its rim on this coarse mesh,
+    # is found whole (chrepair.breaks.spherical_regions), so the mirror image may cover it
+    V, F = load_mesh(mesh_path("cheburashka.obj"))
+    P, _, _ = M.sample_surface(V, F, 2000, seed=7)
+    center = P[np.random.default_rng(25).integers(len(P))]
+    Vc, Fc, (region,) = damage.cut_spheres(V, F, [center], [0.25])
+    src = tmp_path / "cheburashka-ball.ply"
+    trimesh.Trimesh(Vc, Fc).export(src)
+    report = repair([src], tmp_path / "out", RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    # the lost surface whose mirror image was kept lies on the replica
+    n, d0 = np.asarray(reference_planes["cheburashka.obj"]["normal"]), reference_planes["cheburashka.obj"]["offset"]
+    diag = M.bbox_diagonal(V)
+    Q, _, _ = M.sample_surface(V, F, 30000, seed=3)
+    mirrored = Q - 2.0 * (Q @ n + d0)[:, None] * n
+    c, r = np.asarray(region["center"]), region["radius"]
+    lost = Q[(np.linalg.norm(Q - c, axis=1) < r - 0.01 * diag) & (np.linalg.norm(mirrored - c, axis=1) > r + 0.02 * diag)]
+    Vr, Fr = load_mesh(tmp_path / "out" / "replica.ply")
+    _, _, d = backends.closest_on_surface(Vr, Fr, lost, signed=False)
+    # 0 % before the cap was grown (nothing added), 72 % now (cheburashka is only nearly symmetric)
+    assert len(lost) > 500 and (d <= 0.01 * diag).mean() > 0.6
