@@ -79,6 +79,12 @@ SPHERE_CONCAVE_COS = 0.9
 SPHERE_SEED_SHARE = 0.25
 
 
+#: another part of an accepted fracture's plane counts from this share of ``min_share`` ...
+FRACTURE_PART_SHARE = 0.25
+#: ... and this many faces
+FRACTURE_PART_FACES = 12
+
+
 def _vertex_spheres(V, F, rings):
     """Least-squares sphere through each vertex's ``rings``-neighbourhood: centres, radii, RMS distance."""
     n = len(V)
@@ -279,6 +285,10 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     fracture's steepest faces leave inside it are not rim.  The rim a region shares with one already
     accepted does not count (two break faces meeting at an edge are found
     one after the other; original surface next to a break face is not).
+    The other parts of an accepted region's plane (within the widest band,
+    normals within ``max_angle_deg``; one break through two limbs) count
+    from :data:`FRACTURE_PART_SHARE` x ``min_share`` and
+    :data:`FRACTURE_PART_FACES` faces, each with its own crease rim and RMS.
     Lengths are relative to the bounding-box diagonal.
     Faces ``known`` as breaks already (exact planes and spheres) are not
     looked at again and count as accepted.
@@ -357,7 +367,7 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
         free &= ~region
         h = C[region] @ n - d
         if np.sqrt((h ** 2 * A[region]).sum() / A[region].sum()) <= max_rms:
-            regions.append((region, _outer_rim(region, pairs, A)))
+            regions.append((region, _outer_rim(region, pairs, A), (n, d)))
 
     def crease_of(rim):
         accepted = fracture | known
@@ -365,12 +375,31 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
         length = edge_length[rim]
         return float(length[crease[rim]].sum() / max(length.sum(), 1e-300))
 
+    planes = []
     while regions:
-        share = [crease_of(rim) for _, rim in regions]
+        share = [crease_of(rim) for _, rim, _ in regions]
         best = int(np.argmax(share))
         if share[best] < crease_share:
             break
-        fracture |= regions.pop(best)[0]
+        region, _, plane = regions.pop(best)
+        fracture |= region
+        planes.append(plane)
+    # the other parts of an accepted break: one fracture through two limbs (a head and an ear) is
+    # two regions on one plane, and the smaller may hold less than min_share; each must have its
+    # own crease rim
+    cos_max = np.cos(np.radians(max_angle_deg))
+    for n, d in planes:
+        near = ~(fracture | known) & (Nf @ n > cos_max) & (np.abs(C @ n - d) < relief)
+        if not near.any():
+            continue
+        label = _mesh.face_labels(m, pairs[joinable & near[pairs[:, 0]] & near[pairs[:, 1]]])
+        area = np.bincount(label[near], A[near], label.max() + 1)
+        count = np.bincount(label[near], minlength=label.max() + 1)
+        for part_label in np.flatnonzero((area >= FRACTURE_PART_SHARE * min_share * total) & (count >= FRACTURE_PART_FACES)):
+            part = near & (label == part_label)
+            h = C[part] @ n - d
+            if np.sqrt((h ** 2 * A[part]).sum() / A[part].sum()) <= max_rms and crease_of(_outer_rim(part, pairs, A)) >= crease_share:
+                fracture |= part
     return fracture
 
 

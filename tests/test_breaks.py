@@ -112,3 +112,16 @@ def test_a_convex_dome_is_not_grown_over_the_object(mesh_path, reference_planes,
     assert 0.02 < share < 0.03
     monkeypatch.setattr(breaks, "SPHERE_CONCAVE_COS", -1.0)  # every region taken for a cap: grown
     assert A[breaks.spherical_regions(Vc, Fc)].sum() / A.sum() > 0.06
+
+
+def test_a_fracture_through_two_limbs_is_found_in_both(mesh_path, reference_planes, monkeypatch):
+    # the armadillo broken 20 deg from its plane (25 %, seed 0): one fracture plane through two
+    # parts of the body; the smaller part holds under the 2 % minimum and is found as a part of
+    # the accepted break's plane, with its own crease rim
+    V, F = load_mesh(mesh_path("armadillo.obj"))
+    Vb, Fb, _ = damage.cut_rough(V, F, damage.tilted(reference_planes["armadillo.obj"]["normal"], 20.0), 0.25, seed=0)
+    truth, A = _fracture_truth(V, F, Vb, Fb)
+    assert A[breaks.fracture_regions(Vb, Fb) & truth].sum() > 0.95 * A[truth].sum()
+    assert A[breaks.fracture_regions(Vb, Fb) & ~truth].sum() < 0.002 * A.sum()
+    monkeypatch.setattr(breaks, "FRACTURE_PART_SHARE", np.inf)  # the larger region alone
+    assert A[breaks.fracture_regions(Vb, Fb) & truth].sum() < 0.6 * A[truth].sum()
