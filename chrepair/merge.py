@@ -205,6 +205,71 @@ def exact_union(fragments, poisson_parts):
     return (V, F), {"exact": True, "sliver_shells_removed": slivers}
 
 
+def united_shells(V, F, source="<array>"):
+    """A closed mesh whose shells pass through each other, united into one solid where that clears the crossings.
+
+    A scan or a model may hold several closed shells that overlap (a tail
+    modelled into a body, a piece a cut severed that still reaches into the
+    rest): each is clean, but the surfaces cross where they meet, and no
+    printer or boolean takes that.  Their union (manifold3d) keeps every face
+    outside the others and removes what lies inside; it is used when it
+    crosses itself less than the mesh did.  Shells wound inwards (a cavity)
+    and meshes of one shell are left as they are.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+        Closed, 2-manifold, wound outwards.
+    source : str
+        Named in errors.
+
+    Returns
+    -------
+    V, F : arrays
+        The union, or the input unchanged.
+    info : dict
+        ``shells_united`` (the number of shells) and ``shell_crossings`` (the
+        crossing faces before and after) when the union was used; empty otherwise.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> a, b = trimesh.creation.box(), trimesh.creation.box().apply_translation([0.5, 0.3, 0.2])
+    >>> V, F = np.r_[a.vertices, b.vertices], np.r_[a.faces, b.faces + 8]
+    >>> V2, F2, info = united_shells(V, F)
+    >>> info, round(float(_mesh.signed_volume(V2, F2)), 6)  # two unit cubes sharing 0.5 x 0.7 x 0.8
+    ({'shells_united': 2, 'shell_crossings': [12, 0]}, 1.72)
+    """
+    label = _mesh.face_labels(len(F), _mesh.face_adjacency(F))
+    count = int(label.max()) + 1 if len(label) else 0
+    if count < 2:
+        return V, F, {}
+    shells = []
+    for k in range(count):
+        used, Fk = np.unique(F[label == k], return_inverse=True)
+        Vk, Fk = V[used], Fk.reshape(-1, 3)
+        if _mesh.signed_volume(Vk, Fk) <= 0:
+            return V, F, {}
+        shells.append((Vk, Fk))
+    crossing = int(_backends.self_intersecting_mask(V, F).sum())
+    if not crossing:
+        return V, F, {}
+    try:
+        union = _backends.manifold_union([_backends.to_manifold(Vk, Fk, source) for Vk, Fk in shells])
+    except MeshError:
+        return V, F, {}
+    import manifold3d
+
+    if union.status() != manifold3d.Error.NoError or union.is_empty():
+        return V, F, {}
+    Vu, Fu = _backends.from_manifold(union)
+    after = int(_backends.self_intersecting_mask(*_mesh.weld(Vu, Fu)).sum())
+    if after >= crossing:
+        return V, F, {}
+    return Vu, Fu, {"shells_united": count, "shell_crossings": [crossing, after]}
+
+
 def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.03, points=200000, exact=True):
     """Merge fragments into one watertight, 2-manifold mesh.
 
@@ -241,9 +306,10 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         frag = fragments[0]
         if is_watertight_manifold(frag.V, frag.F):
             F = frag.F if _mesh.signed_volume(frag.V, frag.F) > 0 else _mesh.flip_winding(frag.F)
-            P, _, face = _mesh.sample_surface(frag.V, F, 100000, seed=5)
-            on_break = break_faces(frag.V, F, tolerance=BREAK_TOLERANCE * diag, min_share=BREAK_MIN_SHARE)[face]
-            return MergeResult(frag.V, F, P, True, {"skipped": "single watertight mesh used as is"}, (frag.V, F), on_break)
+            V, F, shells = united_shells(frag.V, F, frag.name)
+            P, _, face = _mesh.sample_surface(V, F, 100000, seed=5)
+            on_break = break_faces(V, F, tolerance=BREAK_TOLERANCE * diag, min_share=BREAK_MIN_SHARE)[face]
+            return MergeResult(V, F, P, True, {"skipped": "single watertight mesh used as is", **shells}, (V, F), on_break)
     # point clouds without normals get estimated ones, on copies: the caller's fragments stay as given
     fragments = [dataclasses.replace(f, N=estimate_normals(f.V)) if not f.is_mesh and f.N is None else f for f in fragments]
     masks = fracture_faces(fragments, 0.005 * diag) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)

@@ -427,6 +427,12 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
             "where the input's surface is not a break face: left as the input — the object's own asymmetry, or a fracture "
             "face not recognised as a break (chrepair finds flat and spherical ones, and rough ones near a plane with a sharp rim)"
         )
+    if run.report.merge.get("shells_united"):
+        before, after = run.report.merge["shell_crossings"]
+        run.report.warnings.append(
+            f"the input's {run.report.merge['shells_united']} closed shells pass through each other ({before} faces cross): "
+            f"united into one solid ({after} cross), what lay inside another shell removed, the surface outside them kept"
+        )
     twins = run.report.union.get("mirror_twins", 0)
     if twins:
         run.report.warnings.append(

@@ -93,3 +93,50 @@ def test_fragments_with_a_slit_between_them_are_bridged_by_poisson_and_say_so():
     assert not result.info["exact"] and "gaps" in result.info["exact_reason"]
     assert result.info["components"] == 1  # Poisson closed the slit
     backends.to_manifold(result.V, result.F)
+
+
+def _cow_broken_half(mesh_path, reference_planes, tmp_path):
+    """The cow's 25 % broken half as the refusal benchmark writes it (a PLY, read back): the cut severs
+    the tip of the tail, which reaches into the body, so the mesh is two closed shells passing through
+    each other."""
+    from chrepair import damage
+    from chrepair.io import load_mesh
+
+    V, F = load_mesh(mesh_path("cow.obj"))
+    (_, Vc, Fc), = [c for c in damage.damage_cases(V, F, reference_planes["cow.obj"], 25) if c[0] == "broken-half-15"]
+    trimesh.Trimesh(Vc, Fc, process=False).export(tmp_path / "cow-broken.ply")
+    return load_mesh(tmp_path / "cow-broken.ply")
+
+
+def test_closed_shells_passing_through_each_other_are_united(mesh_path, reference_planes, tmp_path):
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.merge import merge
+
+    Vc, Fc = _cow_broken_half(mesh_path, reference_planes, tmp_path)
+    Vw, Fw = M.weld(Vc, Fc)
+    assert M.part_count(Fw, len(Vw)) == 2
+    crossing = backends.self_intersecting_mask(Vw, Fw)
+    label = M.face_labels(len(Fw), M.face_adjacency(Fw))
+    assert crossing[label == 0].any() and crossing[label == 1].any()  # the shells cross each other
+    merged = merge([Fragment("cow-broken", Vc, Fc)])
+    assert merged.skipped and merged.info["shells_united"] == 2
+    before, after = merged.info["shell_crossings"]
+    assert before > 0 and after == 0
+    Vm, Fm = M.weld(merged.V, merged.F)
+    assert M.part_count(Fm, len(Vm)) == 1
+    # the union's surface is the input's: every vertex on it, the volume between the larger shell's and the sum
+    diag = M.bbox_diagonal(Vc)
+    _, _, d = backends.closest_on_surface(Vc, Fc, merged.V, signed=False)
+    assert d.max() < 1e-6 * diag
+    volumes = [M.signed_volume(Vw, Fw[label == k]) for k in range(2)]
+    assert max(volumes) < M.signed_volume(merged.V, merged.F) < sum(volumes) - 1e-3 * min(volumes)
+
+
+def test_separate_shells_are_left_as_they_are():
+    from chrepair.merge import united_shells
+
+    a, b = trimesh.creation.box(), trimesh.creation.box().apply_translation([3.0, 0, 0])
+    V, F = np.r_[a.vertices, b.vertices], np.r_[a.faces, b.faces + 8]
+    V2, F2, info = united_shells(V, F)
+    assert info == {} and V2 is V and F2 is F

@@ -386,3 +386,17 @@ def test_a_ball_cut_from_a_coarse_scan_is_restored(mesh_path, tmp_path, referenc
     _, _, d = backends.closest_on_surface(Vr, Fr, lost, signed=False)
     # 0 % before the cap was grown (nothing added), 72 % now (cheburashka is only nearly symmetric)
     assert len(lost) > 500 and (d <= 0.01 * diag).mean() > 0.6
+
+
+def test_a_broken_half_whose_shells_cross_is_printable(mesh_path, tmp_path, reference_planes):
+    # the cow's 25 % broken half: two closed shells passing through each other (the severed tip of
+    # the tail reaches into the body); the seams of the mirror image over them crossed at 439 faces
+    # (a band the refill could not cut out without splitting the replica); united first, it prints
+    V, F = load_mesh(mesh_path("cow.obj"))
+    (_, Vc, Fc), = [c for c in damage.damage_cases(V, F, reference_planes["cow.obj"], 25) if c[0] == "broken-half-15"]
+    src = tmp_path / "cow-broken.ply"
+    trimesh.Trimesh(Vc, Fc, process=False).export(src)
+    report = repair([src], tmp_path / "out", RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    assert report.merge["shells_united"] == 2 and report.check["self_intersecting_faces"] == 0
+    assert any("closed shells pass through each other" in w for w in report.warnings)
