@@ -13,6 +13,14 @@ from . import mesh as _mesh
 from .planes import in_plane_axes
 
 
+def _solid(V, F):
+    """The closed mesh as a ``manifold3d.Manifold``, wound outwards first: a mesh wound inwards (the
+    shared horse) is a solid of negative volume to manifold3d, and its booleans come out crossing
+    themselves."""
+    F = np.asarray(F)
+    return _backends.to_manifold(V, F if _mesh.signed_volume(np.asarray(V, float), F) >= 0 else _mesh.flip_winding(F))
+
+
 def tilted(normal, degrees, seed=None):
     """A unit direction ``degrees`` away from ``normal``.
 
@@ -72,7 +80,7 @@ def cut_halfspace(V, F, normal, share):
     if share <= 0:
         return V, F, region
     try:
-        m = _backends.to_manifold(V, F)
+        m = _solid(V, F)
     except ValueError:
         keep = (V[F].mean(axis=1) @ n) <= c
         return (*_mesh.clean(V, F[keep]), region)
@@ -122,7 +130,7 @@ def cut_rough(V, F, normal, share, amplitude=0.005, seed=0, resolution=96, grain
     n, c = halfspace_region(V, F, normal, share)
     region = {"type": "halfspace", "normal": n.tolist(), "offset": c, "rough": float(amplitude)}
     diag = _mesh.bbox_diagonal(V)
-    m = _backends.to_manifold(V, F)
+    m = _solid(V, F)
     u, w = in_plane_axes(n)
     size = 2.0 * diag
     slab = manifold3d.Manifold.cube([size, size, size], True).refine(resolution).to_mesh()
@@ -157,7 +165,7 @@ def cut_spheres(V, F, centers, shares):
         regions.append({"type": "sphere", "center": np.asarray(center, float).tolist(), "radius": r})
         balls.append((np.asarray(center, float), r))
     try:
-        m = _backends.to_manifold(V, F)
+        m = _solid(V, F)
     except ValueError:
         keep = np.ones(len(F), bool)
         cen = V[F].mean(axis=1)
@@ -265,7 +273,7 @@ def fragment_case(V, F, n_ref, d_ref):
         symmetry plane and beyond the second, perpendicular plane.
     """
     diag = _mesh.bbox_diagonal(V)
-    m = _backends.to_manifold(V, F)
+    m = _solid(V, F)
     c = 0.5 * (V.min(axis=0) + V.max(axis=0))
     n1 = np.asarray(n_ref, float)
     off1 = float(-d_ref + 0.06 * diag)
@@ -307,7 +315,7 @@ def fragment_set(V, F, normal, offset, cuts=4, drop=2, share=0.3, seed=0):
     n = np.asarray(normal, float)
     center = 0.5 * (V.min(axis=0) + V.max(axis=0))
     spread = 0.1 * _mesh.bbox_diagonal(V)
-    pieces = [_backends.to_manifold(V, F)]
+    pieces = [_solid(V, F)]
     for _ in range(cuts):
         direction = rng.normal(size=3)
         direction /= np.linalg.norm(direction)

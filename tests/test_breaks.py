@@ -125,3 +125,32 @@ def test_a_fracture_through_two_limbs_is_found_in_both(mesh_path, reference_plan
     assert A[breaks.fracture_regions(Vb, Fb) & ~truth].sum() < 0.002 * A.sum()
     monkeypatch.setattr(breaks, "FRACTURE_PART_SHARE", np.inf)  # the larger region alone
     assert A[breaks.fracture_regions(Vb, Fb) & truth].sum() < 0.6 * A[truth].sum()
+
+
+@pytest.mark.parametrize("cut", ["halfspace", "rough", "ball"])
+def test_a_mesh_wound_inwards_is_cut_as_the_solid_it_bounds(cut):
+    # manifold3d takes a mesh wound inwards (as the shared horse is) for a solid of negative volume,
+    # and its booleans then came out crossing themselves (the horse's 25 % broken half at 1227 faces)
+    egg = trimesh.creation.icosphere(subdivisions=4)
+    V, F = egg.vertices * [1.0, 0.8, 0.6], egg.faces
+    make = {
+        "halfspace": lambda F: damage.cut_halfspace(V, F, [0.3, 0.2, 1.0], 0.25)[:2],
+        "rough": lambda F: damage.cut_rough(V, F, [0.3, 0.2, 1.0], 0.25, resolution=32)[:2],
+        "ball": lambda F: damage.cut_spheres(V, F, [V[0]], [0.25])[:2],
+    }[cut]
+    Vo, Fo = make(F)
+    Vi, Fi = make(F[:, ::-1])  # the cut's offset is sampled from the surface: equal to 0.1 %
+    assert M.signed_volume(Vi, Fi) == pytest.approx(M.signed_volume(Vo, Fo), rel=1e-3)
+    assert M.signed_volume(Vo, Fo) > 0
+
+
+def test_the_horse_broken_does_not_cross_itself(mesh_path, reference_planes, tmp_path):
+    from chrepair import backends
+
+    V, F = load_mesh(mesh_path("horse.ply"))
+    assert M.signed_volume(V, F) < 0  # the shared horse is wound inwards
+    (_, Vc, Fc), = [c for c in damage.damage_cases(V, F, reference_planes["horse.ply"], 25) if c[0] == "broken-half-15"]
+    trimesh.Trimesh(Vc, Fc, process=False).export(tmp_path / "horse-broken.ply")  # as the benchmarks write it
+    Vb, Fb = load_mesh(tmp_path / "horse-broken.ply")
+    assert M.signed_volume(Vb, Fb) > 0
+    assert not backends.self_intersecting_mask(Vb, Fb).any()  # 1227 faces before it was wound outwards
