@@ -241,22 +241,21 @@ def united_shells(V, F, source="<array>"):
     >>> info, round(float(_mesh.signed_volume(V2, F2)), 6)  # two unit cubes sharing 0.5 x 0.7 x 0.8
     ({'shells_united': 2, 'shell_crossings': [12, 0]}, 1.72)
     """
-    label = _mesh.face_labels(len(F), _mesh.face_adjacency(F))
+    Vw, Fw = _mesh.weld(V, F)
+    label = _mesh.face_labels(len(Fw), _mesh.face_adjacency(Fw))
     count = int(label.max()) + 1 if len(label) else 0
     if count < 2:
         return V, F, {}
-    shells = []
-    for k in range(count):
-        used, Fk = np.unique(F[label == k], return_inverse=True)
-        Vk, Fk = V[used], Fk.reshape(-1, 3)
-        if _mesh.signed_volume(Vk, Fk) <= 0:
-            return V, F, {}
-        shells.append((Vk, Fk))
-    crossing = int(_backends.self_intersecting_mask(V, F).sum())
+    a, b, c = Vw[Fw[:, 0]], Vw[Fw[:, 1]], Vw[Fw[:, 2]]
+    if (np.bincount(label, np.einsum("ij,ij->i", a, np.cross(b, c)), count) <= 0).any():
+        return V, F, {}  # a shell wound inwards: a cavity, not a shell to unite
+    crossing = int(_backends.self_intersecting_mask(Vw, Fw).sum())
     if not crossing:
         return V, F, {}
+    order = np.argsort(label, kind="stable")
+    shells = np.split(order, np.cumsum(np.bincount(label, minlength=count))[:-1])
     try:
-        union = _backends.manifold_union([_backends.to_manifold(Vk, Fk, source) for Vk, Fk in shells])
+        union = _backends.manifold_union([_backends.to_manifold(Vw, Fw[faces], source) for faces in shells])
     except MeshError:
         return V, F, {}
     import manifold3d
