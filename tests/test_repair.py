@@ -348,11 +348,16 @@ def test_a_scan_that_crosses_itself_is_made_printable_and_the_report_says_how(me
     assert M.signed_volume(Vs, Fs) == pytest.approx(M.signed_volume(V, F), rel=2e-3)
 
 
-def test_a_refill_that_would_split_the_replica_is_not_kept(mesh_path, reference_planes, tmp_path):
-    # the cow's 25 % broken half crosses itself along the seam between the body and its mirror
-    # image (439 faces after the remeshing); cut out, the band's two rims were filled each on its
-    # own and the replica came out in two pieces, reported printable. The part count refuses that:
-    # the replica stays in one piece and the verdict says it is not printable
+def test_a_refill_that_would_split_the_replica_is_not_kept(mesh_path, reference_planes, tmp_path, monkeypatch):
+    # the cow's 25 % broken half with its two shells left crossing each other (as the merge took it
+    # before it united them: test_a_broken_half_whose_shells_cross_is_printable) crosses itself
+    # along the seam between the body and its mirror image (439 faces after the remeshing); cut
+    # out, the band's two rims were filled each on its own and the replica came out in two pieces,
+    # reported printable. The part count refuses that: the replica stays in one piece and the
+    # verdict says it is not printable
+    from chrepair import merge as merge_module
+
+    monkeypatch.setattr(merge_module, "united_shells", lambda V, F, source="<array>": (V, F, {}))
     V, F = load_mesh(mesh_path("cow.obj"))
     cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, reference_planes["cow.obj"], 25))
     src = tmp_path / "cow-broken.ply"
