@@ -242,8 +242,13 @@ def united_shells(V, F, source="<array>"):
     ({'shells_united': 2, 'shell_crossings': [12, 0]}, 1.72)
     """
     Vw, Fw = _mesh.weld(V, F)
-    label = _mesh.face_labels(len(Fw), _mesh.face_adjacency(Fw))
-    count = int(label.max()) + 1 if len(label) else 0
+    if len(Fw) == 0:
+        return V, F, {}
+    # shells numbered in the order of their first face (the union's output, and so the whole
+    # repair downstream, depends on the order the shells are given in)
+    _, first, label = np.unique(_mesh.component_labels(Fw, len(Vw))[Fw[:, 0]], return_index=True, return_inverse=True)
+    label = np.argsort(np.argsort(first))[label.ravel()]
+    count = int(label.max()) + 1
     if count < 2:
         return V, F, {}
     a, b, c = Vw[Fw[:, 0]], Vw[Fw[:, 1]], Vw[Fw[:, 2]]

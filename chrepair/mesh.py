@@ -297,7 +297,11 @@ def component_labels(F, n):
     """Connected component (by shared vertices) of each of the ``n`` vertices, ``(n,) int``."""
     from scipy.sparse.csgraph import connected_components
 
-    return connected_components(adjacency(F, n), directed=False)[1]
+    F = np.asarray(F)
+    # two edges of each face join its three vertices; the graph needs neither the third edge nor
+    # unique edges (connected_components reads it undirected): ten times faster than adjacency()
+    graph = sp.csr_matrix((np.ones(2 * len(F), np.int8), (F[:, [0, 1]].ravel(), F[:, [1, 2]].ravel())), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
 
 
 def part_count(F, n):
