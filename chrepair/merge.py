@@ -205,6 +205,10 @@ def exact_union(fragments, poisson_parts):
     return (V, F), {"exact": True, "sliver_shells_removed": slivers}
 
 
+#: more overlapping pairs of shells' bounding boxes than this: the crossings are counted on the whole mesh
+OVERLAP_BOXES = 64
+
+
 def united_shells(V, F, source="<array>"):
     """A closed mesh whose shells pass through each other, united into one solid where that clears the crossings.
 
@@ -213,7 +217,8 @@ def united_shells(V, F, source="<array>"):
     rest): each is clean, but the surfaces cross where they meet, and no
     printer or boolean takes that.  Their union (manifold3d) keeps every face
     outside the others and removes what lies inside; it is used when it
-    crosses itself less than the mesh did.  Shells wound inwards (a cavity)
+    crosses itself less than the mesh did where the shells' bounding boxes
+    overlap (elsewhere they cannot cross each other).  Shells wound inwards (a cavity)
     and meshes of one shell are left as they are.
 
     Parameters
@@ -254,11 +259,34 @@ def united_shells(V, F, source="<array>"):
     a, b, c = Vw[Fw[:, 0]], Vw[Fw[:, 1]], Vw[Fw[:, 2]]
     if (np.bincount(label, np.einsum("ij,ij->i", a, np.cross(b, c)), count) <= 0).any():
         return V, F, {}  # a shell wound inwards: a cavity, not a shell to unite
-    crossing = int(_backends.self_intersecting_mask(Vw, Fw).sum())
-    if not crossing:
-        return V, F, {}
     order = np.argsort(label, kind="stable")
     shells = np.split(order, np.cumsum(np.bincount(label, minlength=count))[:-1])
+    # shells can cross only where their bounding boxes overlap: the crossings are counted on the
+    # faces there (a severed fingertip beside a body: a few hundred faces, not the whole scan)
+    lo, hi = np.minimum(np.minimum(a, b), c), np.maximum(np.maximum(a, b), c)
+    box_lo = np.array([lo[faces].min(axis=0) for faces in shells])
+    box_hi = np.array([hi[faces].max(axis=0) for faces in shells])
+    i, j = np.triu_indices(count, 1)
+    meet = (box_lo[i] <= box_hi[j]).all(axis=1) & (box_lo[j] <= box_hi[i]).all(axis=1)
+    if not meet.any():
+        return V, F, {}
+    regions = np.c_[np.maximum(box_lo[i[meet]], box_lo[j[meet]]), np.minimum(box_hi[i[meet]], box_hi[j[meet]])]
+    if len(regions) > OVERLAP_BOXES:
+        regions = None
+
+    def crossing_near_overlaps(Vm, Fm):
+        if regions is None:
+            return int(_backends.self_intersecting_mask(Vm, Fm).sum())
+        p, q, r = Vm[Fm[:, 0]], Vm[Fm[:, 1]], Vm[Fm[:, 2]]
+        flo, fhi = np.minimum(np.minimum(p, q), r), np.maximum(np.maximum(p, q), r)
+        near = np.zeros(len(Fm), bool)
+        for box in regions:
+            near |= (flo <= box[3:]).all(axis=1) & (fhi >= box[:3]).all(axis=1)
+        return int(_backends.self_intersecting_mask(Vm, Fm[near]).sum()) if near.any() else 0
+
+    crossing = crossing_near_overlaps(Vw, Fw)
+    if not crossing:
+        return V, F, {}
     try:
         union = _backends.manifold_union([_backends.to_manifold(Vw, Fw[faces], source) for faces in shells])
     except MeshError:
@@ -268,7 +296,7 @@ def united_shells(V, F, source="<array>"):
     if union.status() != manifold3d.Error.NoError or union.is_empty():
         return V, F, {}
     Vu, Fu = _backends.from_manifold(union)
-    after = int(_backends.self_intersecting_mask(*_mesh.weld(Vu, Fu)).sum())
+    after = crossing_near_overlaps(*_mesh.weld(Vu, Fu))
     if after >= crossing:
         return V, F, {}
     return Vu, Fu, {"shells_united": count, "shell_crossings": [crossing, after]}
