@@ -205,7 +205,7 @@ def exact_union(fragments, poisson_parts):
     return (V, F), {"exact": True, "sliver_shells_removed": slivers}
 
 
-#: more overlapping pairs of shells' bounding boxes than this: the crossings are counted on the whole mesh
+#: more shells, or overlapping pairs of shells' bounding boxes, than this: the crossings are counted on the whole mesh
 OVERLAP_BOXES = 64
 
 
@@ -234,8 +234,10 @@ def united_shells(V, F, source="<array>"):
     V, F : arrays
         The union, or the input unchanged.
     info : dict
-        ``shells_united`` (the number of shells) and ``shell_crossings`` (the
-        crossing faces before and after) when the union was used; empty otherwise.
+        ``shells_united`` (the number of shells), ``parts_after`` (the
+        union's parts: shells apart from the others stay apart) and
+        ``shell_crossings`` (the crossing faces before and after, where the
+        shells' bounding boxes overlap) when the union was used; empty otherwise.
 
     Example
     -------
@@ -244,7 +246,7 @@ def united_shells(V, F, source="<array>"):
     >>> V, F = np.r_[a.vertices, b.vertices], np.r_[a.faces, b.faces + 8]
     >>> V2, F2, info = united_shells(V, F)
     >>> info, round(float(_mesh.signed_volume(V2, F2)), 6)  # two unit cubes sharing 0.5 x 0.7 x 0.8
-    ({'shells_united': 2, 'shell_crossings': [12, 0]}, 1.72)
+    ({'shells_united': 2, 'parts_after': 1, 'shell_crossings': [12, 0]}, 1.72)
     """
     Vw, Fw = _mesh.weld(V, F)
     if len(Fw) == 0:
@@ -264,15 +266,17 @@ def united_shells(V, F, source="<array>"):
     # shells can cross only where their bounding boxes overlap: the crossings are counted on the
     # faces there (a severed fingertip beside a body: a few hundred faces, not the whole scan)
     lo, hi = np.minimum(np.minimum(a, b), c), np.maximum(np.maximum(a, b), c)
-    box_lo = np.array([lo[faces].min(axis=0) for faces in shells])
-    box_hi = np.array([hi[faces].max(axis=0) for faces in shells])
-    i, j = np.triu_indices(count, 1)
-    meet = (box_lo[i] <= box_hi[j]).all(axis=1) & (box_lo[j] <= box_hi[i]).all(axis=1)
-    if not meet.any():
-        return V, F, {}
-    regions = np.c_[np.maximum(box_lo[i[meet]], box_lo[j[meet]]), np.minimum(box_hi[i[meet]], box_hi[j[meet]])]
-    if len(regions) > OVERLAP_BOXES:
-        regions = None
+    regions = None  # many shells (a raw scan's specks): the whole mesh is tested
+    if count <= OVERLAP_BOXES:
+        box_lo = np.array([lo[faces].min(axis=0) for faces in shells])
+        box_hi = np.array([hi[faces].max(axis=0) for faces in shells])
+        i, j = np.triu_indices(count, 1)
+        meet = (box_lo[i] <= box_hi[j]).all(axis=1) & (box_lo[j] <= box_hi[i]).all(axis=1)
+        if not meet.any():
+            return V, F, {}
+        regions = np.c_[np.maximum(box_lo[i[meet]], box_lo[j[meet]]), np.minimum(box_hi[i[meet]], box_hi[j[meet]])]
+        if len(regions) > OVERLAP_BOXES:
+            regions = None
 
     def crossing_near_overlaps(Vm, Fm):
         if regions is None:
@@ -299,7 +303,7 @@ def united_shells(V, F, source="<array>"):
     after = crossing_near_overlaps(*_mesh.weld(Vu, Fu))
     if after >= crossing:
         return V, F, {}
-    return Vu, Fu, {"shells_united": count, "shell_crossings": [crossing, after]}
+    return Vu, Fu, {"shells_united": count, "parts_after": len(union.decompose()), "shell_crossings": [crossing, after]}
 
 
 def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.03, points=200000, exact=True):

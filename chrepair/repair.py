@@ -431,7 +431,8 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
         before, after = run.report.merge["shell_crossings"]
         run.report.warnings.append(
             f"the input's {run.report.merge['shells_united']} closed shells pass through each other ({before} faces cross): "
-            f"united into one solid ({after} cross), what lay inside another shell removed, the surface outside them kept"
+            f"united into {run.report.merge['parts_after']} solid part(s) ({after} cross), what lay inside another shell removed, "
+            "the surface outside them kept"
         )
     twins = run.report.union.get("mirror_twins", 0)
     if twins:

@@ -120,7 +120,7 @@ def test_closed_shells_passing_through_each_other_are_united(mesh_path, referenc
     label = M.face_labels(len(Fw), M.face_adjacency(Fw))
     assert crossing[label == 0].any() and crossing[label == 1].any()  # the shells cross each other
     merged = merge([Fragment("cow-broken", Vc, Fc)])
-    assert merged.skipped and merged.info["shells_united"] == 2
+    assert merged.skipped and merged.info["shells_united"] == 2 and merged.info["parts_after"] == 1
     before, after = merged.info["shell_crossings"]
     assert before > 0 and after == 0
     Vm, Fm = M.weld(merged.V, merged.F)
@@ -140,3 +140,20 @@ def test_separate_shells_are_left_as_they_are():
     V, F = np.r_[a.vertices, b.vertices], np.r_[a.faces, b.faces + 8]
     V2, F2, info = united_shells(V, F)
     assert info == {} and V2 is V and F2 is F
+
+
+def test_specks_beside_crossing_shells_stay_apart():
+    # a raw scan's many loose specks (more shells than are compared box by box) beside two shells
+    # passing through each other: the two are united, every speck stays a part of its own
+    from chrepair import mesh as M
+    from chrepair.merge import OVERLAP_BOXES, united_shells
+
+    specks = [trimesh.creation.box(extents=[0.1] * 3).apply_translation([3.0 * k, 0, 0]) for k in range(OVERLAP_BOXES + 10)]
+    pair = [trimesh.creation.box().apply_translation([0, 5, 0]), trimesh.creation.box().apply_translation([0.5, 5.3, 0.2])]
+    meshes = specks + pair
+    V = np.concatenate([m.vertices for m in meshes])
+    F = np.concatenate([m.faces + 8 * k for k, m in enumerate(meshes)])
+    V2, F2, info = united_shells(V, F)
+    assert info["shells_united"] == len(meshes) and info["parts_after"] == len(specks) + 1
+    assert info["shell_crossings"][1] == 0
+    assert M.signed_volume(V2, F2) == pytest.approx(len(specks) * 0.001 + 1.72)
