@@ -176,9 +176,7 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pai
     pairs = pairs_all[on_sphere[pairs_all[:, 0]] & on_sphere[pairs_all[:, 1]]]
     pairs = pairs[agree(F[pairs[:, 0], 0], F[pairs[:, 1], 0])]
     Nf, A = _mesh.face_normals_and_areas(V, F) if face_geometry is None else face_geometry
-    centroids = V[F].mean(axis=1)
-    # a mesh whose faces turn inwards (negative volume) has its normals flipped
-    outward = -1.0 if _mesh.signed_volume(V, F) < 0 else 1.0
+    centroids, outward = None, None
     spherical = np.zeros(len(F), bool)
     for faces in _mesh.large_face_regions(F, A, pairs, SPHERE_SEED_SHARE * min_share):
         if not on_sphere[faces].all():
@@ -189,14 +187,22 @@ def spherical_regions(V, F, min_share=0.02, tolerance=1e-3, max_radius=None, pai
         c, r = origin + q[:3], np.sqrt(q[3] + q[:3] @ q[:3])
         if np.abs(np.linalg.norm(X - c, axis=1) - r).max() > 2.0 * tolerance * r:
             continue
-        radial = centroids - c
-        radial /= np.maximum(np.linalg.norm(radial, axis=1, keepdims=True), 1e-300)
+        if centroids is None:  # for the seeds that pass only
+            centroids = V[F].mean(axis=1)
+            # a mesh whose faces turn inwards (negative volume) has its normals flipped
+            outward = -1.0 if _mesh.signed_volume(V, F) < 0 else 1.0
+
+        def radial_of(selected):
+            d = centroids[selected] - c
+            return d / np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-300)
+
         # concave: the outward normals point at the centre (the cap of a removed ball)
-        inward = outward * float(A[faces] @ -np.einsum("ij,ij->i", radial[faces], Nf[faces])) / max(float(A[faces].sum()), 1e-300)
+        inward = outward * float(A[faces] @ -np.einsum("ij,ij->i", radial_of(faces), Nf[faces])) / max(float(A[faces].sum()), 1e-300)
         if inward < SPHERE_CONCAVE_COS:
             if A[faces].sum() >= min_share * A.sum():
                 spherical[faces] = True
             continue
+        radial = radial_of(slice(None))
         near = np.abs(np.linalg.norm(V - c, axis=1) - r) <= 2.0 * tolerance * r
         on = near[F].all(axis=1) & (np.abs(np.einsum("ij,ij->i", radial, Nf)) >= np.cos(np.radians(SPHERE_GROW_DEG)))
         on[faces] = True

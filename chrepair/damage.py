@@ -17,8 +17,7 @@ def _solid(V, F):
     """The closed mesh as a ``manifold3d.Manifold``, wound outwards first: a mesh wound inwards (the
     shared horse) is a solid of negative volume to manifold3d, and its booleans come out crossing
     themselves."""
-    F = np.asarray(F)
-    return _backends.to_manifold(V, F if _mesh.signed_volume(np.asarray(V, float), F) >= 0 else _mesh.flip_winding(F))
+    return _backends.to_manifold(V, _mesh.wound_outwards(V, F))
 
 
 def tilted(normal, degrees, seed=None):

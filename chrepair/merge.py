@@ -182,7 +182,7 @@ def exact_union(fragments, poisson_parts):
     if not all(f.is_mesh and is_watertight_manifold(f.V, f.F) for f in fragments):
         return None, {"exact": False, "exact_reason": "not every fragment is a closed mesh"}
     try:
-        parts = [_backends.to_manifold(f.V, f.F if _mesh.signed_volume(f.V, f.F) > 0 else _mesh.flip_winding(f.F), f.name) for f in fragments]
+        parts = [_backends.to_manifold(f.V, _mesh.wound_outwards(f.V, f.F), f.name) for f in fragments]
     except MeshError as exc:
         return None, {"exact": False, "exact_reason": str(exc)}
     import manifold3d
@@ -341,7 +341,7 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
     if len(fragments) == 1 and fragments[0].is_mesh and not force:
         frag = fragments[0]
         if is_watertight_manifold(frag.V, frag.F):
-            F = frag.F if _mesh.signed_volume(frag.V, frag.F) > 0 else _mesh.flip_winding(frag.F)
+            F = _mesh.wound_outwards(frag.V, frag.F)
             V, F, shells = united_shells(frag.V, F, frag.name)
             P, _, face = _mesh.sample_surface(V, F, 100000, seed=5)
             on_break = break_faces(V, F, tolerance=BREAK_TOLERANCE * diag, min_share=BREAK_MIN_SHARE)[face]

@@ -285,21 +285,13 @@ def edges_unique(F):
     return EdgeTable(F).edges()
 
 
-def adjacency(F, n):
-    """Vertex adjacency as a symmetric boolean ``(n, n)`` sparse matrix (no diagonal)."""
-    E = edges_unique(F)
-    data = np.ones(2 * len(E), bool)
-    A = sp.coo_matrix((data, (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])), shape=(n, n))
-    return A.tocsr()
-
-
 def component_labels(F, n):
     """Connected component (by shared vertices) of each of the ``n`` vertices, ``(n,) int``."""
     from scipy.sparse.csgraph import connected_components
 
     F = np.asarray(F)
     # two edges of each face join its three vertices; the graph needs neither the third edge nor
-    # unique edges (connected_components reads it undirected): ten times faster than adjacency()
+    # unique edges (connected_components reads it undirected): ten times faster than the unique edges'
     graph = sp.csr_matrix((np.ones(2 * len(F), np.int8), (F[:, [0, 1]].ravel(), F[:, [1, 2]].ravel())), shape=(n, n))
     return connected_components(graph, directed=False)[1]
 
@@ -436,6 +428,20 @@ def sample_surface(V, F, count, seed=0, face_geometry=None):
 def flip_winding(F):
     """Reverse the orientation of every face, ``(m, 3) int``."""
     return np.ascontiguousarray(F[:, ::-1])
+
+
+def wound_outwards(V, F):
+    """``F``, or ``F`` flipped when the mesh's signed volume is negative (its faces turn inwards), ``(m, 3) int``.
+
+    Example
+    -------
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    >>> F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    >>> signed_volume(V, wound_outwards(V, flip_winding(F))) > 0
+    True
+    """
+    F = np.asarray(F)
+    return F if signed_volume(np.asarray(V, float), F) >= 0 else flip_winding(F)
 
 
 def weld(V, F):

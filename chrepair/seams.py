@@ -183,4 +183,3 @@ def _refilled(V, F, crossing, seam, diag, seams_of):
     info = {"refilled_crossing": before, "refilled_inherited": inherited, "refill_steps": steps, "refill_rings": widest, "refill_moved": float(moved),
             "refill_timed_out": timed_out}
     return V, F, crossing, seams_of(V, F, crossing), info
-

@@ -228,7 +228,7 @@ def _normalized(V, F):
     flat = float(sv[-1] / max(sv[0], 1e-300))
     if flat < FLAT_THICKNESS:
         raise NoSymmetry(f"flat mesh: it has no thickness (relative thickness {flat:.1e}), so it has no 3D features to match")
-    Fn = F if _mesh.signed_volume(Vn, F) >= 0 else _mesh.flip_winding(F)
+    Fn = _mesh.wound_outwards(Vn, F)
     return center, scale, Vn, Fn
 
 
