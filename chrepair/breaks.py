@@ -28,7 +28,10 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
     by less than ``max_angle_deg``; it counts when its area is at least
     ``min_share`` of the surface and all its vertices lie within ``tolerance``
     (the mesh's units) of its mean plane, so a finely tessellated curved
-    surface, whose neighbouring faces also differ by little, does not.
+    surface, whose neighbouring faces also differ by little, does not.  The
+    other parts of an accepted region's plane (one cut through two limbs:
+    normals within ``max_angle_deg``, every vertex within ``tolerance`` of that
+    plane) count from :data:`FLAT_PART_SHARE` x ``min_share``.
 
     Parameters
     ----------
@@ -60,15 +63,35 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
     F = np.asarray(F)
     Nf, A = _mesh.face_normals_and_areas(V, F) if face_geometry is None else face_geometry
     pairs = _mesh.face_adjacency(F) if pairs is None else pairs
-    smooth = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) > np.cos(np.radians(max_angle_deg))
+    cos_max = np.cos(np.radians(max_angle_deg))
+    smooth = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) > cos_max
     flat = np.zeros(len(F), bool)
-    for faces in _mesh.large_face_regions(F, A, pairs[smooth], min_share):
+    if len(F) == 0:
+        return flat
+    label = _mesh.face_labels(len(F), pairs[smooth])
+    area = np.bincount(label, A)
+    total = A.sum()
+    planes = []
+    for region in np.flatnonzero(area >= min_share * total):
+        faces = np.flatnonzero(label == region)
         normal = (Nf[faces] * A[faces, None]).sum(axis=0)
         normal /= np.linalg.norm(normal)
         height = V[np.unique(F[faces])] @ normal
         if np.abs(height - height.mean()).max() <= tolerance:
             flat[faces] = True
+            planes.append((normal, height.mean()))
+    for region in np.flatnonzero((area >= FLAT_PART_SHARE * min_share * total) & (area < min_share * total)) if planes else ():
+        faces = np.flatnonzero(label == region)
+        normal = (Nf[faces] * A[faces, None]).sum(axis=0)
+        normal /= np.linalg.norm(normal)
+        points = V[np.unique(F[faces])]
+        if any(normal @ n > cos_max and np.abs(points @ n - h).max() <= tolerance for n, h in planes):
+            flat[faces] = True
     return flat
+
+
+#: another part of an accepted flat region's plane counts from this share of ``min_share``
+FLAT_PART_SHARE = 0.25
 
 
 #: a concave spherical region is grown over faces whose normals lie within this of its sphere's radius

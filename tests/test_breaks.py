@@ -154,3 +154,26 @@ def test_the_horse_broken_does_not_cross_itself(mesh_path, reference_planes, tmp
     Vb, Fb = load_mesh(tmp_path / "horse-broken.ply")
     assert M.signed_volume(Vb, Fb) > 0
     assert not backends.self_intersecting_mask(Vb, Fb).any()  # 1227 faces before it was wound outwards
+
+
+@pytest.mark.parametrize("step", [0.0, 0.01])
+def test_a_flat_cut_through_two_limbs_is_found_in_both(step):
+    # a thick and a thin leg (an arm and a torso) cut by one plane: the thin leg's cap holds
+    # 0.6 % of the surface, under the 2 % minimum, and counts as another part of the thick leg's
+    # plane; cut 0.01 higher it lies on no accepted plane and stays original surface
+    import manifold3d
+
+    from chrepair.backends import from_manifold
+
+    thick = manifold3d.Manifold.cube([1.0, 1.0, 2.0]).translate([0.0, 0.0, -2.0])
+    thin = manifold3d.Manifold.cube([0.3, 0.3, 2.0 + step]).translate([2.0, 0.0, -2.0])
+    base = manifold3d.Manifold.cube([2.3, 1.0, 0.2]).translate([0.0, 0.0, -2.2])
+    V, F = from_manifold(thick + thin + base)
+    N, A = M.face_normals_and_areas(V, F)
+    C = V[F].mean(axis=1)
+    thin_cap = (N[:, 2] > 0.999) & (C[:, 0] > 1.5) & (C[:, 2] > -0.5)
+    thick_cap = (N[:, 2] > 0.999) & (C[:, 0] < 1.5) & (C[:, 2] > -0.5)
+    assert 0.005 < A[thin_cap].sum() / A.sum() < 0.02 < A[thick_cap].sum() / A.sum()
+    found = breaks.flat_regions(V, F, 0.02)
+    assert found[thick_cap].all()
+    assert found[thin_cap].all() if step == 0.0 else not found[thin_cap].any()
