@@ -70,6 +70,9 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
         return flat
     label = _mesh.face_labels(len(F), pairs[smooth])
     area = np.bincount(label, A)
+    # one face lies on its own plane: on a coarse piece of a scan a single triangle holds a share
+    count = np.bincount(label)
+    area[count < FLAT_MIN_FACES] = 0.0
     total = A.sum()
     planes = []
     for region in np.flatnonzero(area >= min_share * total):
@@ -92,6 +95,8 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
 
 #: another part of an accepted flat region's plane counts from this share of ``min_share``
 FLAT_PART_SHARE = 0.25
+#: fewest faces of a flat region (a box's side is two)
+FLAT_MIN_FACES = 2
 
 
 #: a concave spherical region is grown over faces whose normals lie within this of its sphere's radius

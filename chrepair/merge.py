@@ -136,9 +136,13 @@ def _oriented_points(fragments, masks, budget):
                 F = F[~mask]
                 if len(F) == 0:
                     continue
-            count = max(500, int(budget * _mesh.surface_area(frag.V, F) / total_area))
+            area = _mesh.surface_area(frag.V, F)
+            count = max(500, int(budget * area / total_area))
             P, N, face = _mesh.sample_surface(frag.V, F, count, seed=5)
-            Bs.append(break_faces(frag.V, F, tolerance=BREAK_TOLERANCE * _mesh.bbox_diagonal(frag.V), min_share=BREAK_MIN_SHARE)[face])
+            # a break counts by its share of the whole input's surface: on a small piece of a coarse
+            # scan a share of the piece's own is a few triangles of original surface
+            share = min(1.0, BREAK_MIN_SHARE * total_area / max(area, 1e-300))
+            Bs.append(break_faces(frag.V, F, tolerance=BREAK_TOLERANCE * _mesh.bbox_diagonal(frag.V), min_share=share)[face])
             surfaces.append((frag.V, F))
         else:
             P, N = frag.V, frag.N

@@ -157,3 +157,23 @@ def test_specks_beside_crossing_shells_stay_apart():
     assert info["shells_united"] == len(meshes) and info["parts_after"] == len(specks) + 1
     assert info["shell_crossings"][1] == 0
     assert M.signed_volume(V2, F2) == pytest.approx(len(specks) * 0.001 + 1.72)
+
+
+def test_a_small_piece_of_a_coarse_scan_keeps_its_original_surface(mesh_path, reference_planes):
+    # cheburashka broken into 12 pieces: the smallest hold under 100 faces, each triangle more
+    # than 0.2 % of its piece; a break counts by its share of the whole set's surface, so their
+    # original surface is no break (37 % of the flagged samples with the piece's own share)
+    from chrepair import damage
+    from chrepair import mesh as M
+    from chrepair.backends import closest_on_surface
+    from chrepair.io import load_mesh
+    from chrepair.merge import merge
+
+    V, F = load_mesh(mesh_path("cheburashka.obj"))
+    ref = reference_planes["cheburashka.obj"]
+    pieces, _ = damage.fragment_set(V, F, np.asarray(ref["normal"], float), float(ref["offset"]), seed=1)
+    assert min(len(Fp) for _, Fp in pieces) < 100
+    result = merge([Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)], depth=6, exact=False)
+    on_original = closest_on_surface(V, F, result.real_points, signed=False)[2] < 1e-4 * M.bbox_diagonal(V)
+    assert result.on_break.any()
+    assert (result.on_break & on_original).sum() < 0.01 * result.on_break.sum()

@@ -6,7 +6,7 @@ For every shared mesh, complete and with 10 / 25 / 40 % cut away (``damage.damag
 flat kinds, a broken half and a cut across the plane), at the detector's 2 % minimum and the
 merge's 0.2 %; and every piece of the completion benchmark's fragment case
 (``damage.fragment_case``) and of the detection benchmark's fragment sets (seeds 0-2) at the
-merge's 0.2 %, without the faces another piece covers (as the merge sees them), on the normalised mesh as ``break_faces`` sees it. The truth is
+merge's 0.2 % of the whole set's surface, without the faces another piece covers (as the merge sees them), on the normalised mesh as ``break_faces`` sees it. The truth is
 ``damage.break_surface`` (faces off the complete mesh's surface).
 """
 import sys
@@ -73,5 +73,10 @@ for name in names:
         # as the merge sees them: without the break faces another piece covers
         fragments = [Fragment(f"p{k}", Vp, Fp) for k, (Vp, Fp) in enumerate(pieces)]
         masks = merge.fracture_faces(fragments, 0.005 * M.bbox_diagonal(V))
+        total = sum(M.surface_area(Vp, Fp) for Vp, Fp in pieces)
         for k, ((Vp, Fp), covered) in enumerate(zip(pieces, masks)):
-            print(f"| {name} | {label} | {k} | " + " | ".join(cells(V, F, Vp, Fp[~covered], (0.002,))) + " |", flush=True)
+            if covered.all():  # nothing of it left uncovered
+                continue
+            # the merge's minimum: 0.2 % of the whole set's surface
+            share = min(1.0, merge.BREAK_MIN_SHARE * total / M.surface_area(Vp, Fp[~covered]))
+            print(f"| {name} | {label} | {k} | " + " | ".join(cells(V, F, Vp, Fp[~covered], (share,))) + " |", flush=True)
