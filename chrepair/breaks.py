@@ -29,9 +29,10 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
     ``min_share`` of the surface and all its vertices lie within ``tolerance``
     (the mesh's units) of its mean plane, so a finely tessellated curved
     surface, whose neighbouring faces also differ by little, does not.  The
-    other parts of an accepted region's plane (one cut through two limbs:
-    normals within ``max_angle_deg``, every vertex within ``tolerance`` of that
-    plane) count from :data:`FLAT_PART_SHARE` x ``min_share``.
+    parts of one plane count together (one cut through two limbs: normals
+    within ``max_angle_deg`` of the largest's, every vertex within
+    ``tolerance`` of its plane), each from :data:`FLAT_PART_SHARE` x
+    ``min_share`` and :data:`FLAT_MIN_FACES` faces.
 
     Parameters
     ----------
@@ -70,32 +71,35 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
         return flat
     label = _mesh.face_labels(len(F), pairs[smooth])
     area = np.bincount(label, A)
-    # one face lies on its own plane: on a coarse piece of a scan a single triangle holds a share
-    count = np.bincount(label)
-    area[count < FLAT_MIN_FACES] = 0.0
+    area[np.bincount(label) < FLAT_MIN_FACES] = 0.0
     total = A.sum()
-    planes = []
-    for region in np.flatnonzero(area >= min_share * total):
-        faces = np.flatnonzero(label == region)
-        normal = (Nf[faces] * A[faces, None]).sum(axis=0)
-        normal /= np.linalg.norm(normal)
-        height = V[np.unique(F[faces])] @ normal
-        if np.abs(height - height.mean()).max() <= tolerance:
-            flat[faces] = True
-            planes.append((normal, height.mean()))
-    for region in np.flatnonzero((area >= FLAT_PART_SHARE * min_share * total) & (area < min_share * total)) if planes else ():
+    # regions flat on their own plane, largest first
+    parts = []
+    large = np.flatnonzero(area >= FLAT_PART_SHARE * min_share * total)
+    for region in large[np.argsort(-area[large], kind="stable")]:
         faces = np.flatnonzero(label == region)
         normal = (Nf[faces] * A[faces, None]).sum(axis=0)
         normal /= np.linalg.norm(normal)
         points = V[np.unique(F[faces])]
-        if any(normal @ n > cos_max and np.abs(points @ n - h).max() <= tolerance for n, h in planes):
-            flat[faces] = True
+        height = points @ normal
+        if np.abs(height - height.mean()).max() <= tolerance:
+            parts.append((faces, normal, height.mean(), points, area[region]))
+    # the parts on one plane count together: a cut through an arm and the torso
+    grouped = np.zeros(len(parts), bool)
+    for i, (_, normal, height, _, _) in enumerate(parts):
+        if grouped[i]:
+            continue
+        group = [j for j in range(i, len(parts)) if not grouped[j] and parts[j][1] @ normal > cos_max and np.abs(parts[j][3] @ normal - height).max() <= tolerance]
+        if sum(parts[j][4] for j in group) >= min_share * total:
+            grouped[group] = True
+            for j in group:
+                flat[parts[j][0]] = True
     return flat
 
 
-#: another part of an accepted flat region's plane counts from this share of ``min_share``
+#: a part of a flat region's plane counts from this share of ``min_share`` ...
 FLAT_PART_SHARE = 0.25
-#: fewest faces of a flat region (a box's side is two)
+#: ... and this many faces (one face lies on its own plane; a box's side is two)
 FLAT_MIN_FACES = 2
 
 
@@ -437,7 +441,7 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     return fracture
 
 
-def break_faces(V, F, tolerance=1e-4, min_share=0.02):
+def break_faces(V, F, tolerance=1e-4, min_share=0.02, curved_share=None):
     """Faces on a break surface: :func:`flat_regions`, :func:`spherical_regions` or :func:`fracture_regions`, ``(m,) bool``.
 
     Parameters
@@ -450,6 +454,11 @@ def break_faces(V, F, tolerance=1e-4, min_share=0.02):
         diagonal).
     min_share : float
         Smallest region, as a share of the surface.
+    curved_share : float, optional
+        Smallest spherical region or rough fracture face (default
+        ``min_share``): weaker cues than an exact plane (a few faces of a
+        coarse scan fit a sphere; on a small piece its original surface
+        between the break's creases looks like a fracture).
 
     Example
     -------
@@ -476,6 +485,7 @@ def break_faces(V, F, tolerance=1e-4, min_share=0.02):
     table = _mesh.EdgeTable(Fn)
     pairs = table.face_pairs()
     geometry = _mesh.face_normals_and_areas(Vn, Fn)
+    curved_share = min_share if curved_share is None else curved_share
     exact = flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag, pairs=pairs, face_geometry=geometry)
-    exact |= spherical_regions(Vn, Fn, min_share, tolerance=10.0 * tolerance / diag, pairs=pairs, face_geometry=geometry)
-    return exact | fracture_regions(Vn, Fn, min_share, known=exact, table=table, face_geometry=geometry)
+    exact |= spherical_regions(Vn, Fn, curved_share, tolerance=10.0 * tolerance / diag, pairs=pairs, face_geometry=geometry)
+    return exact | fracture_regions(Vn, Fn, curved_share, known=exact, table=table, face_geometry=geometry)

@@ -36,6 +36,25 @@ BREAK_TOLERANCE = 1e-4
 #: smallest break surface, as a share of its mesh's surface (as small as the
 #: smallest completion region, ``RepairOptions.min_area``: a finger's stump counts)
 BREAK_MIN_SHARE = 0.002
+#: a fragment's uncovered faces are where breaks are expected: an exact flat break counts from
+#: this share of the whole set's surface, a spherical or rough one from ``BREAK_MIN_SHARE`` of it;
+#: and each from ``BREAK_MIN_SHARE`` of the piece's own (on a small piece of a coarse scan a share
+#: of the piece alone is a few triangles of original surface)
+FRAGMENT_BREAK_SHARE = 0.0005
+
+
+def fragment_break_shares(area, total_area):
+    """``min_share`` and ``curved_share`` of :func:`chrepair.breaks.break_faces` on a fragment of ``area`` in a set of ``total_area``.
+
+    Example
+    -------
+    >>> fragment_break_shares(1.0, 1.0), fragment_break_shares(0.01, 1.0)
+    ((0.002, 0.002), (0.05, 0.2))
+    """
+    def share(of_set):
+        return min(1.0, max(BREAK_MIN_SHARE, of_set * total_area / max(area, 1e-300)))
+
+    return share(FRAGMENT_BREAK_SHARE), share(BREAK_MIN_SHARE)
 
 
 class MergeError(RuntimeError):
@@ -139,10 +158,8 @@ def _oriented_points(fragments, masks, budget):
             area = _mesh.surface_area(frag.V, F)
             count = max(500, int(budget * area / total_area))
             P, N, face = _mesh.sample_surface(frag.V, F, count, seed=5)
-            # a break counts by its share of the whole input's surface: on a small piece of a coarse
-            # scan a share of the piece's own is a few triangles of original surface
-            share = min(1.0, BREAK_MIN_SHARE * total_area / max(area, 1e-300))
-            Bs.append(break_faces(frag.V, F, tolerance=BREAK_TOLERANCE * _mesh.bbox_diagonal(frag.V), min_share=share)[face])
+            flat_share, curved_share = fragment_break_shares(area, total_area)
+            Bs.append(break_faces(frag.V, F, tolerance=BREAK_TOLERANCE * _mesh.bbox_diagonal(frag.V), min_share=flat_share, curved_share=curved_share)[face])
             surfaces.append((frag.V, F))
         else:
             P, N = frag.V, frag.N

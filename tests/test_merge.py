@@ -161,8 +161,9 @@ def test_specks_beside_crossing_shells_stay_apart():
 
 def test_a_small_piece_of_a_coarse_scan_keeps_its_original_surface(mesh_path, reference_planes):
     # cheburashka broken into 12 pieces: the smallest hold under 100 faces, each triangle more
-    # than 0.2 % of its piece; a break counts by its share of the whole set's surface, so their
-    # original surface is no break (37 % of the flagged samples with the piece's own share)
+    # than 0.2 % of its piece; a break counts by its share of the whole set's surface too
+    # (merge.fragment_break_shares), so their original surface is no break (37 % of the flagged
+    # samples with the piece's own share alone)
     from chrepair import damage
     from chrepair import mesh as M
     from chrepair.backends import closest_on_surface

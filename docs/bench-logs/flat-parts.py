@@ -6,7 +6,7 @@ For every shared mesh, complete and with 10 / 25 / 40 % cut away (``damage.damag
 flat kinds, a broken half and a cut across the plane), at the detector's 2 % minimum and the
 merge's 0.2 %; and every piece of the completion benchmark's fragment case
 (``damage.fragment_case``) and of the detection benchmark's fragment sets (seeds 0-2) at the
-merge's 0.2 % of the whole set's surface, without the faces another piece covers (as the merge sees them), on the normalised mesh as ``break_faces`` sees it. The truth is
+merge's minimum for exact planes (``merge.fragment_break_shares``), without the faces another piece covers (as the merge sees them), on the normalised mesh as ``break_faces`` sees it. The truth is
 ``damage.break_surface`` (faces off the complete mesh's surface).
 """
 import sys
@@ -54,7 +54,7 @@ for name in names:
             if kind in KINDS:
                 print(f"| {name} | {level} | {kind} | " + " | ".join(cells(V, F, Vc, Fc, (0.02, 0.002))) + " |", flush=True)
 print()
-print("| mesh | set | piece | cap share | found (0.2 %) | taken elsewhere (0.2 %) |")
+print("| mesh | set | piece | cap share | found (the merge's minimum) | taken elsewhere |")
 print("|---|---|---|---|---|---|")
 for name in names:
     if name not in refs:
@@ -77,6 +77,5 @@ for name in names:
         for k, ((Vp, Fp), covered) in enumerate(zip(pieces, masks)):
             if covered.all():  # nothing of it left uncovered
                 continue
-            # the merge's minimum: 0.2 % of the whole set's surface
-            share = min(1.0, merge.BREAK_MIN_SHARE * total / M.surface_area(Vp, Fp[~covered]))
+            share = merge.fragment_break_shares(M.surface_area(Vp, Fp[~covered]), total)[0]
             print(f"| {name} | {label} | {k} | " + " | ".join(cells(V, F, Vp, Fp[~covered], (share,))) + " |", flush=True)
