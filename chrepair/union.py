@@ -23,7 +23,9 @@ the input lacks:
   point of ``O``, or the first point of ``O`` beneath it, there): a mirror
   image bulging out over original surface is asymmetry of the object (a
   plinth, hair, a raised arm), not missing data;
-- pieces that are thin (height < ``min_height``) or small are dropped too;
+- pieces that are thin (height < ``min_height``) or small are dropped too,
+  unless they lie over replaceable surface for the most part (``CHIP_SEATED``):
+  the surface of a lost chip rises little above the break it left;
 - each remaining piece is seated (:func:`seat_piece`): a small rigid motion,
   fitted on the mirrored surface around it that lies on original surface,
   moves it onto the object where the missing part begins;
@@ -77,6 +79,10 @@ class CompletionRegion:
 
 #: share of a piece of evidence's area that must lie over replaceable surface
 SEATED_SHARE = 0.25
+#: a piece seated at least this much (over a break or a bridge for the most part: the surface of a
+#: lost chip or flake) counts however low, and from this share of ``min_area``
+CHIP_SEATED = 0.5
+CHIP_AREA = 0.1
 #: edges shorter than this (bbox diagonals) are collapsed after the booleans:
 #: the seams' sliver triangles, which welding in float32 (STL) would fold
 WELD_TOLERANCE = 1e-5
@@ -204,7 +210,8 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         area = float(R_areas[faces].sum())
         height = float(d_real_R[faces].max())
         seated = float(R_areas[faces][over_replaceable[faces]].sum()) / max(area, 1e-300)
-        if height < min_height or area < min_area or seated < SEATED_SHARE:
+        chip = seated >= CHIP_SEATED
+        if (height < min_height and not chip) or area < min_area * (CHIP_AREA if chip else 1.0) or seated < SEATED_SHARE:
             if not_seated is not None and height >= min_height and area >= min_area:
                 not_seated.append(CompletionRegion(int(len(faces)), area, height, 0.0, seated, 0))
             continue

@@ -97,15 +97,20 @@ def test_the_mirror_image_of_invented_surface_is_no_evidence():
     assert len(regions) == 1
 
 
-def test_a_stub_lower_than_min_height_is_asymmetry_not_missing_data():
+def test_a_stub_lower_than_min_height_is_a_lost_chip_over_a_break_and_asymmetry_elsewhere():
     O_V, O_F = _winged(0.05)  # 0.05 long, min_height is 0.03 x diagonal (about 0.09)
     real, _, _ = M.sample_surface(O_V, O_F, 40000, seed=1)
     R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
     L = _lengths(O_V)
+    # over the box's right side, a break: the stub's twin broke off there, thin as a chip
     broken = _right_face(O_V, O_F)
-    hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real, L["tau"], L["min_height"], 0.0, replaceable_O=broken)
+    V, F, regions, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.0, replaceable_O=broken)
+    assert len(regions[0]) == 1 and regions[0][0].seated > 0.9
+    assert M.signed_volume(V, F) == pytest.approx(M.signed_volume(O_V, O_F) + 0.05, rel=1e-3)
+    # over original surface it is the object's asymmetry: nothing added
+    hulls, regions = completion_regions(O_V, O_F, R_V, R_F, real, L["tau"], L["min_height"], 0.0, replaceable_O=np.zeros(len(O_F), bool))
     assert hulls == [] and regions == []
-    V, F, all_regions, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.0, replaceable_O=broken)
+    V, F, all_regions, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.0, replaceable_O=np.zeros(len(O_F), bool))
     assert all_regions == [[]] and M.signed_volume(V, F) == pytest.approx(M.signed_volume(O_V, O_F), rel=1e-9)
 
 
