@@ -80,9 +80,12 @@ class RepairOptions:
     tau : float
         "Far from data" distance, in bbox diagonals.
     min_height : float
-        Minimum height of a completion region above the data, in diagonals.
+        Minimum height of a completion region above the data, in diagonals
+        (not asked of a region lying over a break for the most part: a lost
+        chip, ``chrepair.union.CHIP_SEATED``).
     min_area : float
-        Minimum area of a completion region, as a share of the surface.
+        Minimum area of a completion region, as a share of the surface (a
+        tenth of it for such a region).
     added_distance : float
         Replica faces farther than this (diagonals) from the input are "added".
     force : bool

@@ -147,9 +147,11 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     tau : float
         Distance beyond which a surface is "far from data" (input units).
     min_height : float
-        A piece of evidence must reach this far from the data.
+        A piece of evidence must reach this far from the data ...
     min_area : float
-        ... and have at least this area.
+        ... and have at least this area; a piece lying over replaceable
+        surface for the most part (``CHIP_SEATED``) counts however low and
+        from ``CHIP_AREA`` x ``min_area``.
     invented_O : (m,) bool, optional
         :func:`invented_faces` of ``O``, when the caller has it already.
     replaceable_O : (m,) bool, optional
