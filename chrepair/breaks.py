@@ -86,10 +86,12 @@ def flat_regions(V, F, min_share=0.02, max_angle_deg=0.5, tolerance=1e-4, pairs=
             parts.append((faces, normal, height.mean(), points, area[region]))
     # the parts on one plane count together: a cut through an arm and the torso
     grouped = np.zeros(len(parts), bool)
+    normals = np.array([part[1] for part in parts]).reshape(-1, 3)
     for i, (_, normal, height, _, _) in enumerate(parts):
         if grouped[i]:
             continue
-        group = [j for j in range(i, len(parts)) if not grouped[j] and parts[j][1] @ normal > cos_max and np.abs(parts[j][3] @ normal - height).max() <= tolerance]
+        facing = np.flatnonzero(~grouped & (normals @ normal > cos_max))
+        group = [j for j in facing[facing >= i] if np.abs(parts[j][3] @ normal - height).max() <= tolerance]
         if sum(parts[j][4] for j in group) >= min_share * total:
             grouped[group] = True
             for j in group:
