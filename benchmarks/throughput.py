@@ -4,7 +4,12 @@ A collection of ``--objects`` objects made from the symmetric shared meshes
 (each cut by a half-space 15 deg from its reference plane, 15 % and 25 % of
 the surface removed, binary PLY) is repaired by ``chrepair batch`` three
 times into fresh folders: with 1 local worker, with 2 local workers, and on
-a Dask ``LocalCluster`` of 2 worker processes (one thread each).  The table
+a Dask ``LocalCluster`` of 2 worker processes (one thread each), and once
+more with 1 worker whose detections run in one process
+(``CHREPAIR_DETECT_PROCESSES=1``, as each of two workers' do): by default a
+lone worker's detection shares its work with a helper process and keeps
+more than one core busy, so the two-worker speed-up over this run is the
+batch's own scaling for the same work per object.  The table
 gives wall time, objects per minute, the speed-up over 1 worker and, for
 the local runs, the CPU time of the batch and of every process it waited for
 (its workers and their helpers) with the cores it kept busy on average
@@ -12,6 +17,7 @@ the local runs, the CPU time of the batch and of every process it waited for
 """
 import argparse
 import json
+import os
 import resource
 import shutil
 import subprocess
@@ -59,11 +65,12 @@ def _children_cpu():
     return usage.ru_utime + usage.ru_stime
 
 
-def run(collection, out, args):
+def run(collection, out, args, env=None):
     """Wall seconds, the summary, and the CPU seconds of the batch and every process it waited for."""
     shutil.rmtree(out, ignore_errors=True)
     cpu0, t0 = _children_cpu(), time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "chrepair", "batch", str(collection), "-o", str(out), "-q", *args], capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, "-m", "chrepair", "batch", str(collection), "-o", str(out), "-q", *args], capture_output=True, text=True,
+                          env=None if env is None else {**os.environ, **env})
     seconds = time.perf_counter() - t0
     cpu = _children_cpu() - cpu0
     if proc.returncode not in (0, 3, 4):
@@ -87,9 +94,11 @@ def main(argv=None):
     collection = make_collection(args.meshes, args.work / "collection", args.objects)
     n = len(list(collection.glob("*.ply")))
     rows, outs = [], {}
-    for label, extra in (("1 local worker", ["--workers", "1"]), ("2 local workers", ["--workers", "2"])):
-        out = args.work / label.replace(" ", "-")
-        seconds, summary, cpu = run(collection, out, extra)
+    serial = "1 local worker, detection in one process"
+    for label, extra, env in (("1 local worker", ["--workers", "1"], None), ("2 local workers", ["--workers", "2"], None),
+                              (serial, ["--workers", "1"], {"CHREPAIR_DETECT_PROCESSES": "1"})):
+        out = args.work / label.replace(" ", "-").replace(",", "")
+        seconds, summary, cpu = run(collection, out, extra, env)
         rows.append((label, seconds, summary["counts"], cpu))
         outs[label] = out
         print(f"{label}: {seconds:.1f} s", flush=True)
@@ -110,6 +119,8 @@ def main(argv=None):
     for label, seconds, counts, cpu in rows:
         busy = f"{cpu:.1f} | {cpu / seconds:.2f}" if cpu is not None else "- | -"
         print(f"| {label} | {seconds:.1f} | {60 * n / seconds:.2f} | {base / seconds:.2f}x | {busy} | {counts['repaired']} / {counts['refused']} / {counts['failed']} |")
+    times = {label: seconds for label, seconds, _, _ in rows}
+    print(f"\n2 local workers over 1 with its detection in one process (the same work per object): {times[serial] / times['2 local workers']:.2f}x")
     reference = replicas(outs["1 local worker"])
     differing = sorted({str(name) for out in outs.values() for name, data in replicas(out).items() if reference.get(name) != data}
                        | {str(name) for out in outs.values() for name in set(reference) - set(replicas(out))})
