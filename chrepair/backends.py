@@ -337,6 +337,15 @@ def refill_faces(V, F, mask, rings, timeout=None):
         return None
 
 
+class MeshLabError(RuntimeError):
+    """A MeshLab filter run in its own process failed; ``detail`` is MeshLab's last line about why."""
+
+    def __init__(self, what, returncode, stderr):
+        lines = [line.strip() for line in stderr.splitlines() if line.strip()]
+        self.detail = lines[-1].removeprefix("pymeshlab.pmeshlab.PyMeshLabException: ") if lines else f"exit {returncode}"
+        super().__init__(f"MeshLab's {what} failed in its process (exit {returncode}): {stderr[-800:]}")
+
+
 def _in_meshlab_process(what, V, F, mask, timeout=None, **params):
     import io
     import subprocess
@@ -346,7 +355,7 @@ def _in_meshlab_process(what, V, F, mask, timeout=None, **params):
     np.savez(buf, V=np.asarray(V, np.float64), F=np.asarray(F, np.int64), mask=np.asarray(mask, bool), **params)
     proc = subprocess.run([sys.executable, "-m", "chrepair._remesh_process"], input=buf.getvalue(), capture_output=True, timeout=timeout)
     if proc.returncode != 0:
-        raise RuntimeError(f"MeshLab's {what} failed in its process (exit {proc.returncode}): {proc.stderr.decode(errors='replace')[-800:]}")
+        raise MeshLabError(what, proc.returncode, proc.stderr.decode(errors="replace"))
     out = np.load(io.BytesIO(proc.stdout))
     return out["V"], out["F"]
 

@@ -269,6 +269,51 @@ def load_inputs(paths):
     return fragments
 
 
+#: Inputs whose coordinates reach this many bounding-box diagonals from the origin are
+#: repaired relative to a point near them: float32 (STL's and MeshLab's coordinates) keeps
+#: about seven digits, so at 100 diagonals rounding moves a vertex by ~1e-5 of the diagonal,
+#: and a scan in survey coordinates (1e5 units away) loses its shape.
+FAR_FROM_ORIGIN = 100.0
+
+
+def local_origin(fragments):
+    """The point a far-off input is repaired relative to, or zeros when it lies near the origin.
+
+    Far from the origin (:data:`FAR_FROM_ORIGIN`), the inputs' bounding-box
+    centre rounded to the power of ten above their diagonal, so the shift is a
+    number a user can read and add back (CloudCompare's "global shift").
+
+    Parameters
+    ----------
+    fragments : list of Fragment
+
+    Returns
+    -------
+    (3,) float
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> piece = Fragment("a.ply", np.array([[412345.6, 5301234.5, 10.0], [412346.4, 5301235.2, 11.0]]))
+    >>> local_origin([piece]).tolist()
+    [412350.0, 5301230.0, 10.0]
+    >>> local_origin([Fragment("b.ply", np.array([[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]))]).tolist()
+    [0.0, 0.0, 0.0]
+    """
+    lo = np.min([f.V.min(axis=0) for f in fragments], axis=0)
+    hi = np.max([f.V.max(axis=0) for f in fragments], axis=0)
+    diag = float(np.linalg.norm(hi - lo))
+    if diag == 0.0 or np.abs(np.concatenate([lo, hi])).max() < FAR_FROM_ORIGIN * diag:
+        return np.zeros(3)
+    step = 10.0 ** np.ceil(np.log10(diag))
+    return np.round((lo + hi) / 2.0 / step) * step
+
+
+def shifted(fragments, origin):
+    """The fragments with ``origin`` subtracted from their coordinates (normals unchanged)."""
+    return [dataclasses.replace(f, V=f.V - origin) for f in fragments]
+
+
 def current_umask():
     """The process's file-creation mask (read without changing it for long)."""
     mask = os.umask(0o022)

@@ -280,7 +280,7 @@ def united_shells(V, F, source="<array>"):
     if count < 2:
         return V, F, {}
     a, b, c = Vw[Fw[:, 0]], Vw[Fw[:, 1]], Vw[Fw[:, 2]]
-    if (np.bincount(label, np.einsum("ij,ij->i", a, np.cross(b, c)), count) <= 0).any():
+    if (np.bincount(label, _mesh.face_volume_terms(Vw, Fw), count) <= 0).any():
         return V, F, {}  # a shell wound inwards: a cavity, not a shell to unite
     order = np.argsort(label, kind="stable")
     shells = np.split(order, np.cumsum(np.bincount(label, minlength=count))[:-1])

@@ -204,10 +204,43 @@ def surface_area(V, F):
     return float(face_normals_and_areas(V, F)[1].sum())
 
 
+def face_volume_terms(V, F):
+    """Each face's signed tetrahedron volume against the centre of the faces' bounding box.
+
+    A closed shell's terms sum to its enclosed volume whatever the apex; an apex
+    inside the mesh's extent keeps the sum exact far from the origin (a scan in
+    survey coordinates, 1e5 away, would otherwise lose its volume to rounding).
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+
+    Returns
+    -------
+    (m,) float
+    """
+    V = np.asarray(V, float)
+    F = np.asarray(F)
+    if len(F) == 0:
+        return np.zeros(0)
+    used = V[F.ravel()]
+    centre = (used.min(axis=0) + used.max(axis=0)) / 2.0
+    a, b, c = V[F[:, 0]] - centre, V[F[:, 1]] - centre, V[F[:, 2]] - centre
+    return np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0
+
+
 def signed_volume(V, F):
-    """Signed enclosed volume (positive for outward-wound closed meshes)."""
-    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
-    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+    """Signed enclosed volume (positive for outward-wound closed meshes).
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(1.0, 2.0, 3.0))
+    >>> round(signed_volume(box.vertices + 1e5, box.faces), 9)
+    6.0
+    """
+    return float(face_volume_terms(V, F).sum())
 
 
 def bbox_diagonal(V):

@@ -23,7 +23,7 @@ from ._json import jsonable
 from .align import align_reflection, apply_transform, reflect_mesh
 from .check import check_mesh, is_solid
 from .seams import clean_seams
-from .io import load_inputs, write_text_atomic
+from .io import load_inputs, local_origin, shifted, write_text_atomic
 from .merge import merge
 from .planes import reflection_matrix
 from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence, planes_evidence, start_helper, stop_helper
@@ -163,6 +163,9 @@ class RepairReport:
     #: the unit of every length, area and volume in the report (the inputs' own units are scaled by ``scale_to_output``)
     units: str = "mm"
     files: list = dataclasses.field(default_factory=list)
+    #: for an input far from the origin (:data:`chrepair.io.FAR_FROM_ORIGIN`), the point of its frame (input units) that every
+    #: output and every coordinate here is relative to; None: the input's own frame
+    input_origin: list = None
     #: the replica ``(V, F)`` in output units (not serialised)
     replica: object = dataclasses.field(default=None, repr=False)
 
@@ -183,7 +186,7 @@ def _versions():
     return out
 
 
-def _choose_planes(V, F, options, timings, invented=None):
+def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)):
     """The planes to mirror across, the refusal reasons their evidence gives, and the best plane's rival.
 
     A plane given by hand is measured like a detected one (its mirror score
@@ -191,17 +194,20 @@ def _choose_planes(V, F, options, timings, invented=None):
     supports it.  ``invented`` marks the merged mesh's faces that are not
     the object's surface (Poisson's bridges over missing parts, the pieces'
     uncovered break faces): they neither confirm nor refute a plane.
+    ``V`` lies relative to ``origin`` in the input's frame, in which a plane
+    given by hand is.
     """
     if options.plane is not None:
         n = np.asarray(options.plane[:3], float)
         if n.shape != (3,) or not np.all(np.isfinite(options.plane)) or np.linalg.norm(n) == 0:
             raise RepairError(f"--plane needs four finite numbers nx,ny,nz,d with a non-zero normal, got {options.plane}")
         length = float(np.linalg.norm(n))
+        d = float(options.plane[3]) + float(n @ np.asarray(origin, float))  # n.x + d = 0 with x = x_local + origin
         t0 = time.perf_counter()
-        evidence = plane_evidence(V, F, n, float(options.plane[3]), invented=invented)
+        evidence = plane_evidence(V, F, n, d, invented=invented)
         timings["detect"] = time.perf_counter() - t0
-        p = SymmetryPlane((n / length).tolist(), float(options.plane[3]) / length, float("nan"), float("nan"), [], (n / length).tolist(),
-                          float(options.plane[3]) / length, mirror_error=evidence["mirror_error"], inlier_fraction=evidence["inlier_fraction"],
+        p = SymmetryPlane((n / length).tolist(), d / length, float("nan"), float("nan"), [], (n / length).tolist(),
+                          d / length, mirror_error=evidence["mirror_error"], inlier_fraction=evidence["inlier_fraction"],
                           score=evidence["score"], source="given")
         return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
@@ -261,6 +267,10 @@ def repair(inputs, outdir, options=None, progress=None):
     t0 = time.perf_counter()
     fragments = load_inputs(inputs)
     _check_memory(fragments)
+    origin = local_origin(fragments)
+    if origin.any():  # float32 far from the origin would round the shape away: work (and write) relative to a point near it
+        fragments = shifted(fragments, origin)
+        run.report.input_origin = origin.tolist()
     if options.plane is None:
         start_helper()  # the detection's second process starts up while the inputs are merged
     run.done("load", t0)
@@ -281,7 +291,7 @@ def repair(inputs, outdir, options=None, progress=None):
     not_data = None if merged.skipped else replaceable if len(fragments) > 1 else invented
     _, face_areas = _mesh.face_normals_and_areas(O_V, O_F)
     run.report.merge["left_out_of_detection"] = 0.0 if not_data is None else float(face_areas[not_data].sum() / face_areas.sum())
-    planes, reasons, run.report.rival = _choose_planes(O_V, O_F, options, run.timings, not_data)
+    planes, reasons, run.report.rival = _choose_planes(O_V, O_F, options, run.timings, not_data, origin)
     stop_helper()  # a repair detects once: the idle helper's memory goes back before the union and the check
     run.notify("detect")
     run.report.planes = [p.to_dict() for p in planes]
@@ -309,6 +319,9 @@ def repair(inputs, outdir, options=None, progress=None):
 
     t0 = time.perf_counter()
     Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
+    if origin.any():
+        run.report.warnings.insert(0, f"the input lies far from the origin: every output and every coordinate in this report is relative to "
+                                      f"input_origin ({', '.join(f'{c:g}' for c in origin)} in the input's units); add it back to place them in the input's frame")
     V = Vmm / scale  # the replica as written, in input units
     added = _distance_to_real(merged, V[F].mean(axis=1)) > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
@@ -550,6 +563,8 @@ def _checked_replica(V, F, scale, diag, union_info, original):
         )
     if seams.refill_timed_out:
         warnings.append("cutting out the crossing faces was stopped: MeshLab's hole filling did not finish in its time (chrepair.seams.REFILL_TIMEOUT)")
+    if seams.meshlab_failed:
+        warnings.append(f"MeshLab failed on {seams.meshlab_failed} of the steps meant to undo crossing faces (not kept): {seams.meshlab_reason}")
     if seams.inherited:
         warnings.append(f"{seams.inherited} faces of the replica cross each other where the input already did")
     return Vmm, F, check, warnings

@@ -66,6 +66,9 @@ class SeamReport:
     refill_moved: float = 0.0
     #: the refill stopped because a step's hole filling did not finish in REFILL_TIMEOUT
     refill_timed_out: bool = False
+    #: remeshing rounds and refill steps MeshLab failed on (not kept), and MeshLab's reason for the last
+    meshlab_failed: int = 0
+    meshlab_reason: str = ""
 
     def to_dict(self):
         return dataclasses.asdict(self)
@@ -130,15 +133,19 @@ def clean_seams(V, F, diag, original=None):
         return seam
 
     seam = seams_of(V, F, crossing)
-    rounds = 0
+    rounds, failed = 0, []
     for rings, max_distance in ROUNDS:
         if not seam.any():
             break
         edges = _mesh.edges_unique(F)
         target = float(np.median(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1)))
-        V2, F2 = _backends.remesh_faces(V, F, seam, rings, 0.5 * target, max_distance * diag)
-        V2, F2 = _mesh.weld(V2.astype(np.float32).astype(np.float64), F2)
         rounds += 1
+        try:
+            V2, F2 = _backends.remesh_faces(V, F, seam, rings, 0.5 * target, max_distance * diag)
+        except _backends.MeshLabError as exc:  # not kept, as a round that broke the surface; counted in the report
+            failed.append(exc.detail)
+            continue
+        V2, F2 = _mesh.weld(V2.astype(np.float32).astype(np.float64), F2)
         if _mesh.EdgeTable(F2).counts() != (0, 0, 0):
             continue  # the remeshing broke the surface: this round is not kept
         crossing2 = _backends.self_intersecting_mask(V2, F2)
@@ -147,14 +154,16 @@ def clean_seams(V, F, diag, original=None):
             V, F, crossing, seam = V2, F2, crossing2, seam2
     refill = {}
     if crossing.any():
-        V, F, crossing, seam, refill = _refilled(V, F, crossing, seam, diag, seams_of)
-    return V, F, SeamReport(before, int(crossing.sum()), rounds, int(crossing.sum() - seam.sum()), original_crossing, **refill)
+        V, F, crossing, seam, refill = _refilled(V, F, crossing, seam, diag, seams_of, failed)
+    return V, F, SeamReport(before, int(crossing.sum()), rounds, int(crossing.sum() - seam.sum()), original_crossing, **refill,
+                            meshlab_failed=len(failed), meshlab_reason=failed[-1] if failed else "")
 
 
-def _refilled(V, F, crossing, seam, diag, seams_of):
+def _refilled(V, F, crossing, seam, diag, seams_of, failed):
     """The faces still crossing cut out and the holes closed, step by step (:data:`REFILL_RINGS`); a step is kept
     when it leaves the mesh closed, 2-manifold, in as many parts and crossing itself less, within
-    :data:`REFILL_MAX_MOVE` of the surface before the first step (both ways)."""
+    :data:`REFILL_MAX_MOVE` of the surface before the first step (both ways).  MeshLab's reason for
+    each step it failed on is appended to ``failed``."""
     V0, F0, before, inherited = V, F, int(crossing.sum()), int(crossing.sum() - seam.sum())
     original = _backends.SurfaceQueries(V0, F0)
     parts = _mesh.part_count(F0, len(V0))
@@ -162,7 +171,11 @@ def _refilled(V, F, crossing, seam, diag, seams_of):
     for rings in REFILL_RINGS:
         if not crossing.any():
             break
-        filled = _backends.refill_faces(V, F, crossing, rings, timeout=REFILL_TIMEOUT * (1.0 + len(F) / 1e6))
+        try:
+            filled = _backends.refill_faces(V, F, crossing, rings, timeout=REFILL_TIMEOUT * (1.0 + len(F) / 1e6))
+        except _backends.MeshLabError as exc:
+            failed.append(exc.detail)
+            continue
         if filled is None:
             timed_out = True
             break

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
+from scipy.spatial import cKDTree
 
 from chrepair import backends, damage
 from chrepair import mesh as M
@@ -405,3 +406,31 @@ def test_a_broken_half_whose_shells_cross_is_printable(mesh_path, tmp_path, refe
     assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
     assert report.merge["shells_united"] == 2 and report.check["self_intersecting_faces"] == 0
     assert any("closed shells pass through each other" in w for w in report.warnings)
+
+
+def test_an_input_far_from_the_origin_is_repaired_relative_to_a_point_near_it(sample_run, tmp_path):
+    # a scan in survey coordinates: the sample 4.5e5 units from the origin, written exactly (float64 text);
+    # in float32, or in volumes summed from the origin, its shape would be rounded away
+    _, base = sample_run
+    origin = np.array([4e5, -2e5, 1e5])
+    folder = tmp_path / "far"
+    folder.mkdir()
+    for path in sorted(SAMPLE.glob("*.ply")):
+        V, F = load_mesh(path)
+        lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in (V + origin).tolist()] + [f"f {a} {b} {c}" for a, b, c in (F + 1).tolist()]
+        (folder / f"{path.stem}.obj").write_text("\n".join(lines) + "\n")
+    report = repair([folder], None)
+    assert report.input_origin == origin.tolist()
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    assert "input_origin" in report.warnings[0]
+    # the same replica, relative to input_origin (its faces in another order: the OBJ reader orders them its way)
+    (V, F), (Vb, Fb) = report.replica, base.replica
+    assert len(F) == len(Fb)
+    corners, corners_b = np.sort(V[F].reshape(len(F), 9), axis=1), np.sort(Vb[Fb].reshape(len(Fb), 9), axis=1)
+    assert cKDTree(corners_b).query(corners)[0].max() < 1e-9 * M.bbox_diagonal(Vb)
+    assert report.volumes["replica"] == pytest.approx(base.volumes["replica"], rel=1e-9)
+    # a plane given by hand is in the input's frame
+    n, d = np.array(base.planes[0]["normal"]), base.planes[0]["offset"]
+    given = repair([folder], None, RepairOptions(plane=(*n.tolist(), d - float(n @ origin))))
+    assert given.verdict["verdict"] == "repaired"
+    assert given.planes[0]["offset"] == pytest.approx(d, abs=1e-6)

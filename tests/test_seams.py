@@ -71,3 +71,17 @@ def test_a_refill_that_does_not_finish_in_time_is_stopped_and_reported(mesh_path
     V2, F2, report = clean_seams(V, F, M.bbox_diagonal(V), original=(V, F))
     assert report.refill_timed_out and report.refill_steps == 0 and report.crossing_after == 82
     assert len(F2) == len(F)
+
+
+def test_a_step_meshlab_fails_on_is_counted_with_its_reason_and_not_kept():
+    # two crossing boxes and a third sharing an edge with one of them: the welded edge has four faces,
+    # which MeshLab's hole filling refuses; the crossings must stay reported, not raise or vanish
+    a = trimesh.creation.box()
+    b = trimesh.creation.box().apply_translation((0.5, 0.5, 0.5))
+    c = trimesh.creation.box().apply_translation((-1.0, -1.0, 0.0))
+    m = trimesh.util.concatenate([a, b, c])
+    assert M.EdgeTable(M.weld(m.vertices, m.faces)[1]).counts()[1] > 0  # a non-manifold edge
+    V, F, report = clean_seams(m.vertices, m.faces, 3.0)
+    assert report.meshlab_failed > 0 and "meshing_close_holes" in report.meshlab_reason
+    assert report.crossing_after == report.crossing_before > 0 and report.refill_steps == 0
+    assert len(F) == len(m.faces)  # nothing of it kept
