@@ -297,6 +297,9 @@ def repair(inputs, outdir, options=None, progress=None):
     run.report.planes = [p.to_dict() for p in planes]
     # several objects in one input are refused unless each is mirrored onto itself by the planes
     separate = separate_objects(O_V, O_F, options.thresholds, [(p.normal, p.offset) for p in planes], options.tau * diag)
+    if separate and len(fragments) > 1:  # pieces of one object given unaligned look the same
+        separate = [dataclasses.replace(r, message=r.message + "; if they are fragments of one object, align them in one frame first "
+                                        "(e.g. CloudCompare's or MeshLab's point-pair alignment)") for r in separate]
     run.judge(separate + reasons, final=not planes)
 
     t0 = time.perf_counter()

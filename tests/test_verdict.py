@@ -3,6 +3,7 @@ import json
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -42,6 +43,19 @@ def test_two_objects_in_one_input_are_refused_before_anything_is_mirrored(two_sp
     assert len(report["planes"]) == 1 and report["alignments"] in (None, [])  # refused before anything is mirrored
     proc = subprocess.run([sys.executable, "-m", "chrepair", "repair", str(two_spots), "-o", str(tmp_path / "cli")], capture_output=True, text=True)
     assert proc.returncode == 3 and "separate-objects" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_fragments_given_apart_are_refused_with_a_hint_to_align_them(tmp_path):
+    # the sample's pieces as a user who forgot to align them might give them: side by side
+    sample = Path(__file__).resolve().parents[1] / "samples" / "spot-fragments"
+    folder = tmp_path / "apart"
+    folder.mkdir()
+    for i, path in enumerate(sorted(sample.glob("*.ply"))):
+        V, F = load_mesh(path)
+        trimesh.Trimesh(V + [1.5 * i, 0.0, 0.0], F, process=False).export(folder / path.name)
+    report = _refused([folder], tmp_path / "out")
+    (reason,) = report["verdict"]["reasons"]
+    assert reason["rule"] == "separate-objects" and "align them in one frame first" in reason["message"]
 
 
 def test_force_overrides_a_refusal_and_says_so(two_spots, tmp_path):
