@@ -327,6 +327,20 @@ def united_shells(V, F, source="<array>"):
     return Vu, Fu, {"shells_united": count, "parts_after": len(union.decompose()), "shell_crossings": [crossing, after]}
 
 
+def _coherently_wound(fragments):
+    """The fragments with each mesh's faces wound coherently (:func:`chrepair.mesh.coherent_winding`), and
+    ``{"faces_reoriented": {name: count}}`` for those that had faces turned (empty when none had)."""
+    out, turned = [], {}
+    for f in fragments:
+        if f.is_mesh:
+            F, flipped = _mesh.coherent_winding(f.V, f.F)
+            if flipped.any():
+                f = dataclasses.replace(f, F=F)
+                turned[f.name] = int(flipped.sum())
+        out.append(f)
+    return out, ({"faces_reoriented": turned} if turned else {})
+
+
 def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.03, points=200000, exact=True):
     """Merge fragments into one watertight, 2-manifold mesh.
 
@@ -359,6 +373,9 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
     """
     all_V = np.concatenate([f.V for f in fragments])
     diag = _mesh.bbox_diagonal(all_V)
+    # a scan exported with its faces wound at random is turned coherent first: the normals, the
+    # closedness test, Poisson's oriented points and the symmetry's descriptors all read the winding
+    fragments, turned = _coherently_wound(fragments)
     if len(fragments) == 1 and fragments[0].is_mesh and not force:
         frag = fragments[0]
         if is_watertight_manifold(frag.V, frag.F):
@@ -366,7 +383,8 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
             V, F, shells = united_shells(frag.V, F, frag.name)
             P, _, face = _mesh.sample_surface(V, F, 100000, seed=5)
             on_break = break_faces(V, F, tolerance=BREAK_TOLERANCE * diag, min_share=BREAK_MIN_SHARE)[face]
-            return MergeResult(V, F, P, True, {"skipped": "single watertight mesh used as is", **shells}, (V, F), on_break)
+            info = {"skipped": "single watertight mesh used as is", **shells, **turned}
+            return MergeResult(V, F, P, True, info, (V, F), on_break)
     # point clouds without normals get estimated ones, on copies: the caller's fragments stay as given
     fragments = [dataclasses.replace(f, N=estimate_normals(f.V)) if not f.is_mesh and f.N is None else f for f in fragments]
     masks = fracture_faces(fragments, 0.005 * diag) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)
@@ -408,6 +426,7 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         "flipped_orientation": flipped,
         "components": int(len(keep_comp)),
         "repaired_to_manifold": repaired,
+        **turned,
     }
     if exact:
         exact_mesh, exact_info = exact_union(fragments, len(keep_comp))

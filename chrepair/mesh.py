@@ -477,6 +477,75 @@ def wound_outwards(V, F):
     return F if signed_volume(np.asarray(V, float), F) >= 0 else flip_winding(F)
 
 
+def coherent_winding(V, F):
+    """The faces turned so that every two-face edge is traversed both ways, each closed part wound outwards.
+
+    What MeshLab's "Re-Orient all faces coherently" does for a scan exported
+    with faces wound at random: across each edge shared by two faces, one
+    face is turned when both run the edge the same way.  In a connected part
+    the winding most of its faces had is kept; a closed part whose volume
+    comes out negative is then turned as a whole.  A part that cannot be
+    oriented (a Mobius strip) is left as it is, and a mesh already coherent
+    is returned as given (wound outwards or not: :func:`wound_outwards`).
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+
+    Returns
+    -------
+    F : (m, 3) int
+    turned : (m,) bool
+        The faces whose winding was reversed.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box()
+    >>> F = box.faces.copy()
+    >>> F[:5] = F[:5, ::-1]
+    >>> F2, turned = coherent_winding(box.vertices, F)
+    >>> int(turned.sum()), bool((F2 == box.faces).all())
+    (5, True)
+    """
+    from scipy.sparse.csgraph import connected_components
+
+    F = np.asarray(F)
+    m = len(F)
+    if m == 0:
+        return F, np.zeros(0, bool)
+    table = EdgeTable(F)
+    first = table.start[table.count == 2]
+    a, b = table.face[first], table.face[first + 1]
+    same_way = table.half[first, 0] == table.half[first + 1, 0]
+    if not same_way.any():  # coherent already: each closed part's outward winding is the caller's to check
+        return F, np.zeros(m, bool)
+    # faces as two nodes each, f as given (f) and f turned (f + m): a pair run the same way joins a
+    # to b turned, a pair run both ways a to b; an orientable part splits into two node sets
+    src = np.concatenate([a, a + m])
+    dst = np.concatenate([np.where(same_way, b + m, b), np.where(same_way, b, b + m)])
+    doubled = sp.csr_matrix((np.ones(len(src), np.int8), (src, dst)), shape=(2 * m, 2 * m))
+    _, node_label = connected_components(doubled, directed=False)
+    _, part = connected_components(sp.csr_matrix((np.ones(len(a), np.int8), (a, b)), shape=(m, m)), directed=False)
+    root = np.full(part.max() + 1, -1)
+    root[part[::-1]] = np.arange(m)[::-1]  # each part's first face
+    orientable = node_label[root] != node_label[root + m]
+    turned = (node_label[:m] != node_label[root[part]]) & orientable[part]
+    faces_in_part = np.bincount(part)
+    majority_turned = np.bincount(part, turned) > faces_in_part / 2.0
+    turned ^= majority_turned[part] & orientable[part]
+    F = np.where(turned[:, None], F[:, ::-1], F)
+    # closed parts outwards: every edge of the part has two faces
+    open_face = np.zeros(m, bool)
+    open_face[table.face[(table.count != 2)[table.edge]]] = True
+    closed = np.bincount(part, open_face, minlength=len(root)) == 0
+    inwards = closed & orientable & (np.bincount(part, face_volume_terms(V, F), minlength=len(root)) < 0)
+    turned ^= inwards[part]
+    F = np.where(inwards[part][:, None], F[:, ::-1], F)
+    return np.ascontiguousarray(F), turned
+
+
 def weld(V, F):
     """Vertices welded by exact position, as an STL reader welds them: ``(V, F)``.
 

@@ -322,6 +322,9 @@ def repair(inputs, outdir, options=None, progress=None):
 
     t0 = time.perf_counter()
     Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
+    for name, count in merged.info.get("faces_reoriented", {}).items():
+        run.report.warnings.insert(0, f"{count} faces of {Path(name).name} were wound against their neighbours and were turned "
+                                      "(as MeshLab's \"Re-Orient all faces coherently\") before the repair")
     if origin.any():
         run.report.warnings.insert(0, f"the input lies far from the origin: every output and every coordinate in this report is relative to "
                                       f"input_origin ({', '.join(f'{c:g}' for c in origin)} in the input's units); add it back to place them in the input's frame")

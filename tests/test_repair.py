@@ -434,3 +434,23 @@ def test_an_input_far_from_the_origin_is_repaired_relative_to_a_point_near_it(sa
     given = repair([folder], None, RepairOptions(plane=(*n.tolist(), d - float(n @ origin))))
     assert given.verdict["verdict"] == "repaired"
     assert given.planes[0]["offset"] == pytest.approx(d, abs=1e-6)
+
+
+def test_fragments_with_faces_wound_at_random_give_the_samples_replica(sample_run, tmp_path):
+    # a scan exported with faces wound at random: repaired as the coherent one, and the report says so
+    _, base = sample_run
+    rng = np.random.default_rng(2)
+    folder = tmp_path / "wound"
+    folder.mkdir()
+    for path in sorted(SAMPLE.glob("*.ply")):
+        V, F = load_mesh(path)
+        flip = rng.random(len(F)) < 0.4
+        F[flip] = F[flip][:, ::-1]
+        trimesh.Trimesh(V, F, process=False).export(folder / path.name)
+    report = repair([folder], None)
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    assert sorted(report.merge["faces_reoriented"]) == sorted(str(folder / p.name) for p in SAMPLE.glob("*.ply"))
+    assert any("wound against their neighbours" in w for w in report.warnings)
+    (V, F), (Vb, Fb) = report.replica, base.replica
+    assert len(F) == len(Fb) and np.array_equal(np.sort(V, axis=0), np.sort(Vb, axis=0))
+    assert report.volumes["replica"] == pytest.approx(base.volumes["replica"], rel=1e-12)
