@@ -33,9 +33,38 @@ def _check_file(path):
     if path.stat().st_size == 0:
         raise MeshError(path, "file is empty")
     fmt = MESH_FORMATS.get(path.suffix.lower())
+    content = content_format(path)
     if fmt is None:
-        raise MeshError(path, f"unknown mesh format {path.suffix!r} (known: {', '.join(sorted(MESH_FORMATS))})")
+        hint = f": its content is {content.upper()}, name it .{content}" if content else ""
+        raise MeshError(path, f"unknown mesh format {path.suffix!r} (known: {', '.join(sorted(MESH_FORMATS))}){hint}")
+    if content is not None and content != fmt and {content, fmt} != {"glb", "gltf"}:
+        raise MeshError(path, f"named .{fmt} but its content is {content.upper()}: name it .{content}")
     return path, fmt
+
+
+def content_format(path):
+    """The mesh format a file's first bytes show beyond doubt (``"ply"``, ``"glb"``, ``"off"``, ``"stl"``), else None.
+
+    Only signatures no other format starts with count: PLY's ``ply`` line,
+    GLB's ``glTF`` magic, OFF's ``OFF`` keyword, an ASCII STL's ``solid`` line
+    followed by a ``facet``, and a binary STL whose size is exactly 84 bytes
+    plus 50 per triangle of its count.  OBJ and glTF have none.
+    """
+    with open(path, "rb") as fh:
+        head = fh.read(512)
+    first = head.split(b"\n", 1)[0].strip()
+    if first == b"ply":
+        return "ply"
+    if head[:4] == b"glTF":
+        return "glb"
+    if first.split(b" ")[0] in (b"OFF", b"COFF", b"NOFF", b"CNOFF"):
+        return "off"
+    if first.startswith(b"solid") and b"facet" in head:
+        return "stl"
+    size = path.stat().st_size
+    if size >= 84 and size == 84 + 50 * int.from_bytes(head[80:84], "little"):
+        return "stl"
+    return None
 
 
 def ply_header(path):

@@ -119,6 +119,20 @@ def test_unknown_format(tmp_path):
     _expect(p, "unknown mesh format")
 
 
+@pytest.mark.parametrize("ext", ["ply", "stl", "off", "glb"])
+def test_a_file_named_as_another_format_is_refused_naming_its_content(spot, tmp_path, ext):
+    V, F = spot
+    real = tmp_path / f"spot.{ext}"
+    trimesh.Trimesh(V, F, process=False).export(real)
+    wrong = tmp_path / ("spot.obj" if ext != "obj" else "spot.ply")
+    wrong.write_bytes(real.read_bytes())
+    _expect(wrong, f"named .obj but its content is {ext.upper()}: name it .{ext}")
+    bare = tmp_path / "spot"
+    bare.write_bytes(real.read_bytes())
+    _expect(bare, f"its content is {ext.upper()}, name it .{ext}")
+    assert load_mesh(real)[1].shape == F.shape  # named right, it loads
+
+
 def test_faceless_obj_and_ply(tmp_path):
     p = tmp_path / "points.obj"
     p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n")
