@@ -124,8 +124,10 @@ def _repair(args):
         console.error(f"chrepair repair: refused, no replica written (report in {args.output}/report.json):")
         for reason in exc.report.verdict["reasons"]:
             console.error(f"  {reason['rule']}: {reason['message']}")
+        for warning in exc.report.warnings:
+            console.warning(f"warning: {warning}")
         code = Verdict(**exc.report.verdict).exit_code
-        console.event("result", verdict="refused", reasons=exc.report.verdict["reasons"], exit_code=code)
+        console.event("result", verdict="refused", reasons=exc.report.verdict["reasons"], warnings=exc.report.warnings, exit_code=code)
         return code
     except (RepairError, MergeError, UnionError, ValueError) as exc:
         console.end_bar()

@@ -186,6 +186,22 @@ def _versions():
     return out
 
 
+def _origin_warnings(fragments, origin):
+    """What a user must know of an input far from the origin, before it is shifted to ``origin``: that the outputs
+    are relative to it, and, when every coordinate is a float32 (an STL, a PLY of ``float``), how coarsely the
+    file itself stored the shape there (the spacing of float32 numbers at its largest coordinate)."""
+    V = np.concatenate([f.V for f in fragments])
+    warnings = [f"the input lies far from the origin: every output and every coordinate in the report is relative to "
+                f"input_origin ({', '.join(f'{c:g}' for c in origin)} in the input's units); add it back to place them in the input's frame"]
+    if np.array_equal(V, V.astype(np.float32)):
+        step = float(np.spacing(np.float32(np.abs(V).max())))
+        size = float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
+        warnings.append(f"the input's coordinates are stored in float32 this far from the origin: the file itself rounds them to "
+                        f"{step:.3g} input units ({step / size:.2%} of the object's size); export the scan in double precision or "
+                        "relative to a point near it (CloudCompare's global shift) to keep its detail")
+    return warnings
+
+
 def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)):
     """The planes to mirror across, the refusal reasons their evidence gives, and the best plane's rival.
 
@@ -269,6 +285,7 @@ def repair(inputs, outdir, options=None, progress=None):
     _check_memory(fragments)
     origin = local_origin(fragments)
     if origin.any():  # float32 far from the origin would round the shape away: work (and write) relative to a point near it
+        run.input_warnings += _origin_warnings(fragments, origin)
         fragments = shifted(fragments, origin)
         run.report.input_origin = origin.tolist()
     if options.plane is None:
@@ -282,6 +299,9 @@ def repair(inputs, outdir, options=None, progress=None):
     run.done("merge", t0)
     run.report.merge = {k: v for k, v in merged.info.items()} | {"skipped": merged.skipped}
     diag = _mesh.bbox_diagonal(O_V)
+    run.input_warnings += [f"{count} faces of {Path(name).name} were wound against their neighbours and were turned "
+                           "(as MeshLab's \"Re-Orient all faces coherently\") before the repair"
+                           for name, count in merged.info.get("faces_reoriented", {}).items()]
 
     # Poisson's bridges over missing parts are not data, and the uncovered break faces of a set of
     # fragments are not the object's surface: the detector leaves them out.  (One mesh's cut caps
@@ -321,13 +341,8 @@ def repair(inputs, outdir, options=None, progress=None):
     run.judge(additions.reasons())
 
     t0 = time.perf_counter()
-    Vmm, F, check, run.report.warnings = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
-    for name, count in merged.info.get("faces_reoriented", {}).items():
-        run.report.warnings.insert(0, f"{count} faces of {Path(name).name} were wound against their neighbours and were turned "
-                                      "(as MeshLab's \"Re-Orient all faces coherently\") before the repair")
-    if origin.any():
-        run.report.warnings.insert(0, f"the input lies far from the origin: every output and every coordinate in this report is relative to "
-                                      f"input_origin ({', '.join(f'{c:g}' for c in origin)} in the input's units); add it back to place them in the input's frame")
+    Vmm, F, check, seam_warnings = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
+    run.report.warnings = run.input_warnings + seam_warnings
     V = Vmm / scale  # the replica as written, in input units
     added = _distance_to_real(merged, V[F].mean(axis=1)) > options.added_distance * diag
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
@@ -388,6 +403,8 @@ class _Run:
         self.t_start = time.perf_counter()
         self.timings = {}
         self.overridden = []
+        #: warnings about the input itself, given whether the repair is refused or not
+        self.input_warnings = []
         self.report = RepairReport(inputs=[], outdir=None if outdir is None else str(Path(outdir)), timings=self.timings,
                                    parameters=jsonable(dataclasses.asdict(options)), versions=_versions(), scale_to_output=options.scale_to_mm())
 
@@ -411,6 +428,7 @@ class _Run:
             self.overridden += [r.to_dict() for r in reasons]
             return
         self.report.verdict = Verdict(REFUSED, self.overridden + [r.to_dict() for r in reasons]).to_dict()
+        self.report.warnings = list(self.input_warnings)
         self.timings["total"] = time.perf_counter() - self.t_start
         if self.outdir is not None:
             _remove_outputs(Path(self.outdir))  # a replica left by an earlier run would contradict this report

@@ -422,7 +422,7 @@ def test_an_input_far_from_the_origin_is_repaired_relative_to_a_point_near_it(sa
     report = repair([folder], None)
     assert report.input_origin == origin.tolist()
     assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
-    assert "input_origin" in report.warnings[0]
+    assert "input_origin" in report.warnings[0] and not any("float32" in w for w in report.warnings)  # the file kept every digit
     # the same replica, relative to input_origin (its faces in another order: the OBJ reader orders them its way)
     (V, F), (Vb, Fb) = report.replica, base.replica
     assert len(F) == len(Fb)
@@ -454,3 +454,16 @@ def test_fragments_with_faces_wound_at_random_give_the_samples_replica(sample_ru
     (V, F), (Vb, Fb) = report.replica, base.replica
     assert len(F) == len(Fb) and np.array_equal(np.sort(V, axis=0), np.sort(Vb, axis=0))
     assert report.volumes["replica"] == pytest.approx(base.volumes["replica"], rel=1e-12)
+
+
+def test_an_stl_far_from_the_origin_is_reported_rounded_by_its_own_file_even_when_refused(tmp_path):
+    # STL stores float32: 3e5 units away a 3.7-unit box is stored to 1/32 of a unit, whatever the repair does
+    path = tmp_path / "far-box.stl"
+    trimesh.creation.box(extents=(1.0, 2.0, 3.0)).apply_translation((3e5, 0.0, 0.0)).export(path)
+    proc = subprocess.run([sys.executable, "-m", "chrepair", "repair", str(path), "-o", str(tmp_path / "out")], capture_output=True, text=True)
+    assert proc.returncode == 3 and "Traceback" not in proc.stderr  # a box: no plane stands out
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report["input_origin"] == [3e5, 0.0, 0.0]
+    assert "relative to input_origin" in report["warnings"][0]
+    assert "rounds them to 0.0312 input units" in report["warnings"][1]
+    assert "stored in float32" in proc.stderr
