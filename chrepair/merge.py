@@ -169,17 +169,71 @@ def _oriented_points(fragments, masks, budget):
     return np.concatenate(Ps), np.concatenate(Ns), np.concatenate(Bs), surfaces
 
 
-def estimate_normals(P, k=16):
-    """Consistently oriented normals for a point cloud (open3d), pointing away from the centroid on average."""
+def estimate_normals(P, k=16, given=None):
+    """Consistently oriented normals for a point cloud (open3d), pointing away from the centroid on average.
+
+    ``given`` (n, 3): normals whose directions are kept and only their signs
+    made consistent (a cloud whose normals were computed without orientation);
+    the overall sign is then the one most of them had.
+    """
     pc = _backends.to_open3d_points(P)
     import open3d as o3d
 
-    pc.estimate_normals(o3d.geometry.KDTreeSearchParamKNN(knn=k))
+    if given is None:
+        pc.estimate_normals(o3d.geometry.KDTreeSearchParamKNN(knn=k))
+    else:
+        pc.normals = o3d.utility.Vector3dVector(np.asarray(given, float))
     pc.orient_normals_consistent_tangent_plane(k)
     N = np.asarray(pc.normals)
+    if given is not None:
+        return N if np.einsum("ij,ij->i", N, given).sum() >= 0 else -N
     if np.mean(np.einsum("ij,ij->i", P - P.mean(axis=0), N)) < 0:
         N = -N
     return N
+
+
+#: Share of neighbouring points whose normals point opposite ways (dot < -0.5) above which a
+#: cloud's normals count as not oriented: oriented normals disagree so only across thin parts
+#: (the shared meshes' true normals, 5k-100k samples: at most 0.079, the ogre's mouth at 5k),
+#: random signs for half the pairs, one normal in ten turned for 0.18.
+UNORIENTED_SHARE = 0.15
+
+
+def opposed_normals_share(P, N, k=8):
+    """Share of each point's ``k`` nearest neighbours whose normal points opposite to its own (dot < -0.5).
+
+    Example
+    -------
+    >>> import trimesh
+    >>> s = trimesh.creation.icosphere(3)
+    >>> N = s.vertex_normals.copy()
+    >>> round(opposed_normals_share(s.vertices, N), 3)
+    0.0
+    >>> N[::2] *= -1
+    >>> opposed_normals_share(s.vertices, N) > 0.3
+    True
+    """
+    P, N = np.asarray(P, float), np.asarray(N, float)
+    _, idx = cKDTree(P).query(P, k=min(k + 1, len(P)))
+    dots = np.einsum("ij,ikj->ik", N, N[idx[:, 1:]])
+    return float((dots < -0.5).mean())
+
+
+def _oriented_clouds(fragments):
+    """Point clouds with normals estimated where they have none and made consistent where their signs disagree
+    (:data:`UNORIENTED_SHARE`), and ``{"normals_reoriented": {name: share of opposed neighbours}}`` for the latter."""
+    out, reoriented = [], {}
+    for f in fragments:
+        if not f.is_mesh:
+            if f.N is None:
+                f = dataclasses.replace(f, N=estimate_normals(f.V))
+            else:
+                share = opposed_normals_share(f.V, f.N)
+                if share > UNORIENTED_SHARE:
+                    f = dataclasses.replace(f, N=estimate_normals(f.V, given=f.N))
+                    reoriented[f.name] = share
+        out.append(f)
+    return out, ({"normals_reoriented": reoriented} if reoriented else {})
 
 
 def exact_union(fragments, poisson_parts):
@@ -386,7 +440,7 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
             info = {"skipped": "single watertight mesh used as is", **shells, **turned}
             return MergeResult(V, F, P, True, info, (V, F), on_break)
     # point clouds without normals get estimated ones, on copies: the caller's fragments stay as given
-    fragments = [dataclasses.replace(f, N=estimate_normals(f.V)) if not f.is_mesh and f.N is None else f for f in fragments]
+    fragments, reoriented = _oriented_clouds(fragments)
     masks = fracture_faces(fragments, 0.005 * diag) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)
     dropped = sum(int(m.sum()) for m in masks if m is not None)
     P, N, on_break, surfaces = _oriented_points(fragments, masks, points)
@@ -427,6 +481,7 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         "components": int(len(keep_comp)),
         "repaired_to_manifold": repaired,
         **turned,
+        **reoriented,
     }
     if exact:
         exact_mesh, exact_info = exact_union(fragments, len(keep_comp))

@@ -302,6 +302,9 @@ def repair(inputs, outdir, options=None, progress=None):
     run.input_warnings += [f"{count} faces of {Path(name).name} were wound against their neighbours and were turned "
                            "(as MeshLab's \"Re-Orient all faces coherently\") before the repair"
                            for name, count in merged.info.get("faces_reoriented", {}).items()]
+    run.input_warnings += [f"the normals of {Path(name).name} point opposite ways between neighbouring points ({share:.0%} of the pairs): "
+                           "their signs were made consistent (as MeshLab's or CloudCompare's normal orientation) before the repair"
+                           for name, share in merged.info.get("normals_reoriented", {}).items()]
 
     # Poisson's bridges over missing parts are not data, and the uncovered break faces of a set of
     # fragments are not the object's surface: the detector leaves them out.  (One mesh's cut caps

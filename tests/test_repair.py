@@ -313,6 +313,19 @@ def test_point_cloud_with_normals_is_merged_watertight(tmp_path, mesh_path):
     assert abs(M.signed_volume(result.V, result.F) - trimesh.Trimesh(V, F).volume) < 0.03 * trimesh.Trimesh(V, F).volume
 
 
+def test_a_clouds_normals_of_random_sign_are_made_consistent(mesh_path):
+    # normals computed without orientation (each one's sign a coin toss), as some scan software exports them
+    V, F = load_mesh(mesh_path("spot.obj"))
+    P, N, _ = M.sample_surface(V, F, 30000, seed=4)
+    sign = np.where(np.random.default_rng(0).random(len(N)) < 0.5, -1.0, 1.0)[:, None]
+    cloud = Fragment("spot-points.ply", P, None, N * sign)
+    result = merge([cloud], depth=7)
+    assert result.info["normals_reoriented"]["spot-points.ply"] > 0.3
+    volume = trimesh.Trimesh(V, F).volume
+    assert abs(M.signed_volume(result.V, result.F) - volume) < 0.03 * volume
+    assert "normals_reoriented" not in merge([Fragment("spot-points.ply", P, None, N)], depth=7).info  # oriented: left alone
+
+
 def test_check_command_on_an_open_mesh(mesh_path, tmp_path):
     proc = subprocess.run([sys.executable, "-m", "chrepair", "check", str(mesh_path("teapot.obj"))], capture_output=True, text=True)
     assert proc.returncode == 4 and "open_edges" in proc.stdout and "printable = False" in proc.stdout
