@@ -462,6 +462,11 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
             f"the mirror image adds nothing the input lacks; {run.report.areas['added'] / run.report.areas['replica']:.1%} of the replica's surface "
             "is Poisson's surface closing the input's holes, not restored by symmetry"
         )
+    elif not any(regions):
+        run.report.warnings.append(
+            "nothing was mirrored in: the replica is the input as given. The mirror image finds no missing surface it could restore: the "
+            "object is complete, or what is missing lies across the plane (both sides lost it), where the mirror has nothing to copy"
+        )
     left_out = [r for rs in run.report.union.get("not_seated", []) for r in rs]
     if left_out:
         share = sum(r["area"] for r in left_out) * scale**2 / run.report.areas["merged"]

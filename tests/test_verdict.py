@@ -112,6 +112,7 @@ def test_nothing_is_invented_on_a_complete_mesh(mesh_path, name):
     assert report.verdict == {"verdict": "repaired", "reasons": [], "forced": False, "printable": True}
     assert report.regions == [[]] and report.areas["added"] == 0.0
     assert report.volumes["replica"] == pytest.approx(M.signed_volume(V, F), rel=1e-6)
+    assert any(w.startswith("nothing was mirrored in") for w in report.warnings)  # said, not left to the added area's 0
 
 
 def test_the_rules_on_their_own():
