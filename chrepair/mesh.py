@@ -515,6 +515,12 @@ def coherent_winding(V, F):
     m = len(F)
     if m == 0:
         return F, np.zeros(0, bool)
+    # two faces run an edge the same way only if some directed edge occurs twice: a sort of
+    # integer keys tells, ten times faster than the edge table a turned face needs
+    half = F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2).astype(np.int64)
+    keys = np.sort(half[:, 0] * (int(F.max()) + 1) + half[:, 1])
+    if not (keys[1:] == keys[:-1]).any():
+        return F, np.zeros(m, bool)
     table = EdgeTable(F)
     first = table.start[table.count == 2]
     a, b = table.face[first], table.face[first + 1]
