@@ -74,6 +74,56 @@ def mirror_plane_of(A, b):
     return n, float(-0.5 * n @ b)
 
 
+#: the missing part's area-weighted offset from the axis, as a share of the surface's, under which it has no side
+AXIAL_SIDE_SHARE = 0.1
+
+
+def axial_plane_facing(C, A, missing, point, direction):
+    """The plane through an axis of revolution that faces the missing part: its mirror image covers that side.
+
+    A body of revolution has every plane through its axis as a symmetry; the
+    one whose normal points from the axis to the missing part mirrors the
+    intact side over it.  None when the missing part has no side: its
+    area-weighted offset from the axis is under :data:`AXIAL_SIDE_SHARE` of
+    the whole surface's (nothing missing, or missing all round).
+
+    Parameters
+    ----------
+    C : (m, 3) float
+        Face centroids or surface samples.
+    A : (m,) float
+        Their areas (ones for area-weighted samples).
+    missing : (m,) bool
+        Those standing where surface is missing (a cap, a break, what the turns about the axis do not map).
+    point, direction : (3,) float
+        The axis.
+
+    Returns
+    -------
+    (n, d) with ``n . x + d = 0``, or None
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> C = np.array([[1.0, 0, 0], [-1.0, 0, 0], [0, 1.0, 0], [0, -1.0, 0]])
+    >>> n, d = axial_plane_facing(C, np.ones(4), np.array([True, False, False, False]), [0, 0, 0], [0, 0, 1.0])
+    >>> n.round(6).tolist(), round(d, 6)
+    ([1.0, 0.0, 0.0], 0.0)
+    """
+    C, A, missing = np.asarray(C, float), np.asarray(A, float), np.asarray(missing, bool)
+    u = np.asarray(direction, float) / np.linalg.norm(direction)
+    r = C - np.asarray(point, float)
+    r -= (r @ u)[:, None] * u
+    if not missing.any():
+        return None
+    w = (A[missing, None] * r[missing]).sum(axis=0) / A[missing].sum()
+    reach = float(A @ np.linalg.norm(r, axis=1) / A.sum())
+    if np.linalg.norm(w) < AXIAL_SIDE_SHARE * reach:
+        return None
+    n = w / np.linalg.norm(w)
+    return n, float(-n @ np.asarray(point, float))
+
+
 def in_plane_axes(n):
     """Two unit vectors ``(t1, t2)`` spanning the plane of normal ``n`` (unit), ``t2 = n x t1``.
 

@@ -25,7 +25,7 @@ from .check import check_mesh, is_solid
 from .seams import clean_seams
 from .io import load_inputs, local_origin, shifted, write_text_atomic
 from .merge import merge
-from .planes import reflection_matrix
+from .planes import axial_plane_facing, reflection_matrix
 from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence, planes_evidence, start_helper, stop_helper
 from .union import UnionError, compose_replica, replaceable_faces
 from .verdict import (REFUSED, REPAIRED, Reason, Thresholds, Verdict, added_parts, alignment_reasons, plane_reasons, print_reasons, rival_reasons,
@@ -166,6 +166,9 @@ class RepairReport:
     #: for an input far from the origin (:data:`chrepair.io.FAR_FROM_ORIGIN`), the point of its frame (input units) that every
     #: output and every coordinate here is relative to; None: the input's own frame
     input_origin: list = None
+    #: for a plane refused as ambiguous on a body of revolution: its axis (input frame) and, when the missing part
+    #: lies on one side of it, the plane through the axis facing that side (``suggested_plane``, for ``--plane``)
+    revolution: dict = None
     #: the replica ``(V, F)`` in output units (not serialised)
     replica: object = dataclasses.field(default=None, repr=False)
 
@@ -202,8 +205,60 @@ def _origin_warnings(fragments, origin):
     return warnings
 
 
+#: surface samples turned about an axis of revolution, and how far from the surface a turned one may land
+REVOLUTION_SAMPLES = 8000
+REVOLUTION_DISTANCE = 0.005
+#: share of those samples, not turned onto the surface and on no break, from which a body of revolution has
+#: parts of its own that are not turned (a handle, a spout): its plane must pass through them (measured: a
+#: chipped baluster 0.000, a jug with a handle 0.032, the teapot's 40 % broken half 0.098)
+REVOLUTION_FEATURE_SHARE = 0.01
+
+
+def _revolution_hint(V, F, replaceable, axis, origin, reasons, best):
+    """The axis of a body of revolution and the plane through it facing the missing part (input frame), and the
+    reasons with the ambiguous plane's message saying so: every plane through the axis is a symmetry of the
+    turned part, the detector's best often the one through the missing part (mirroring nothing over it).
+
+    The missing part is where the surface is a break (``replaceable`` faces: a cap, a fracture, a bridge) and
+    is not turned onto itself: surface samples of which fewer than two of the turns by +-30 and +-60 deg about
+    the axis land within :data:`REVOLUTION_DISTANCE` of the surface (a chip's cap turns into the solid).  A
+    handle is not turned onto itself either, but it is no break; a break that is, is the object's own (a flat
+    base).  With no missing part on one side, any plane through the axis serves: ``best``, ``(n, d)``."""
+    point = np.asarray(axis["point"], float)
+    direction = np.asarray(axis["direction"], float) / np.linalg.norm(axis["direction"])
+    P, _, face = _mesh.sample_surface(V, F, REVOLUTION_SAMPLES, seed=3)
+    hits = np.zeros(len(P), int)
+    for angle in np.radians([30.0, 60.0, -30.0, -60.0]):
+        K = np.array([[0.0, -direction[2], direction[1]], [direction[2], 0.0, -direction[0]], [-direction[1], direction[0], 0.0]])
+        turn = np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * K @ K
+        _, _, gap = _backends.closest_on_surface(V, F, (P - point) @ turn.T + point, signed=False)
+        hits += gap < REVOLUTION_DISTANCE * _mesh.bbox_diagonal(V)
+    turned = hits >= 2
+    features = float((~turned & ~replaceable[face]).mean())
+    facing = axial_plane_facing(P, np.ones(len(P)), ~turned & replaceable[face], point, direction)
+    at = np.asarray(origin, float)
+    info = {"axis_point": (point + at).tolist(), "axis_direction": direction.tolist(), "not_turned": features, "suggested_plane": None}
+    hint = (f"; the object is a body of revolution about the axis through ({', '.join(f'{c:.6g}' for c in point + at)}) "
+            f"along ({', '.join(f'{c:.4f}' for c in direction)}), and every plane through that axis is a symmetry of its turned part")
+    if features >= REVOLUTION_FEATURE_SHARE:
+        hint += (f", but {features:.0%} of its surface is neither turned nor a break (a handle, a spout): its symmetry is the plane through "
+                 "the axis and through them; give it with --plane")
+    elif facing is None:
+        n, d = np.asarray(best[0], float), float(best[1])
+        hint += (": no break was found to one side of it. If the object is complete, any such plane leaves it as it is, the best one "
+                 f"too (--plane {','.join(f'{c:.6g}' for c in [*n.tolist(), d - float(n @ at)])}); if a part is missing, give --plane "
+                 "the plane through the axis whose normal points to it")
+    else:
+        n, d = facing
+        info["suggested_plane"] = [*n.tolist(), d - float(n @ at)]
+        hint += (": the missing part lies to one side of it, and the plane through the axis facing that side mirrors the intact side over it: "
+                 f"--plane {','.join(f'{c:.6g}' for c in info['suggested_plane'])}")
+    return info, [dataclasses.replace(r, message=r.message + hint) if r.rule == "ambiguous-plane" else r for r in reasons]
+
+
 def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)):
-    """The planes to mirror across, the refusal reasons their evidence gives, and the best plane's rival.
+    """The planes to mirror across, the refusal reasons their evidence gives, the best plane's rival, and the
+    axis of revolution the detector found (``{"direction", "point"}``, or None).
 
     A plane given by hand is measured like a detected one (its mirror score
     and overlap on the data), so the same rules decide whether the data
@@ -225,13 +280,13 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
         p = SymmetryPlane((n / length).tolist(), d / length, float("nan"), float("nan"), [], (n / length).tolist(),
                           d / length, mirror_error=evidence["mirror_error"], inlier_fraction=evidence["inlier_fraction"],
                           score=evidence["score"], source="given")
-        return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None
+        return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None, None
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
     t0 = time.perf_counter()
     result = detect_symmetry(V, F, rule=rule, params=DetectorParams(), invented=invented)
     timings["detect"] = time.perf_counter() - t0
     if not result.planes:
-        return [], [Reason("no-symmetry", f"no symmetry found: {result.reason}")], None
+        return [], [Reason("no-symmetry", f"no symmetry found: {result.reason}")], None, None
     planes = result.planes
     if isinstance(options.planes, int):
         planes = planes[: max(1, options.planes)]
@@ -241,7 +296,7 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
     rival = result.stats.get("rival")
     if rule == "best":  # with several planes asked for, a second symmetry is no rival
         reasons += rival_reasons(planes[0].score, rival, options.thresholds)
-    return planes, reasons, rival
+    return planes, reasons, rival, result.stats.get("revolution_axis")
 
 
 def repair(inputs, outdir, options=None, progress=None):
@@ -314,7 +369,9 @@ def repair(inputs, outdir, options=None, progress=None):
     not_data = None if merged.skipped else replaceable if len(fragments) > 1 else invented
     _, face_areas = _mesh.face_normals_and_areas(O_V, O_F)
     run.report.merge["left_out_of_detection"] = 0.0 if not_data is None else float(face_areas[not_data].sum() / face_areas.sum())
-    planes, reasons, run.report.rival = _choose_planes(O_V, O_F, options, run.timings, not_data, origin)
+    planes, reasons, run.report.rival, axis = _choose_planes(O_V, O_F, options, run.timings, not_data, origin)
+    if axis is not None and any(r.rule == "ambiguous-plane" for r in reasons):
+        run.report.revolution, reasons = _revolution_hint(O_V, O_F, replaceable, axis, origin, reasons, (planes[0].normal, planes[0].offset))
     stop_helper()  # a repair detects once: the idle helper's memory goes back before the union and the check
     run.notify("detect")
     run.report.planes = [p.to_dict() for p in planes]

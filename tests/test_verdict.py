@@ -180,6 +180,9 @@ def test_a_body_of_revolution_broken_on_one_side_is_refused_as_ambiguous(mesh_pa
     assert [r["rule"] for r in reasons] == ["ambiguous-plane"] and reasons[0]["value"] < 0.05
     # the report names the rival the rule weighed
     assert report["rival"]["angle"] > 20 and report["planes"][0]["score"] - report["rival"]["score"] == pytest.approx(reasons[0]["value"])
+    # its spout and handle are not turned: no plane facing the break is offered (it would mirror the spout over the handle)
+    assert report["revolution"]["not_turned"] > 0.05 and report["revolution"]["suggested_plane"] is None
+    assert "neither turned nor a break" in reasons[0]["message"]
 
 
 def test_what_is_left_of_a_cut_non_symmetric_object_is_refused_though_it_maps_onto_itself(mesh_path, tmp_path):
@@ -233,3 +236,23 @@ def test_a_loose_pieces_mirror_twin_is_added_and_the_replica_repaired(mesh_path,
     assert report.alignments[0]["accepted"] is False
     assert np.median(closest_on_surface(V, F, twin.vertices, signed=False)[2]) < 0.012 * diag
     assert 0.7 < twin.area / ear.area < 1.3
+
+
+def test_a_chipped_body_of_revolution_is_refused_as_ambiguous_with_the_plane_that_restores_it(tmp_path):
+    # a turned baluster with a ball-shaped chip out of its side: every plane through the axis is a
+    # symmetry and the best maps the chip onto itself; the refusal names the plane facing the chip
+    z = np.linspace(0.0, 2.0, 60)
+    profile = np.vstack([[0.0, 0.0], np.stack([0.4 + 0.2 * np.sin(3.0 * z), z], axis=1), [0.0, 2.0]])
+    baluster = trimesh.creation.revolve(profile, sections=180)
+    V, F, _ = damage.cut_spheres(baluster.vertices, baluster.faces, [np.array([0.5, 0.0, 1.2])], [0.03])
+    path = tmp_path / "baluster-chip.ply"
+    trimesh.Trimesh(V, F).export(path)
+    report = _refused([path], tmp_path / "out")
+    (reason,) = [r for r in report["verdict"]["reasons"] if r["rule"] == "ambiguous-plane"]
+    assert "body of revolution" in reason["message"] and "--plane" in reason["message"]
+    axis, plane = np.array(report["revolution"]["axis_direction"]), np.array(report["revolution"]["suggested_plane"])
+    assert abs(axis[2]) > 0.999 and abs(plane[0]) > 0.99  # through the axis, facing the chip (+x)
+    given = repair([path], None, RepairOptions(plane=tuple(plane)))
+    assert given.verdict["verdict"] == "repaired" and given.verdict["printable"]
+    lost = baluster.volume - trimesh.Trimesh(V, F).volume
+    assert abs(given.volumes["replica"] - baluster.volume) < 0.05 * lost  # the chip restored
