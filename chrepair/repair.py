@@ -222,15 +222,16 @@ def _revolution_hint(V, F, replaceable, axis, origin, reasons, best):
     The missing part is where the surface is a break (``replaceable`` faces: a cap, a fracture, a bridge) and
     is not turned onto itself: surface samples of which fewer than two of the turns by +-30 and +-60 deg about
     the axis land within :data:`REVOLUTION_DISTANCE` of the surface (a chip's cap turns into the solid).  A
-    handle is not turned onto itself either, but it is no break; a break that is, is the object's own (a flat
-    base).  With no missing part on one side, any plane through the axis serves: ``best``, ``(n, d)``."""
+    handle is not turned onto itself either, but it is no break; a break-like face that turns onto itself is
+    the object's own (a flat base).  With no missing part on one side, any plane through the axis serves:
+    ``best``, ``(n, d)``."""
     point = np.asarray(axis["point"], float)
     direction = np.asarray(axis["direction"], float) / np.linalg.norm(axis["direction"])
     P, _, face = _mesh.sample_surface(V, F, REVOLUTION_SAMPLES, seed=3)
     hits = np.zeros(len(P), int)
+    K = np.array([[0.0, -direction[2], direction[1]], [direction[2], 0.0, -direction[0]], [-direction[1], direction[0], 0.0]])
     for angle in np.radians([30.0, 60.0, -30.0, -60.0]):
-        K = np.array([[0.0, -direction[2], direction[1]], [direction[2], 0.0, -direction[0]], [-direction[1], direction[0], 0.0]])
-        turn = np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * K @ K
+        turn = np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * K @ K  # Rodrigues' rotation about the axis
         _, _, gap = _backends.closest_on_surface(V, F, (P - point) @ turn.T + point, signed=False)
         hits += gap < REVOLUTION_DISTANCE * _mesh.bbox_diagonal(V)
     turned = hits >= 2
