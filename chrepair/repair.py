@@ -198,7 +198,7 @@ def _origin_warnings(fragments, origin):
                 f"input_origin ({', '.join(f'{c:g}' for c in origin)} in the input's units); add it back to place them in the input's frame"]
     if np.array_equal(V, V.astype(np.float32)):
         step = float(np.spacing(np.float32(np.abs(V).max())))
-        size = float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
+        size = _mesh.bbox_diagonal(V)
         warnings.append(f"the input's coordinates are stored in float32 this far from the origin: the file itself rounds them to "
                         f"{step:.3g} input units ({step / size:.2%} of the object's size); export the scan in double precision or "
                         "relative to a point near it (CloudCompare's global shift) to keep its detail")
@@ -228,12 +228,10 @@ def _revolution_hint(V, F, replaceable, axis, origin, reasons, best):
     point = np.asarray(axis["point"], float)
     direction = np.asarray(axis["direction"], float) / np.linalg.norm(axis["direction"])
     P, _, face = _mesh.sample_surface(V, F, REVOLUTION_SAMPLES, seed=3)
-    hits = np.zeros(len(P), int)
     K = np.array([[0.0, -direction[2], direction[1]], [direction[2], 0.0, -direction[0]], [-direction[1], direction[0], 0.0]])
-    for angle in np.radians([30.0, 60.0, -30.0, -60.0]):
-        turn = np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * K @ K  # Rodrigues' rotation about the axis
-        _, _, gap = _backends.closest_on_surface(V, F, (P - point) @ turn.T + point, signed=False)
-        hits += gap < REVOLUTION_DISTANCE * _mesh.bbox_diagonal(V)
+    turns = [np.eye(3) + np.sin(a) * K + (1.0 - np.cos(a)) * K @ K for a in np.radians([30.0, 60.0, -30.0, -60.0])]  # Rodrigues
+    _, _, gap = _backends.closest_on_surface(V, F, np.concatenate([(P - point) @ turn.T + point for turn in turns]), signed=False)
+    hits = (gap.reshape(len(turns), len(P)) < REVOLUTION_DISTANCE * _mesh.bbox_diagonal(V)).sum(axis=0)
     turned = hits >= 2
     features = float((~turned & ~replaceable[face]).mean())
     facing = axial_plane_facing(P, np.ones(len(P)), ~turned & replaceable[face], point, direction)
