@@ -72,6 +72,15 @@ class Candidates:
         self.pairs = np.concatenate([self.pairs, np.full((len(normals), 2), marker, dtype=self.pairs.dtype)])
         return np.arange(first, len(self.normals))
 
+    def copy_rows(self, indices):
+        """Append copies of candidates ``indices`` (same plane, vote and source); returns the copies' indices."""
+        indices = np.asarray(indices, int)
+        first = len(self.normals)
+        for name in ("normals", "offsets", "weights", "supports", "pairs"):
+            rows = getattr(self, name)
+            setattr(self, name, np.concatenate([rows, rows[indices]]))
+        return np.arange(first, len(self.normals))
+
     def source(self, c):
         """``"keypoints"``, ``"sample-pairs"`` or ``"multi-start"``."""
         i = self.pairs[c, 0]

@@ -118,6 +118,14 @@ class Ablation:
     refine_scale_start : float
         Tukey scale of the first refinement iteration; it shrinks
         geometrically to ``REFINE_SCALE_END``, so a wider start widens the basin.
+    narrow_scale_start : float
+        With ``screen_refine``: each voted candidate (keypoint and sample
+        pair) is also registered from this narrower Tukey scale, coarse
+        screening and polish alike, and joins the pool beside its wide
+        registration.  On a heavily damaged mesh the wide scale's optimum
+        is pulled off the symmetry by what is missing on one side; the
+        narrow one keeps a nearby candidate in the symmetry's own basin.
+        0: off.
     curvature_rings : int
         Rings of the normal-cycle averaging region.
     """
@@ -148,6 +156,7 @@ class Ablation:
     refine_iterations: int = 30
     polish_iterations: int = 20
     refine_scale_start: float = 0.1
+    narrow_scale_start: float = 0.03
     curvature_rings: int = 1
 
     def __post_init__(self):
@@ -159,6 +168,8 @@ class Ablation:
         for name in ("score_inlier_distance", "refine_scale_start", "mirror_radius", "screen_radius"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"Ablation: {name} must be positive, got {getattr(self, name)!r}")
+        if self.narrow_scale_start < 0:
+            raise ValueError(f"Ablation: narrow_scale_start must not be negative, got {self.narrow_scale_start!r}")
         for name in ("screen_stride",):
             if getattr(self, name) < 1:
                 raise ValueError(f"Ablation: {name} must be at least 1, got {getattr(self, name)!r}")

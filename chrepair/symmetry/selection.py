@@ -152,12 +152,18 @@ def rescored_pool(cand, scorer, params, helper=None, multistart=None):
         for c in added:
             starts[c] = (cand.normals[c], cand.offsets[c])
         pool = np.concatenate([pool, added])
+    scales = {}
     if len(pool) <= ab.rescore:
-        return pool, starts
+        return pool, starts, scales
     coarse = None
     if ab.screen_refine > 0:
         coarse = MirrorRegistration(registration.P[::SCREEN_SAMPLE_STRIDE], registration.N[::SCREEN_SAMPLE_STRIDE])
-    items = [(starts.get(c, (cand.normals[c], cand.offsets[c])), c in starts) for c in pool]
+        if ab.narrow_scale_start > 0:
+            voted = [c for c in pool if c not in starts]
+            narrow = cand.copy_rows(voted)
+            scales = dict.fromkeys(narrow.tolist(), ab.narrow_scale_start)
+            pool = np.concatenate([pool, narrow])
+    items = [(starts.get(c, (cand.normals[c], cand.offsets[c])), c in starts, scales.get(c, ab.refine_scale_start)) for c in pool]
     screened = helper.map(screened_start, items, coarse, scorer, ab)
     planes = [plane for plane, _ in screened]
     if coarse is not None:
@@ -168,19 +174,19 @@ def rescored_pool(cand, scorer, params, helper=None, multistart=None):
         # keep the best of each group, so the refined ones differ
         distinct, _ = merge_planes(np.array([n for n, _ in planes]), np.array([d for _, d in planes]), screen, params.merge_angle, params.merge_offset)
         pool, screen = pool[distinct], screen[distinct]
-    return pool[np.argsort(-screen, kind="stable")[: ab.rescore]], starts
+    return pool[np.argsort(-screen, kind="stable")[: ab.rescore]], starts, scales
 
 
 def screened_start(item, coarse, scorer, ablation):
     """The plane a pooled candidate's refinement starts from, and its score.
 
-    ``item`` is ``((n, d), registered)``: a plane not yet registered is
-    registered on ``coarse`` first (``screen_refine`` iterations) when
-    ``coarse`` is given.
+    ``item`` is ``((n, d), registered, scale_start)``: a plane not yet
+    registered is registered on ``coarse`` first (``screen_refine``
+    iterations from that Tukey scale) when ``coarse`` is given.
     """
-    (n, d), registered = item
+    (n, d), registered, scale_start = item
     if coarse is not None and not registered:
-        n, d = coarse.refine(n, d, ablation.screen_refine, scale_start=ablation.refine_scale_start)
+        n, d = coarse.refine(n, d, ablation.screen_refine, scale_start=scale_start)
     return (n, d), scorer(n, d)
 
 
@@ -193,11 +199,12 @@ def paper_pool(cand, rule, params):
     return pool[keep]
 
 
-def refine_plane(registration, n0, d0, params, registered=False):
+def refine_plane(registration, n0, d0, params, registered=False, scale_start=None):
     """Refined plane, or the starting one when refinement is off, diverges or does not help.
 
     ``registered``: ``(n0, d0)`` comes from a coarse registration already, so
     the refinement takes ``polish_iterations`` instead of ``refine_iterations``.
+    ``scale_start``: the first Tukey scale (default ``refine_scale_start``).
     A refinement is accepted when it stays within ``max_refine_angle`` and
     ``max_refine_offset`` of the start and maps at least as much surface onto
     the surface (the mean error alone grows on partial meshes).
@@ -212,7 +219,7 @@ def refine_plane(registration, n0, d0, params, registered=False):
     n1, d1, refined = n0, d0, False
     if ab.refine:
         iterations = ab.polish_iterations if registered else ab.refine_iterations
-        n_r, d_r = registration.refine(n0, d0, iterations, scale_start=ab.refine_scale_start)
+        n_r, d_r = registration.refine(n0, d0, iterations, scale_start=ab.refine_scale_start if scale_start is None else scale_start)
         moved = plane_offset_error(n_r, d_r, n0, d0, np.zeros(3))
         if plane_angle_deg(n_r, n0) <= params.max_refine_angle and moved <= params.max_refine_offset:
             if registration.overlap(n_r, d_r) >= registration.overlap(n0, d0):
@@ -225,12 +232,12 @@ def refine_plane(registration, n0, d0, params, registered=False):
 def refined_candidate(item, scorer, samples, extreme, params):
     """One pooled candidate refined and measured: the dict :func:`select_planes` lists.
 
-    ``item`` is ``(c, n0, d0, registered, voted_weight)``.
+    ``item`` is ``(c, n0, d0, registered, voted_weight, scale_start)``.
     """
-    c, n0, d0, registered, voted_weight = item
+    c, n0, d0, registered, voted_weight, scale_start = item
     registration = scorer.registration
     rescore = params.ablation.rescore > 0
-    n1, d1, refined = refine_plane(registration, n0, d0, params, registered=registered)
+    n1, d1, refined = refine_plane(registration, n0, d0, params, registered=registered, scale_start=scale_start)
     err, overlap = registration.mirror_error(n1, d1)
     weight = vote(samples, extreme, n1, d1, params)[0] if rescore else voted_weight
     score = scorer(n1, d1) if rescore else weight
@@ -261,8 +268,8 @@ def select_planes(cand, samples, scorer, rule, params, helper=None, multistart=N
     """
     helper = helper or Helper(1)
     rescore = params.ablation.rescore > 0
-    pool, starts = rescored_pool(cand, scorer, params, helper, multistart) if rescore else (paper_pool(cand, rule, params), {})
-    items = [(int(c), *starts.get(c, (cand.normals[c], cand.offsets[c])), c in starts, float(cand.weights[c])) for c in pool]
+    pool, starts, scales = rescored_pool(cand, scorer, params, helper, multistart) if rescore else (paper_pool(cand, rule, params), {}, {})
+    items = [(int(c), *starts.get(c, (cand.normals[c], cand.offsets[c])), c in starts, float(cand.weights[c]), scales.get(c)) for c in pool]
     found = helper.map(refined_candidate, items, scorer, samples, cand.extreme_points, params)
     # refined planes may converge onto one another: merge, then apply the rule
     scores = np.array([f["score"] for f in found])
