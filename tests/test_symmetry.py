@@ -403,7 +403,7 @@ def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
     "bad",
     [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"revolution_share": 1.5},
      {"ignore_caps": "yes"}, {"cap_max_share": -0.1}, {"multistart": -1}, {"score_weighting": "soft"},
-     {"polish_iterations": -1}, {"refine_scale_start": 0.0}, {"screen_stride": 0}],
+     {"polish_iterations": -1}, {"refine_scale_start": 0.0}, {"screen_stride": 0}, {"narrow_scale_start": -0.01}],
 )
 def test_bad_ablation_raises_value_error_naming_the_field(bad):
     with pytest.raises(ValueError, match=f"Ablation: {next(iter(bad))}"):
@@ -457,6 +457,35 @@ def test_regression_teapot_broken_half_without_the_revolution_handling(mesh_path
     assert plane_errors(without.planes[0], ref, V)[0] > 30.0
 
 
+def test_max_planck_with_a_ball_of_forty_percent_cut_away(mesh_path, reference_planes):
+    # the wide Tukey scale's optimum is pulled 7 deg off by the missing ball; the narrow
+    # registrations of the voted candidates stay in the symmetry's basin (docs/algorithm.md §6)
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "max-planck.obj", 40, "sphere-a")
+    res = detect_symmetry(Vc, Fc)
+    angle, offset = plane_errors(res.planes[0], ref, V)
+    assert angle < 2.0 and offset < 0.005
+
+
+@pytest.mark.regression
+def test_regression_max_planck_ball_cut_without_the_narrow_scale(mesh_path, reference_planes):
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "max-planck.obj", 40, "sphere-a")
+    wide = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(narrow_scale_start=0.0)))
+    assert plane_errors(wide.planes[0], ref, V)[0] > 5.0
+
+
+def test_candidate_copies_keep_plane_vote_and_source():
+    from chrepair.symmetry.candidates import Candidates, SAMPLE_PAIR
+
+    cand = Candidates(normals=np.eye(3), offsets=np.array([0.1, 0.2, 0.3]), weights=np.array([3.0, 2.0, 1.0]),
+                      supports=np.array([0.5, 0.6, 0.7]), pairs=np.array([[0, 1], [SAMPLE_PAIR, SAMPLE_PAIR], [2, 3]]), keypoint_points=np.zeros((4, 3)),
+                      n_keypoint=1, extreme_points=np.zeros((4, 3)))
+    copies = cand.copy_rows([2, 1])
+    assert copies.tolist() == [3, 4]
+    assert np.array_equal(cand.normals[3:], np.eye(3)[[2, 1]]) and cand.offsets[3:].tolist() == [0.3, 0.2]
+    assert cand.weights[3:].tolist() == [1.0, 2.0] and cand.supports[3:].tolist() == [0.7, 0.6]
+    assert [cand.source(c) for c in copies] == ["keypoints", "sample-pairs"]
+
+
 def _damaged(mesh_path, reference_planes, name, level, kind):
     V, F = load_mesh(mesh_path(name))
     ref = reference_planes[name]
@@ -500,9 +529,10 @@ def test_cow_broken_half_ignores_the_flat_cap(mesh_path, reference_planes):
 
 @pytest.mark.regression
 def test_regression_cow_broken_half_with_the_cap_used(mesh_path, reference_planes):
-    # used, the cap turns the refinement toward a plane perpendicular to it
+    # used, the cap turns the wide registration toward a plane perpendicular to it (the narrow
+    # registrations of docs/algorithm.md §6 stay at the true plane even then: they are off here)
     V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "cow.obj", 40, "broken-half-15")
-    off = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(ignore_caps="off")))
+    off = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(ignore_caps="off", narrow_scale_start=0.0)))
     assert plane_errors(off.planes[0], ref, V)[0] > 30.0
 
 

@@ -47,7 +47,8 @@ class Candidates:
     keypoint_points : (k, 3) float
         Keypoint positions on the proxy mesh.
     n_keypoint : int
-        The first ``n_keypoint`` candidates come from keypoint pairs.
+        The first ``n_keypoint`` candidates come from keypoint pairs (copies
+        appended by :meth:`copy_rows` keep their pairs: :meth:`source`).
     extreme_points : (h, 3) float
         Hull vertices of the normalised mesh: the plane support (Eq. 8) and
         the consistency score's hull come from them.

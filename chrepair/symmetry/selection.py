@@ -126,8 +126,10 @@ def rescored_pool(cand, scorer, params, helper=None, multistart=None):
     The pool is the ``rescore_pool`` heaviest distinct keypoint candidates,
     the sample-pair candidates and (appended to ``cand``) the multi-start
     planes ``multistart`` (from :func:`prepare_scorer`).  When it holds more than ``rescore``, each is registered coarsely
-    and screened by the score of its coarse plane; near-duplicates are
-    merged, and the ``rescore`` best remain.
+    and screened by the score of its coarse plane; with
+    ``narrow_scale_start``, each voted candidate is registered a second time
+    from that narrower Tukey scale, as a copy appended to ``cand``.
+    Near-duplicates are merged, and the ``rescore`` best remain.
 
     Returns
     -------
@@ -136,6 +138,9 @@ def rescored_pool(cand, scorer, params, helper=None, multistart=None):
     starts : dict
         Candidate index -> ``(n, d)`` its refinement starts from (a coarse
         registration's result); the others start from their voted plane.
+    scales : dict
+        Candidate index -> the first Tukey scale of its registrations, for
+        the narrow copies; the others use ``refine_scale_start``.
     """
     helper = helper or Helper(1)
     ab = params.ablation
@@ -281,6 +286,12 @@ def select_planes(cand, samples, scorer, rule, params, helper=None, multistart=N
     rival = max(rivals, key=lambda f: f["score"]) if rivals else None
     found = [f for f in found if f["score"] >= params.all_ratio * top] if rule == "all" else [best]
     found.sort(key=lambda f: -f["score"])
+    if len(found) > 1:
+        # a bounded object has no two parallel mirror planes (together they would be a translation):
+        # of near-parallel planes only the best is a symmetry, the others are local optima beside it
+        parallel, _ = merge_planes(np.array([f["n"] for f in found]), np.array([f["d"] for f in found]),
+                                   np.array([f["score"] for f in found]), params.merge_angle, np.inf)
+        found = [found[k] for k in sorted(parallel)]
     if top <= 0:
         raise NoSymmetry("no refined plane received a vote")
     found[0] = dict(found[0], rival=None if rival is None else {"score": float(rival["score"]), "angle": float(plane_angle_deg(rival["n"], best["n"]))})
