@@ -12,7 +12,7 @@ LOGS = Path(__file__).resolve().parent
 #: oldest first: each later log holds the rerun of some cases
 FILES = ["refusal-jagged-symmetric.txt", "refusal-refill.txt", "refusal-ball-caps-symmetric.txt",
          "refusal-fracture-parts-rough.txt", "refusal-shells-symmetric.txt", "refusal-horse-outward.txt",
-         "refusal-chips-symmetric.txt"]
+         "refusal-chips-symmetric.txt", "refusal-narrow-symmetric.txt"]
 
 rows = {}
 for name in FILES:

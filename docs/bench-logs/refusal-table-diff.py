@@ -11,7 +11,7 @@ FILES = ["refusal-rest-groups.txt", "refusal-jagged-symmetric.txt", "refusal-jag
          "refusal-refill.txt", "refusal-refill-teapot.txt", "refusal-ball-caps-not-symmetric.txt",
          "refusal-ball-caps-symmetric.txt", "refusal-fracture-parts-not-symmetric.txt",
          "refusal-fracture-parts-rough.txt", "refusal-shells-nothing-to-restore.txt",
-         "refusal-shells-symmetric.txt", "refusal-horse-outward.txt", "refusal-evening-fragments.txt"]
+         "refusal-shells-symmetric.txt", "refusal-horse-outward.txt", "refusal-evening-fragments.txt", "refusal-chips-symmetric.txt", "refusal-chips-rest.txt"]
 def rows(p):
     out = {}
     for line in open(p):
