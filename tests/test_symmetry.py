@@ -449,14 +449,6 @@ def test_teapot_with_forty_percent_of_one_side_gone(mesh_path, reference_planes)
     assert abs(res.stats["revolution_axis"]["direction"][1]) > 0.99  # the teapot stands on y
 
 
-@pytest.mark.regression
-def test_regression_teapot_broken_half_without_the_revolution_handling(mesh_path, reference_planes):
-    # a plane through the axis at another angle wins (docs/algorithm.md §5)
-    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "teapot.obj", 40, "broken-half-15")
-    without = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(revolution=False)))
-    assert plane_errors(without.planes[0], ref, V)[0] > 30.0
-
-
 def test_max_planck_with_a_ball_of_forty_percent_cut_away(mesh_path, reference_planes):
     # the wide Tukey scale's optimum is pulled 7 deg off by the missing ball; the narrow
     # registrations of the voted candidates stay in the symmetry's basin (docs/algorithm.md §6)
@@ -464,13 +456,6 @@ def test_max_planck_with_a_ball_of_forty_percent_cut_away(mesh_path, reference_p
     res = detect_symmetry(Vc, Fc)
     angle, offset = plane_errors(res.planes[0], ref, V)
     assert angle < 2.0 and offset < 0.005
-
-
-@pytest.mark.regression
-def test_regression_max_planck_ball_cut_without_the_narrow_scale(mesh_path, reference_planes):
-    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "max-planck.obj", 40, "sphere-a")
-    wide = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(narrow_scale_start=0.0)))
-    assert plane_errors(wide.planes[0], ref, V)[0] > 5.0
 
 
 def test_candidate_copies_keep_plane_vote_and_source():
@@ -491,6 +476,27 @@ def _damaged(mesh_path, reference_planes, name, level, kind):
     ref = reference_planes[name]
     Vc, Fc = next((Vc, Fc) for k, Vc, Fc in damage_cases(V, F, ref, level) if k == kind)
     return V, ref, Vc, Fc
+
+
+@pytest.mark.regression
+@pytest.mark.parametrize(
+    "name, kind, ablation, min_angle",
+    [
+        # a plane through the axis at another angle wins (docs/algorithm.md §5)
+        pytest.param("teapot.obj", "broken-half-15", {"revolution": False}, 30.0, id="teapot-without-revolution"),
+        # the wide scale's optimum, pulled 7 deg off by the missing ball (§6)
+        pytest.param("max-planck.obj", "sphere-a", {"narrow_scale_start": 0.0}, 5.0, id="max-planck-ball-without-narrow-scale"),
+        # used, the cap turns the wide registration toward a plane perpendicular to it (the narrow
+        # registrations of §6 stay at the true plane even then: they are off here)
+        pytest.param("cow.obj", "broken-half-15", {"ignore_caps": "off", "narrow_scale_start": 0.0}, 30.0, id="cow-with-the-cap-used"),
+        # no voted candidate comes near the true plane (§5, multi-start)
+        pytest.param("horse.ply", "broken-half-30", {"multistart": 0}, 30.0, id="horse-without-multistart"),
+    ],
+)
+def test_regression_forty_percent_cut_without_a_design_choice(mesh_path, reference_planes, name, kind, ablation, min_angle):
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, name, 40, kind)
+    without = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(**ablation)))
+    assert plane_errors(without.planes[0], ref, V)[0] > min_angle
 
 
 def test_cut_caps_are_found_flat_and_spherical(mesh_path, reference_planes):
@@ -527,15 +533,6 @@ def test_cow_broken_half_ignores_the_flat_cap(mesh_path, reference_planes):
     assert angle < 3.0 and offset < 0.01
 
 
-@pytest.mark.regression
-def test_regression_cow_broken_half_with_the_cap_used(mesh_path, reference_planes):
-    # used, the cap turns the wide registration toward a plane perpendicular to it (the narrow
-    # registrations of docs/algorithm.md §6 stay at the true plane even then: they are off here)
-    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "cow.obj", 40, "broken-half-15")
-    off = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(ignore_caps="off", narrow_scale_start=0.0)))
-    assert plane_errors(off.planes[0], ref, V)[0] > 30.0
-
-
 def test_horse_broken_half_found_by_multistart(mesh_path, reference_planes):
     # no voted candidate comes near the true plane; a registration started
     # from a fixed direction does
@@ -544,13 +541,6 @@ def test_horse_broken_half_found_by_multistart(mesh_path, reference_planes):
     angle, offset = plane_errors(res.planes[0], ref, V)
     assert angle < 5.0 and offset < 0.02  # the horse is only approximately symmetric
     assert res.planes[0].source == "multi-start"
-
-
-@pytest.mark.regression
-def test_regression_horse_broken_half_without_multistart(mesh_path, reference_planes):
-    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "horse.ply", 40, "broken-half-30")
-    without = detect_symmetry(Vc, Fc, params=DetectorParams(ablation=Ablation(multistart=0)))
-    assert plane_errors(without.planes[0], ref, V)[0] > 30.0
 
 
 def test_tukey_score_counts_close_matches_more_than_loose_ones():
