@@ -337,6 +337,30 @@ def refill_faces(V, F, mask, rings, timeout=None):
         return None
 
 
+def triangulate_polygon(points):
+    """Triangles over one simple polygon (manifold3d's ear clipping), wound as its edges run.
+
+    Parameters
+    ----------
+    points : (k, 2) float
+        The polygon's corners in order, counter-clockwise.
+
+    Returns
+    -------
+    (k - 2, 3) int
+        Indices into ``points``; each edge ``(p_i, p_i+1)`` of the polygon is
+        a half-edge of one triangle.
+
+    Example
+    -------
+    >>> triangulate_polygon(np.array([[0, 0], [2, 0], [2, 2], [1, 1], [0, 2]], float)).shape
+    (3, 3)
+    """
+    import manifold3d
+
+    return np.asarray(manifold3d.triangulate([np.asarray(points, np.float64)]), np.int64).reshape(-1, 3)
+
+
 class MeshLabError(RuntimeError):
     """A MeshLab filter run in its own process failed; ``detail`` is MeshLab's last line about why."""
 

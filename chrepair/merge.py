@@ -17,11 +17,16 @@ from the inputs.  Choices, all checked:
   otherwise the run fails with the reason;
 - when every fragment is a closed mesh and they join without gaps, their
   exact union replaces Poisson's smoothed surface (:func:`exact_union`);
+- one open mesh (a scan with holes, a cut whose cap is missing) has its holes
+  capped, its own faces kept exactly (:func:`holes_closed`); Poisson's
+  surface only where that fails, with the reason in ``info["exact_reason"]``;
 - the samples of the input that lie on a break surface (a cut's cap, a
   break face no other fragment covers: :mod:`chrepair.breaks`) are flagged,
   for the union to know where the object ends because it was damaged.
 """
 import dataclasses
+from pathlib import Path
+
 import numpy as np
 from scipy.spatial import cKDTree
 
@@ -125,6 +130,11 @@ class MergeResult:
         The input was one watertight mesh and was used as is.
     info : dict
         Depth, point count, dropped fracture faces, removed blobs, checks.
+    filled : (m,) bool or None
+        Faces of ``F`` the merge added where the input has no surface (the
+        caps over one open mesh's holes), known exactly; None when the merge
+        does not know them face by face (Poisson's bridges are found by
+        their distance to ``real_points``).
     """
 
     V: np.ndarray
@@ -134,12 +144,15 @@ class MergeResult:
     info: dict
     real_surface: object = None
     on_break: object = None
+    filled: object = None
 
     def __post_init__(self):
         if self.on_break is None:
             self.on_break = np.zeros(len(self.real_points), bool)
         if np.shape(self.on_break) != (len(self.real_points),):
             raise ValueError("MergeResult: on_break must be one flag per real point")
+        if self.filled is not None and np.shape(self.filled) != (len(self.F),):
+            raise ValueError("MergeResult: filled must be one flag per face")
 
 
 def _oriented_points(fragments, masks, budget):
@@ -280,6 +293,86 @@ def exact_union(fragments, poisson_parts):
     return (V, F), {"exact": True, "sliver_shells_removed": slivers}
 
 
+#: a sample of the input farther than this (bbox diagonals) from Poisson's surface counts as smoothed
+#: away (the strict fidelity of issue 10's completion benchmark); ``info["input_surface_moved"]``
+SMOOTHED_DISTANCE = 0.0025
+def _loop_cap(V, loop):
+    """Faces over one hole's rim ``loop``: its corners projected on their best-fit plane and triangulated, wound
+    against the rim's open edges (so they close it), or None for a rim of fewer than three corners."""
+    if len(loop) < 3:
+        return None
+    P = V[loop] - V[loop].mean(axis=0)
+    u, v = np.linalg.svd(P, full_matrices=False)[2][:2]
+    ring = loop[::-1]  # the cap runs each open edge the other way
+    xy = np.c_[P[::-1] @ u, P[::-1] @ v]
+    x, y = xy[:, 0], xy[:, 1]
+    if np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) < 0:
+        xy[:, 1] = -y  # counter-clockwise, as the triangulation takes it, the corners' order kept
+    return ring[_backends.triangulate_polygon(xy)]
+
+
+def holes_closed(V, F, source="<array>"):
+    """One open mesh closed by capping its holes, every face of it kept exactly, or None with the reason it cannot be.
+
+    Screened Poisson at the merge's depth smooths a detailed scan
+    everywhere (the ogre: 12 % of its surface moved by more than 0.25 % of
+    the diagonal, up to 4 %).  A MeshLab user closes a scan's holes
+    instead.  Each hole's rim is projected on its best-fit plane and
+    triangulated there (manifold3d's ear clipping): a flat-ish cap, as a
+    cut leaves, which the mirror image may replace.  The result must be
+    closed and 2-manifold, and cross itself nowhere (a rim that folds over
+    itself in its plane, a cap that cuts through the surface).
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+        Coherently wound; open.
+    source : str
+        Named in the reason.
+
+    Returns
+    -------
+    (V, F, filled) or None
+        The closed mesh, wound outwards (the input's faces first, in their
+        order), and which of its faces the caps added.
+    info : dict
+        ``holes_filled`` (the holes, their open edges, the faces added), or
+        ``exact_reason`` when it cannot stand for the input.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box()
+    >>> closed, info = holes_closed(box.vertices, box.faces[2:])  # one side of the box open
+    >>> V, F, filled = closed
+    >>> len(F), int(filled.sum()), info["holes_filled"]
+    (12, 2, {'holes': 1, 'open_edges': 4, 'faces_added': 2})
+    """
+    open_edges, non_manifold, reversed_faces = _mesh.EdgeTable(F).counts()
+    if non_manifold or reversed_faces:
+        return None, {"exact_reason": f"{source}: {non_manifold} non-manifold edges, {reversed_faces} edges wound both ways: its holes cannot be capped as they are"}
+    loops = _mesh.boundary_loops(F)
+    if loops is None:
+        return None, {"exact_reason": f"{source}: two holes touch at a vertex: their rims are no separate loops to cap"}
+    caps = [_loop_cap(V, loop) for loop in loops]
+    if any(c is None for c in caps):
+        return None, {"exact_reason": f"{source}: a hole's rim has fewer than three corners"}
+    added = np.concatenate(caps) if caps else np.zeros((0, 3), np.int64)
+    Fc = np.r_[np.asarray(F, np.int64), added]
+    if not is_watertight_manifold(V, Fc):
+        return None, {"exact_reason": f"{source}: capping its {len(loops)} holes did not close it into a 2-manifold"}
+    info = {"holes_filled": {"holes": len(loops), "open_edges": int(open_edges), "faces_added": int(len(added))}}
+    # a mesh that crosses itself is no solid to print or unite (Poisson's surface crosses nowhere);
+    # shells passing through each other are not united here: a scan's many overlapping shells (the
+    # ogre's 44) took 6 s to unite and still crossed
+    crossing = int(_backends.self_intersecting_mask(*_mesh.weld(V, Fc)).sum())
+    if crossing:
+        return None, {"exact_reason": f"{source}: closed by capping its {len(loops)} holes, it has {crossing} self-intersecting faces"}
+    filled = np.r_[np.zeros(len(F), bool), np.ones(len(added), bool)]
+    return (np.asarray(V, float), _mesh.wound_outwards(V, Fc), filled), info
+
+
 #: more shells, or overlapping pairs of shells' bounding boxes, than this: the crossings are counted on the whole mesh
 OVERLAP_BOXES = 64
 
@@ -414,11 +507,16 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         Number of oriented points sampled from mesh fragments.
     exact : bool
         When every fragment is a closed mesh and they join without gaps, use
-        their union (:func:`exact_union`) instead of Poisson's surface.
+        their union (:func:`exact_union`) instead of Poisson's surface; one
+        open mesh, its holes filled (:func:`holes_closed`).
 
     Returns
     -------
     MergeResult
+        When Poisson's surface is used, ``info["input_surface_moved"]``: the
+        share of the input's samples farther than :data:`SMOOTHED_DISTANCE`
+        from it, and their distances' 99th percentile and maximum (bbox
+        diagonals).
 
     Raises
     ------
@@ -430,6 +528,7 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
     # a scan exported with its faces wound at random is turned coherent first: the normals, the
     # closedness test, Poisson's oriented points and the symmetry's descriptors all read the winding
     fragments, turned = _coherently_wound(fragments)
+    fill_failed = {}
     if len(fragments) == 1 and fragments[0].is_mesh and not force:
         frag = fragments[0]
         if is_watertight_manifold(frag.V, frag.F):
@@ -439,6 +538,14 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
             on_break = break_faces(V, F, tolerance=BREAK_TOLERANCE * diag, min_share=BREAK_MIN_SHARE)[face]
             info = {"skipped": "single watertight mesh used as is", **shells, **turned}
             return MergeResult(V, F, P, True, info, (V, F), on_break)
+        if exact:
+            closed, fill_info = holes_closed(frag.V, frag.F, Path(frag.name).name)
+            if closed is not None:
+                V, F, filled = closed
+                P, _, on_break, surfaces = _oriented_points(fragments, [None], points)
+                info = {"exact": True, "components": int(_mesh.part_count(F, len(V))), **fill_info, **turned}
+                return MergeResult(V, F, P, False, info, surfaces[0], on_break, filled)
+            fill_failed = fill_info  # Poisson's surface then, and the report says why
     # point clouds without normals get estimated ones, on copies: the caller's fragments stay as given
     fragments, reoriented = _oriented_clouds(fragments)
     masks = fracture_faces(fragments, 0.005 * diag) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)
@@ -482,13 +589,19 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         "repaired_to_manifold": repaired,
         **turned,
         **reoriented,
+        **fill_failed,
     }
-    if exact:
+    if exact and not fill_failed:
         exact_mesh, exact_info = exact_union(fragments, len(keep_comp))
         info.update(exact_info)
         if exact_mesh is not None:
             V, F = exact_mesh
             info["components"] = int(len(np.unique(_mesh.component_labels(F, len(V))[np.unique(F)])))
+    if not info.get("exact"):
+        # Poisson's surface stands for the input: how far it lies from the real surface is what it smoothed
+        moved = _backends.closest_on_surface(V, F, P, signed=False)[2]
+        info["input_surface_moved"] = {"share": float((moved > SMOOTHED_DISTANCE * diag).mean()),
+                                       "p99": float(np.percentile(moved, 99) / diag), "max": float(moved.max() / diag)}
     every_mesh = all(f.is_mesh for f in fragments)
     return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None, on_break)
 

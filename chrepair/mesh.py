@@ -313,6 +313,51 @@ class EdgeTable:
         return int((self.count == 1).sum()), int((self.count > 2).sum()), int(len(bad_faces))
 
 
+def boundary_loops(F):
+    """The holes' rims of a mesh: each a loop of vertices in the order its faces run its open edges.
+
+    Parameters
+    ----------
+    F : (m, 3) int
+        Oriented faces (no non-manifold edges).
+
+    Returns
+    -------
+    list of (k,) int, or None
+        One array per loop, ``[v0, v1, ...]`` with each ``(v_i, v_i+1)`` a
+        half-edge of a face; None when a vertex starts two open edges (two
+        holes touching at a vertex: no single loop through it).
+
+    Example
+    -------
+    >>> loops = boundary_loops(np.array([[0, 1, 2], [0, 2, 3]]))  # a quad of two triangles
+    >>> [loop.tolist() for loop in loops]
+    [[0, 1, 2, 3]]
+    """
+    table = EdgeTable(F)
+    half = table.half[(table.count == 1)[table.edge]]
+    if len(half) == 0:
+        return []
+    if len(np.unique(half[:, 0])) < len(half):
+        return None
+    following = dict(zip(half[:, 0].tolist(), half[:, 1].tolist()))
+    loops, seen = [], set()
+    for first in sorted(following):
+        if first in seen:
+            continue
+        loop, v = [], first
+        while v not in seen:
+            seen.add(v)
+            loop.append(v)
+            v = following.get(v)
+            if v is None:  # an open edge leads to a vertex no open edge leaves: not a loop
+                return None
+        if v != first:
+            return None
+        loops.append(np.array(loop))
+    return loops
+
+
 def edges_unique(F):
     """Unique undirected edges, ``(e, 2) int`` with ``e[:, 0] < e[:, 1]``."""
     return EdgeTable(F).edges()

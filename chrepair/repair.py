@@ -24,7 +24,7 @@ from .align import align_reflection, apply_transform, reflect_mesh
 from .check import check_mesh, is_solid
 from .seams import clean_seams
 from .io import load_inputs, local_origin, shifted, write_text_atomic
-from .merge import merge
+from .merge import SMOOTHED_DISTANCE, merge
 from .planes import axial_plane_facing, reflection_matrix
 from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence, planes_evidence, start_helper, stop_helper
 from .union import UnionError, compose_replica, replaceable_faces
@@ -255,6 +255,22 @@ def _revolution_hint(V, F, replaceable, axis, origin, reasons, best):
     return info, [dataclasses.replace(r, message=r.message + hint) if r.rule == "ambiguous-plane" else r for r in reasons]
 
 
+#: share of a mesh input's surface that Poisson's merge may move by more than
+#: ``merge.SMOOTHED_DISTANCE`` before the report warns that the scan's detail is smoothed
+SMOOTHED_SHARE = 0.01
+
+
+def _smoothing_warnings(merged, diag_mm):
+    """A warning when the merge remade mesh inputs by screened Poisson and moved more than :data:`SMOOTHED_SHARE` of their surface."""
+    moved = merged.info.get("input_surface_moved")
+    if merged.real_surface is None or not moved or moved["share"] <= SMOOTHED_SHARE:
+        return []  # point clouds are always remade: their scatter is no detail
+    why = merged.info.get("exact_reason")
+    return [f"the input's surface was remade by screened Poisson (depth {merged.info['depth']}{'; not kept as it is: ' + why if why else ''}): "
+            f"{moved['share']:.1%} of it lies farther than {SMOOTHED_DISTANCE * diag_mm:.3g} mm (0.25 % of the diagonal) from the surface the replica keeps, "
+            f"up to {moved['max'] * diag_mm:.3g} mm: the scan's detail there is smoothed"]
+
+
 def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)):
     """The planes to mirror across, the refusal reasons their evidence gives, the best plane's rival, and the
     axis of revolution the detector found (``{"direction", "point"}``, or None).
@@ -356,15 +372,16 @@ def repair(inputs, outdir, options=None, progress=None):
     run.input_warnings += [f"{count} faces of {Path(name).name} were wound against their neighbours and were turned "
                            "(as MeshLab's \"Re-Orient all faces coherently\") before the repair"
                            for name, count in merged.info.get("faces_reoriented", {}).items()]
+    run.input_warnings += _smoothing_warnings(merged, diag * scale)
     run.input_warnings += [f"the normals of {Path(name).name} point opposite ways between neighbouring points ({share:.0%} of the pairs): "
                            "their signs were made consistent (as MeshLab's or CloudCompare's normal orientation) before the repair"
                            for name, share in merged.info.get("normals_reoriented", {}).items()]
 
-    # Poisson's bridges over missing parts are not data, and the uncovered break faces of a set of
+    # Poisson's bridges and the caps over an open mesh's holes are not data, and the uncovered break faces of a set of
     # fragments are not the object's surface: the detector leaves them out.  (One mesh's cut caps
     # it finds and sets aside itself; the merge's break test would also take a low-poly mesh's own
     # flat faces: suzanne's are 57 % of its surface.)
-    invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag)
+    invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag, merged.filled)
     not_data = None if merged.skipped else replaceable if len(fragments) > 1 else invented
     _, face_areas = _mesh.face_normals_and_areas(O_V, O_F)
     run.report.merge["left_out_of_detection"] = 0.0 if not_data is None else float(face_areas[not_data].sum() / face_areas.sum())
@@ -513,10 +530,11 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
     run.report.areas = {"merged": _mesh.surface_area(O_V, O_F) * scale**2, "replica": _mesh.surface_area(V, F) * scale**2,
                         "added": _export.surface_area_of(V, F, added) * scale**2}
     run.report.check = check.to_dict()
+    closing = "the caps" if run.report.merge.get("holes_filled") else "Poisson's surface"
     if not any(regions) and run.report.areas["added"] > 0:
         run.report.warnings.append(
             f"the mirror image adds nothing the input lacks; {run.report.areas['added'] / run.report.areas['replica']:.1%} of the replica's surface "
-            "is Poisson's surface closing the input's holes, not restored by symmetry"
+            f"is {closing} closing the input's holes, not restored by symmetry"
         )
     elif not any(regions):
         run.report.warnings.append(

@@ -93,7 +93,7 @@ def invented_faces(O_V, O_F, real_points, tau):
     return cKDTree(real_points).query(O_V[O_F].mean(axis=1))[0] > tau
 
 
-def replaceable_faces(O_V, O_F, real_points, on_break, tau):
+def replaceable_faces(O_V, O_F, real_points, on_break, tau, filled=None):
     """Faces of ``O`` the mirror image may replace: invented, or nearest to a break surface of the input.
 
     Parameters
@@ -106,11 +106,14 @@ def replaceable_faces(O_V, O_F, real_points, on_break, tau):
         Which samples lie on a break surface (``MergeResult.on_break``).
     tau : float
         Far-from-data distance.
+    filled : (m,) bool, optional
+        Faces known to have been added where the input has no surface
+        (``MergeResult.filled``): invented however near the data.
 
     Returns
     -------
     invented : (m,) bool
-        Farther than ``tau`` from every real point.
+        Farther than ``tau`` from every real point, or ``filled``.
     replaceable : (m,) bool
         Invented, or whose nearest real point is on a break surface.
 
@@ -128,6 +131,10 @@ def replaceable_faces(O_V, O_F, real_points, on_break, tau):
         raise ValueError("replaceable_faces: on_break must be one flag per real point")
     dist, nearest = cKDTree(real_points).query(O_V[O_F].mean(axis=1))
     invented = dist > tau
+    if filled is not None:
+        if np.shape(filled) != (len(O_F),):
+            raise ValueError("replaceable_faces: filled must be one flag per face")
+        invented |= np.asarray(filled, bool)
     return invented, invented | on_break[nearest]
 
 

@@ -178,3 +178,83 @@ def test_a_small_piece_of_a_coarse_scan_keeps_its_original_surface(mesh_path, re
     on_original = closest_on_surface(V, F, result.real_points, signed=False)[2] < 1e-4 * M.bbox_diagonal(V)
     assert result.on_break.any()
     assert (result.on_break & on_original).sum() < 0.01 * result.on_break.sum()
+
+
+def _sphere_with_hole(height=0.6, subdivisions=4):
+    """A unit icosphere with the faces above ``z = height`` removed: an open mesh with one round hole of
+    radius about ``sqrt(1 - height**2)``."""
+    s = trimesh.creation.icosphere(subdivisions)
+    keep = s.triangles_center[:, 2] < height
+    return s.vertices, s.faces[keep]
+
+
+def test_one_open_mesh_is_closed_by_filling_its_hole_and_keeps_every_face():
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.merge import merge
+
+    V, F = _sphere_with_hole()
+    assert M.EdgeTable(F).counts()[0] > 0
+    merged = merge([Fragment("open-sphere", V, F)], depth=7, points=20000)
+    assert merged.info["exact"] and not merged.skipped and "depth" not in merged.info  # no Poisson
+    assert merged.info["holes_filled"]["open_edges"] == M.EdgeTable(F).counts()[0]
+    backends.to_manifold(merged.V, merged.F)
+    # every input face is in the merged mesh, bit for bit, and the faces marked filled are the others
+    key = lambda Vx, Fx: {tuple(sorted(map(tuple, Vx[f]))) for f in Fx}
+    kept = key(merged.V, merged.F[~merged.filled])
+    assert kept == key(V, F) and merged.filled.sum() == len(merged.F) - len(F)
+    # the filling is a cap over the hole: its area is the hole's disc, within the rim's tessellation
+    _, A = M.face_normals_and_areas(merged.V, merged.F)
+    r = np.sqrt(1 - merged.V[merged.F[merged.filled]][:, :, 2].mean() ** 2)
+    assert A[merged.filled].sum() == pytest.approx(np.pi * r**2, rel=0.08)
+    assert merged.V[merged.F[merged.filled]][:, :, 2].min() > 0.5  # over the hole, nowhere else
+    # the real points are samples of the input's own surface only
+    _, _, d = backends.closest_on_surface(V, F, merged.real_points, signed=False)
+    assert d.max() < 1e-6  # float32 closest points
+    assert "input_surface_moved" not in merged.info
+    # Poisson's surface instead: on a smooth sphere it moves nothing by 0.25 % of the diagonal
+    smooth = merge([Fragment("open-sphere", V, F)], depth=7, points=20000, exact=False)
+    moved = smooth.info["input_surface_moved"]
+    assert moved["share"] == 0.0 and 0 < moved["p99"] <= moved["max"] < 0.0025
+
+
+def test_filled_faces_are_not_data_however_near_the_data():
+    from chrepair import mesh as M
+    from chrepair.merge import merge
+    from chrepair.union import replaceable_faces
+
+    V, F = _sphere_with_hole()
+    merged = merge([Fragment("open-sphere", V, F)], depth=7, points=20000)
+    tau = 0.01 * M.bbox_diagonal(merged.V)
+    by_distance, _ = replaceable_faces(merged.V, merged.F, merged.real_points, merged.on_break, tau)
+    invented, replaceable = replaceable_faces(merged.V, merged.F, merged.real_points, merged.on_break, tau, merged.filled)
+    assert (by_distance & merged.filled).sum() < merged.filled.sum()  # the distance alone misses the rim's filling
+    assert (invented == (by_distance | merged.filled)).all() and replaceable[merged.filled].all()
+    with pytest.raises(ValueError, match="filled must be one flag per face"):
+        replaceable_faces(merged.V, merged.F, merged.real_points, merged.on_break, tau, merged.filled[:-1])
+
+
+def test_an_open_mesh_that_crosses_itself_is_merged_by_poisson_and_says_why():
+    from chrepair import backends
+    from chrepair.merge import merge
+
+    V, F = _sphere_with_hole()
+    bead = trimesh.creation.icosphere(2, radius=0.2)  # through the sphere's wall
+    V2, F2 = np.r_[V, bead.vertices + [1.0, 0.0, 0.0]], np.r_[F, bead.faces + len(V)]
+    merged = merge([Fragment("beaded", V2, F2)], depth=6, points=20000)
+    assert "self-intersecting faces" in merged.info["exact_reason"] and merged.info["depth"] == 6
+    assert merged.filled is None
+    assert merged.info["input_surface_moved"]["share"] > 0.01  # where the bead passes through the wall
+    backends.to_manifold(merged.V, merged.F)
+
+
+def test_an_open_mesh_with_a_non_manifold_edge_is_merged_by_poisson_and_says_why():
+    from chrepair.merge import merge
+
+    V, F = _sphere_with_hole()
+    # a fin: a third face on one edge of the sphere
+    a, b = F[0][:2]
+    V2 = np.r_[V, [V[a] + V[b] + 0.1]]
+    F2 = np.r_[F, [[a, b, len(V)]]]
+    merged = merge([Fragment("fin", V2, F2)], depth=6, points=20000)
+    assert "1 non-manifold edges" in merged.info["exact_reason"] and merged.info["depth"] == 6

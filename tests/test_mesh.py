@@ -27,3 +27,21 @@ def test_faces_wound_at_random_are_turned_coherent_and_closed_parts_outwards(mes
     # a coherent mesh is returned as given, even wound inwards (wound_outwards is the caller's)
     inward = a.faces[:, ::-1]
     assert np.array_equal(M.coherent_winding(a.vertices, inward)[0], inward)
+
+
+def test_boundary_loops_run_each_rim_as_its_faces_run_their_open_edges():
+    import trimesh
+
+    sphere = trimesh.creation.icosphere(3)
+    up, down = sphere.triangles_center[:, 2] > 0.7, sphere.triangles_center[:, 2] < -0.7
+    F = sphere.faces[~(up | down)]
+    loops = M.boundary_loops(F)
+    assert len(loops) == 2
+    half = {tuple(h) for h in F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2).tolist()}
+    for loop in loops:
+        assert all((a, b) in half and (b, a) not in half for a, b in zip(loop, np.roll(loop, -1)))
+    assert sum(len(loop) for loop in loops) == M.EdgeTable(F).counts()[0]
+    assert sorted(np.sign(sphere.vertices[loop, 2]).mean() for loop in loops) == [-1.0, 1.0]  # one rim at each pole
+    assert M.boundary_loops(sphere.faces) == []
+    # two triangles touching at one vertex: two rims through it, no single loop
+    assert M.boundary_loops(np.array([[0, 1, 2], [0, 3, 4]])) is None

@@ -407,6 +407,34 @@ def test_a_ball_cut_from_a_coarse_scan_is_restored(mesh_path, tmp_path, referenc
     assert len(lost) > 500 and (d <= 0.01 * diag).mean() > 0.6
 
 
+def test_an_open_scan_keeps_its_own_surface_and_is_restored_over_its_hole(mesh_path, tmp_path, reference_planes):
+    # a scan with a hole, not capped: the hole is filled and the scan's faces kept, not its whole
+    # surface made again by Poisson (on this coarse mesh 8e-5 of the diagonal off at the median)
+    V, F = load_mesh(mesh_path("spot.obj"))
+    n, d0 = np.asarray(reference_planes["spot.obj"]["normal"]), reference_planes["spot.obj"]["offset"]
+    P, _, _ = M.sample_surface(V, F, 2000, seed=7)
+    center = P[np.argmax(P @ n + d0)]
+    radius = damage.sphere_region(V, F, center, 0.1)
+    Vo, Fo = M.clean(V, F[np.linalg.norm(V[F].mean(axis=1) - center, axis=1) > radius])
+    src = tmp_path / "spot-hole.ply"
+    trimesh.Trimesh(Vo, Fo, process=False).export(src)
+    report = repair([src], tmp_path / "out", RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    assert report.merge["exact"] and report.merge["holes_filled"]["open_edges"] > 0 and "depth" not in report.merge
+    Vr, Fr = load_mesh(tmp_path / "out" / "replica.ply")
+    diag = M.bbox_diagonal(V)
+    Q, _, _ = M.sample_surface(Vo, Fo, 20000, seed=3)
+    away = Q[np.linalg.norm(Q - center, axis=1) > radius + 0.02 * diag]
+    _, _, d = backends.closest_on_surface(Vr, Fr, away, signed=False)
+    assert (d < 1e-5 * diag).mean() > 0.99
+    # and the lost surface whose mirror image was kept lies on the replica
+    S, _, _ = M.sample_surface(V, F, 30000, seed=3)
+    mirrored = S - 2.0 * (S @ n + d0)[:, None] * n
+    lost = S[(np.linalg.norm(S - center, axis=1) < radius - 0.01 * diag) & (np.linalg.norm(mirrored - center, axis=1) > radius + 0.02 * diag)]
+    _, _, d = backends.closest_on_surface(Vr, Fr, lost, signed=False)
+    assert len(lost) > 500 and (d <= 0.01 * diag).mean() > 0.9
+
+
 def test_a_broken_half_whose_shells_cross_is_printable(mesh_path, tmp_path, reference_planes):
     # the cow's 25 % broken half: two closed shells passing through each other (the severed tip of
     # the tail reaches into the body); the seams of the mirror image over them crossed at 439 faces
@@ -480,3 +508,19 @@ def test_an_stl_far_from_the_origin_is_reported_rounded_by_its_own_file_even_whe
     assert "relative to input_origin" in report["warnings"][0]
     assert "rounds them to 0.0312 input units" in report["warnings"][1]
     assert "stored in float32" in proc.stderr
+
+
+def test_poissons_smoothing_of_a_mesh_input_is_warned_about_and_a_kept_surface_is_not():
+    from chrepair.repair import _smoothing_warnings
+
+    sphere = trimesh.creation.icosphere(4)
+    V, F = sphere.vertices, sphere.faces[sphere.triangles_center[:, 2] < 0.6]
+    bead = trimesh.creation.icosphere(2, radius=0.2)  # through the wall: the mesh cannot be kept as it is
+    beaded = merge([Fragment("beaded", np.r_[V, bead.vertices + [1.0, 0, 0]], np.r_[F, bead.faces + len(V)])], depth=6, points=20000)
+    (warning,) = _smoothing_warnings(beaded, 2000.0)
+    share = beaded.info["input_surface_moved"]["share"]
+    assert f"{share:.1%} of it lies farther than 5 mm" in warning and "self-intersecting faces" in warning
+    assert _smoothing_warnings(merge([Fragment("open", V, F)], depth=6, points=20000), 2000.0) == []  # its holes filled, kept
+    P = trimesh.sample.sample_surface_even(sphere, 5000, seed=1)[0]
+    cloud = merge([Fragment("cloud", P, None, P)], depth=6, points=20000)  # outward normals
+    assert _smoothing_warnings(cloud, 2000.0) == []  # a point cloud is always remade
