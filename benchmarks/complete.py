@@ -130,20 +130,25 @@ def run_speed(args):
     return 0
 
 
-def _cut_case(V, F, name, case, level, n_ref, P, dense, work, depth, rough=False):
+def _cut_case(V, F, name, case, level, n_ref, P, dense, work, depth, rough=False, open_input=False):
     """A half-space cut 20 deg from the symmetry plane, flat or along a rough fracture
-    (:func:`chrepair.damage.cut_rough`): the input file, the ground truth and the baselines' inputs."""
+    (:func:`chrepair.damage.cut_rough`): the input file, the ground truth and the baselines' inputs.
+
+    ``open_input``: the repair is given the cut without its cap, as a scan
+    that never saw the missing part leaves a hole (the baselines' open mesh).
+    """
     diag = _mesh.bbox_diagonal(V)
     cut = damage.cut_rough if rough else damage.cut_halfspace
     Vc, Fc, region = cut(V, F, damage.tilted(n_ref, 20.0), level / 100.0)
     nrm, off = np.asarray(region["normal"]), region["offset"]
     src = work / f"{Path(name).stem}-{case}.ply"
-    trimesh.Trimesh(Vc, Fc, process=False).export(src)
     open_mesh = _remove_cap(Vc, Fc, nrm, off, 1e-4 * diag)
+    trimesh.Trimesh(*(open_mesh if open_input else (Vc, Fc)), process=False).export(src)
     t0 = time.perf_counter()
     poisson = _try(lambda: merge([Fragment("open", *open_mesh)], depth=depth, force=True), name, case, "poisson")
-    return {"inputs": [src], "removed": P @ nrm > off, "kept_tree": cKDTree(dense[dense @ nrm <= off]), "open_mesh": open_mesh, "input_mesh": (Vc, Fc),
-            "poisson": poisson, "poisson_time": time.perf_counter() - t0, "cut": (Vc, Fc)}
+    return {"inputs": [src], "removed": P @ nrm > off, "kept_tree": cKDTree(dense[dense @ nrm <= off]), "open_mesh": open_mesh,
+            "input_mesh": open_mesh if open_input else (Vc, Fc), "poisson": poisson, "poisson_time": time.perf_counter() - t0,
+            "cut": None if open_input else (Vc, Fc)}
 
 
 def _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, depth):
@@ -215,10 +220,11 @@ def run_complete(args):
         diag = _mesh.bbox_diagonal(V)
         P, _, _ = _mesh.sample_surface(V, F, 40000, seed=9)
         dense, _, _ = _mesh.sample_surface(V, F, 200000, seed=10)
-        cases = [(f"cut-{lv}", lv) for lv in args.levels] + [(f"rough-{lv}", lv) for lv in args.rough] + ([("fragments", None)] if args.fragments else [])
+        cases = ([(f"cut-{lv}", lv) for lv in args.levels] + [(f"rough-{lv}", lv) for lv in args.rough] + [(f"open-{lv}", lv) for lv in args.open]
+                 + ([("fragments", None)] if args.fragments else []))
         for case, level in cases:
             if level is not None:
-                data = _cut_case(V, F, name, case, level, n_ref, P, dense, work, args.depth, rough=case.startswith("rough"))
+                data = _cut_case(V, F, name, case, level, n_ref, P, dense, work, args.depth, rough=case.startswith("rough"), open_input=case.startswith("open"))
             else:
                 data = _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, args.depth)
             for method, result, elapsed, facts in _methods(data, name, case, args.depth, n_ref, d_ref, V):
@@ -301,8 +307,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m benchmarks.complete", description="Completion of cut and fragmented meshes against baselines.")
     parser.add_argument("--meshes", default=str(common.default_meshes()))
     parser.add_argument("--names", nargs="+", help="only these meshes (default: the bilateral ones)")
-    parser.add_argument("--levels", type=int, nargs="+", default=[10, 25, 40])
+    parser.add_argument("--levels", type=int, nargs="*", default=[10, 25, 40])
     parser.add_argument("--rough", type=int, nargs="*", default=[25], help="levels of the rough-fracture cuts (chrepair.damage.cut_rough)")
+    parser.add_argument("--open", type=int, nargs="*", default=[25], help="levels of the cuts given to the repair without their caps (a scan with a hole)")
     parser.add_argument("--no-fragments", dest="fragments", action="store_false")
     parser.add_argument("--depth", type=int, default=7)
     parser.add_argument("--work", default="bench-out", help="folder for the damaged inputs")

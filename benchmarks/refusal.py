@@ -175,6 +175,8 @@ def run_case(group, name, kind, meshes, ref, hand_plane, work):
         row.update(error=f"{type(exc).__name__}: {exc}", time=time.perf_counter() - t0)
         return row
     row["time"] = time.perf_counter() - t0
+    if report.merge:  # the input as is, kept exactly (united, or its holes filled), or Poisson's surface
+        row["merge"] = "as-is" if report.merge.get("skipped") else "exact" if report.merge.get("exact") else "poisson"
     if report.planes:
         p = report.planes[0]
         row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"])
