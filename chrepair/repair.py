@@ -261,7 +261,10 @@ SMOOTHED_SHARE = 0.01
 
 
 def _smoothing_warnings(merged, diag_mm):
-    """A warning when the merge remade mesh inputs by screened Poisson and moved more than :data:`SMOOTHED_SHARE` of their surface."""
+    """A warning when the merge remade mesh inputs by screened Poisson and moved more than :data:`SMOOTHED_SHARE` of their surface.
+
+    ``diag_mm``: the inputs' bounding-box diagonal in mm, the unit of ``merged.info["input_surface_moved"]``.
+    """
     moved = merged.info.get("input_surface_moved")
     if merged.real_surface is None or not moved or moved["share"] <= SMOOTHED_SHARE:
         return []  # point clouds are always remade: their scatter is no detail
@@ -372,7 +375,7 @@ def repair(inputs, outdir, options=None, progress=None):
     run.input_warnings += [f"{count} faces of {Path(name).name} were wound against their neighbours and were turned "
                            "(as MeshLab's \"Re-Orient all faces coherently\") before the repair"
                            for name, count in merged.info.get("faces_reoriented", {}).items()]
-    run.input_warnings += _smoothing_warnings(merged, diag * scale)
+    run.input_warnings += _smoothing_warnings(merged, _mesh.bbox_diagonal(np.concatenate([f.V for f in fragments])) * scale)
     run.input_warnings += [f"the normals of {Path(name).name} point opposite ways between neighbouring points ({share:.0%} of the pairs): "
                            "their signs were made consistent (as MeshLab's or CloudCompare's normal orientation) before the repair"
                            for name, share in merged.info.get("normals_reoriented", {}).items()]
