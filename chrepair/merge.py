@@ -536,7 +536,7 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
             V, F, shells = united_shells(frag.V, F, frag.name)
             P, _, face = _mesh.sample_surface(V, F, 100000, seed=5)
             on_break = break_faces(V, F, tolerance=BREAK_TOLERANCE * diag, min_share=BREAK_MIN_SHARE)[face]
-            info = {"skipped": "single watertight mesh used as is", **shells, **turned}
+            info = {"exact": True, **shells, **turned}  # its surface kept: as it is, or its crossing shells united
             return MergeResult(V, F, P, True, info, (V, F), on_break)
         if exact:
             closed, fill_info = holes_closed(frag.V, frag.F, Path(frag.name).name)
