@@ -4,7 +4,8 @@ For each bilateral shared mesh: cut 10, 25 and 40 % of the surface on one
 side (a half-space cut whose normal is 20 deg from the symmetry normal), the
 25 % cut made along a rough fracture instead (``rough-25``,
 :func:`chrepair.damage.cut_rough`; the baselines' open mesh then keeps the
-fracture, which is no exact plane to delete), and a fragment case (split into four pieces, one dropped); run the repair and
+fracture, which is no exact plane to delete), and a fragment case (split into four pieces, one dropped; with
+``--holed`` also the same pieces each with two scanner holes, ``fragments-holed``); run the repair and
 two baselines a user would try:
 
 - Poisson alone: the cut's flat cap deleted and the hole closed by screened
@@ -151,11 +152,18 @@ def _cut_case(V, F, name, case, level, n_ref, P, dense, work, depth, rough=False
             "cut": None if open_input else (Vc, Fc)}
 
 
-def _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, depth):
-    """Four pieces, one dropped (:func:`chrepair.damage.fragment_case`): the input folder, the ground truth, Poisson's merge."""
+def _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, depth, holed=False):
+    """Four pieces, one dropped (:func:`chrepair.damage.fragment_case`): the input folder, the ground truth, Poisson's merge.
+
+    ``holed``: each piece given with two holes where a scanner saw nothing
+    (:func:`chrepair.damage.scan_holes`, 1.5 % of the diagonal across, on
+    the object's surface, not on the break)."""
     diag = _mesh.bbox_diagonal(V)
     pieces, (Vd, Fd) = damage.fragment_case(V, F, n_ref, d_ref)
-    folder = work / f"{Path(name).stem}-fragments"
+    if holed:
+        pieces = [(Vp, damage.scan_holes(Vp, Fp, count=2, radius=0.015 * diag / _mesh.bbox_diagonal(Vp), keep=damage.break_surface(V, F, Vp, Fp), seed=k))
+                  for k, (Vp, Fp) in enumerate(pieces)]
+    folder = work / f"{Path(name).stem}-fragments{'-holed' if holed else ''}"
     folder.mkdir(exist_ok=True)
     for k, (Vp, Fp) in enumerate(pieces):
         trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
@@ -221,12 +229,12 @@ def run_complete(args):
         P, _, _ = _mesh.sample_surface(V, F, 40000, seed=9)
         dense, _, _ = _mesh.sample_surface(V, F, 200000, seed=10)
         cases = ([(f"cut-{lv}", lv) for lv in args.levels] + [(f"rough-{lv}", lv) for lv in args.rough] + [(f"open-{lv}", lv) for lv in args.open]
-                 + ([("fragments", None)] if args.fragments else []))
+                 + ([("fragments", None)] if args.fragments else []) + ([("fragments-holed", None)] if args.holed else []))
         for case, level in cases:
             if level is not None:
                 data = _cut_case(V, F, name, case, level, n_ref, P, dense, work, args.depth, rough=case.startswith("rough"), open_input=case.startswith("open"))
             else:
-                data = _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, args.depth)
+                data = _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, args.depth, holed=case == "fragments-holed")
             for method, result, elapsed, facts in _methods(data, name, case, args.depth, n_ref, d_ref, V):
                 if result is None:
                     if method == "chrepair":
@@ -269,7 +277,7 @@ def print_table(rows):
     rows = [r for r in rows if "recovery" in r]
     print("\n| case | method | n | recovery | raw recovery | restorable | fidelity | strict fidelity | invented | invented p99 | Chamfer | Hausdorff | time (s) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    cases = sorted({r["case"] for r in rows}, key=lambda c: (c == "fragments", c))
+    cases = sorted({r["case"] for r in rows}, key=lambda c: (c.startswith("fragments"), c))
     for case in cases:
         for method in ("chrepair", "poisson", "pymeshfix", "whole-union"):
             rs = [r for r in rows if r["case"] == case and r["method"] == method]
@@ -311,6 +319,7 @@ def main(argv=None):
     parser.add_argument("--rough", type=int, nargs="*", default=[25], help="levels of the rough-fracture cuts (chrepair.damage.cut_rough)")
     parser.add_argument("--open", type=int, nargs="*", default=[25], help="levels of the cuts given to the repair without their caps (a scan with a hole)")
     parser.add_argument("--no-fragments", dest="fragments", action="store_false")
+    parser.add_argument("--holed", action="store_true", help="also the fragment case with two scanner holes in each piece (fragments-holed)")
     parser.add_argument("--depth", type=int, default=7)
     parser.add_argument("--work", default="bench-out", help="folder for the damaged inputs")
     parser.add_argument("--no-speed", dest="speed", action="store_false")

@@ -335,3 +335,45 @@ def fragment_set(V, F, normal, offset, cuts=4, drop=2, share=0.3, seed=0):
             dropped.append(int(k))
             gone += piece
     return [m for k, m in enumerate(meshes) if k not in dropped], [meshes[k] for k in sorted(dropped)]
+
+
+def scan_holes(V, F, count=2, radius=0.015, keep=None, seed=0):
+    """Open ``count`` holes in a mesh where a scanner saw nothing: the faces near random points deleted.
+
+    A structured-light or photogrammetric scan of a piece is closed but for
+    small regions no view reached (an underside, a crevice).  Each hole is
+    the faces whose centroid lies within ``radius`` (bbox diagonals of the
+    mesh) of a centroid drawn at random among the faces that may go.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    count : int
+    radius : float
+    keep : (m,) bool, optional
+        Faces that stay (a piece's break faces, which a scan of the break sees).
+    seed : int
+
+    Returns
+    -------
+    (k, 3) int
+        The faces left, in their order.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> sphere = trimesh.creation.icosphere(3)
+    >>> F = scan_holes(sphere.vertices, sphere.faces, count=1, radius=0.1)
+    >>> 0 < len(sphere.faces) - len(F) < 100
+    True
+    """
+    V, F = np.asarray(V, float), np.asarray(F)
+    C = V[F].mean(axis=1)
+    may_go = np.ones(len(F), bool) if keep is None else ~np.asarray(keep, bool)
+    rng = np.random.default_rng(seed)
+    gone = np.zeros(len(F), bool)
+    r = radius * _mesh.bbox_diagonal(V)
+    for centre in C[rng.choice(np.flatnonzero(may_go), size=count, replace=False)]:
+        gone |= may_go & (np.linalg.norm(C - centre, axis=1) < r)
+    return F[~gone]

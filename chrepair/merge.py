@@ -17,6 +17,8 @@ from the inputs.  Choices, all checked:
   otherwise the run fails with the reason;
 - when every fragment is a closed mesh and they join without gaps, their
   exact union replaces Poisson's smoothed surface (:func:`exact_union`);
+  pieces a scanner left holes in are capped first
+  (:func:`fragments_holes_closed`);
 - one open mesh (a scan with holes, a cut whose cap is missing) has its holes
   capped, its own faces kept exactly (:func:`holes_closed`); Poisson's
   surface only where that fails, with the reason in ``info["exact_reason"]``;
@@ -474,6 +476,87 @@ def united_shells(V, F, source="<array>"):
     return Vu, Fu, {"shells_united": count, "parts_after": len(union.decompose()), "shell_crossings": [crossing, after]}
 
 
+def fragments_holes_closed(fragments):
+    """Each open mesh fragment with its holes capped (:func:`holes_closed`), so the set can be united exactly.
+
+    A scanner leaves holes in each piece where it could not see (an
+    underside, a deep crevice); the pieces are otherwise closed.  Capped,
+    they unite exactly (:func:`exact_union`) and keep their scanned surface,
+    where Poisson's surface would smooth it everywhere.
+
+    Parameters
+    ----------
+    fragments : list of Fragment
+
+    Returns
+    -------
+    capped : list of Fragment or None
+        The fragments, open meshes replaced by their capped copies (closed
+        ones and point clouds as given); None when a piece cannot be capped.
+    caps : list of (m_i,) bool
+        Per fragment, which of its faces a cap added (none for a closed
+        piece or a point cloud).
+    info : dict
+        ``holes_filled``: per capped piece, its holes, open edges and faces
+        added (empty when every piece was closed); ``exact_reason`` when a
+        piece cannot be capped.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> from chrepair.io import Fragment
+    >>> a, b = trimesh.creation.box(), trimesh.creation.box().apply_translation([0.5, 0, 0])
+    >>> capped, caps, info = fragments_holes_closed([Fragment("a.ply", a.vertices, a.faces), Fragment("b.ply", b.vertices, b.faces[2:])])
+    >>> [int(c.sum()) for c in caps], info
+    ([0, 2], {'holes_filled': {'b.ply': {'holes': 1, 'open_edges': 4, 'faces_added': 2}}})
+    """
+    capped, caps, filled_info = [], [], {}
+    for f in fragments:
+        if not f.is_mesh or is_watertight_manifold(f.V, f.F):
+            capped.append(f)
+            caps.append(np.zeros(len(f.F) if f.is_mesh else 0, bool))
+            continue
+        name = Path(f.name).name
+        closed, info = holes_closed(f.V, f.F, name)
+        if closed is None:
+            return None, [], {"exact_reason": info["exact_reason"]}
+        V, F, filled = closed
+        capped.append(dataclasses.replace(f, V=V, F=F))
+        caps.append(filled)
+        filled_info[name] = info["holes_filled"]
+    return capped, caps, ({"holes_filled": filled_info} if filled_info else {})
+
+
+def faces_on_caps(V, F, fragments, caps):
+    """Which faces of a union of capped fragments lie on a cap rather than on a fragment's own surface.
+
+    A face of the union is a piece of one input face, so its centroid lies
+    on that face: it is a cap's when a cap is nearer to the centroid than
+    every face the fragments had of their own.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+        The union.
+    fragments : list of Fragment
+        The capped fragments.
+    caps : list of (m_i,) bool
+        Per fragment, its cap faces (:func:`fragments_holes_closed`).
+
+    Returns
+    -------
+    (m,) bool
+    """
+    meshes = [(f, c) for f, c in zip(fragments, caps) if f.is_mesh]
+    if not any(c.any() for _, c in meshes):
+        return np.zeros(len(F), bool)
+    own = _mesh.concatenate([(f.V, f.F[~c]) for f, c in meshes])
+    cap = _mesh.concatenate([(f.V, f.F[c]) for f, c in meshes if c.any()])
+    centroids = np.asarray(V, float)[np.asarray(F)].mean(axis=1)
+    return _backends.closest_on_surface(*cap, centroids, signed=False)[2] < _backends.closest_on_surface(*own, centroids, signed=False)[2]
+
+
 def _coherently_wound(fragments):
     """The fragments with each mesh's faces wound coherently (:func:`chrepair.mesh.coherent_winding`), and
     ``{"faces_reoriented": {name: count}}`` for those that had faces turned (empty when none had)."""
@@ -506,9 +589,10 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
     points : int
         Number of oriented points sampled from mesh fragments.
     exact : bool
-        When every fragment is a closed mesh and they join without gaps, use
-        their union (:func:`exact_union`) instead of Poisson's surface; one
-        open mesh, its holes filled (:func:`holes_closed`).
+        When every fragment is a closed mesh, or one whose holes can be
+        capped (:func:`fragments_holes_closed`), and they join without gaps,
+        use their union (:func:`exact_union`) instead of Poisson's surface;
+        one open mesh, its holes filled (:func:`holes_closed`).
 
     Returns
     -------
@@ -591,17 +675,26 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
         **reoriented,
         **fill_failed,
     }
+    filled = None
     if exact and not fill_failed:
-        exact_mesh, exact_info = exact_union(fragments, len(keep_comp))
-        info.update(exact_info)
-        if exact_mesh is not None:
-            V, F = exact_mesh
-            info["components"] = int(len(np.unique(_mesh.component_labels(F, len(V))[np.unique(F)])))
+        # pieces a scanner left holes in are capped first, so that they can be united as they are
+        capped, caps, cap_info = fragments_holes_closed(fragments)
+        if capped is None:
+            info.update(exact=False, **cap_info)
+        else:
+            exact_mesh, exact_info = exact_union(capped, len(keep_comp))
+            info.update(exact_info)
+            if exact_mesh is not None:
+                V, F = exact_mesh
+                info["components"] = int(len(np.unique(_mesh.component_labels(F, len(V))[np.unique(F)])))
+                if cap_info:
+                    info.update(cap_info)
+                    filled = faces_on_caps(V, F, capped, caps)
     if not info.get("exact"):
         # Poisson's surface stands for the input: how far it lies from the real surface is what it smoothed
         moved = _backends.closest_on_surface(V, F, P, signed=False)[2]
         info["input_surface_moved"] = {"share": float((moved > SMOOTHED_DISTANCE * diag).mean()),
                                        "p99": float(np.percentile(moved, 99) / diag), "max": float(moved.max() / diag)}
     every_mesh = all(f.is_mesh for f in fragments)
-    return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None, on_break)
+    return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None, on_break, filled)
 

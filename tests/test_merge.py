@@ -258,3 +258,57 @@ def test_an_open_mesh_with_a_non_manifold_edge_is_merged_by_poisson_and_says_why
     F2 = np.r_[F, [[a, b, len(V)]]]
     merged = merge([Fragment("fin", V2, F2)], depth=6, points=20000)
     assert "1 non-manifold edges" in merged.info["exact_reason"] and merged.info["depth"] == 6
+
+
+def _ball_pieces_with_holes():
+    """The overlapping ellipsoid halves of :func:`_ball_pieces`, the left one with two scanner holes on its
+    round side (faces within 0.12 of two points deleted), the right one closed."""
+    from chrepair import damage
+    from chrepair import mesh as M
+
+    left, right, _ = _ball_pieces(-0.002)
+    V, F = left
+    on_break = np.abs(V[F].mean(axis=1)[:, 0]) < 1e-9  # the flat face of the cut
+    F_holed = damage.scan_holes(V, F, count=2, radius=0.12 / M.bbox_diagonal(V), keep=on_break, seed=3)
+    return (V, F_holed), right, (V, F)
+
+
+def test_fragments_with_scanner_holes_are_capped_and_united_exactly():
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.merge import merge
+
+    (V, F), right, (_, F_whole) = _ball_pieces_with_holes()
+    open_edges = M.EdgeTable(F).counts()[0]
+    assert open_edges > 0 and len(M.boundary_loops(F)) == 2
+    merged = merge([Fragment("left.ply", V, F), Fragment("right.ply", *right)], depth=6, points=40000)
+    assert merged.info["exact"], merged.info.get("exact_reason")
+    assert merged.info["holes_filled"] == {"left.ply": {"holes": 2, "open_edges": open_edges, "faces_added": merged.info["holes_filled"]["left.ply"]["faces_added"]}}
+    backends.to_manifold(merged.V, merged.F)
+    # the pieces' own surface is kept: every vertex of the union lies on a piece (the caps add none)
+    real = M.concatenate([(V, F), right])
+    assert backends.closest_on_surface(*real, merged.V, signed=False)[2].max() < 1e-6  # float32 closest points
+    # the faces marked filled are exactly the caps: their area is the deleted faces' (flattened), nothing else
+    _, A = M.face_normals_and_areas(merged.V, merged.F)
+    _, A_whole = M.face_normals_and_areas(V, F_whole)
+    deleted_area = A_whole.sum() - M.surface_area(V, F)
+    assert A[merged.filled].sum() == pytest.approx(deleted_area, rel=0.05)
+    # the holed piece's faces are in the union bit for bit (but where the other piece overlaps it), none marked filled
+    key = lambda Vx, Fx: {tuple(sorted(map(tuple, Vx[f]))) for f in Fx}
+    away = (V[F][:, :, 0] < -0.01).all(axis=1)  # off the break, which the other piece overlaps
+    own, marked, unmarked = key(V, F[away]), key(merged.V, merged.F[merged.filled]), key(merged.V, merged.F[~merged.filled])
+    assert not key(V, F) & marked and own <= unmarked
+    _, _, d_missing = backends.closest_on_surface(V, F_whole, merged.V[merged.F[merged.filled]].mean(axis=1), signed=False)
+    assert d_missing.max() < 0.02  # the caps lie over the holes, near the surface the scanner missed
+    assert "input_surface_moved" not in merged.info  # no Poisson surface stands for the input
+
+
+def test_a_fragment_whose_holes_cannot_be_capped_is_merged_by_poisson_and_named():
+    from chrepair.merge import merge
+
+    (V, F), right, _ = _ball_pieces_with_holes()
+    a, b = F[0][:2]  # a fin on one edge: a non-manifold edge
+    V2, F2 = np.r_[V, [V[a] + V[b]]], np.r_[F, [[a, b, len(V)]]]
+    merged = merge([Fragment("left.ply", V2, F2), Fragment("right.ply", *right)], depth=6, points=40000)
+    assert not merged.info["exact"] and merged.info["exact_reason"].startswith("left.ply: 1 non-manifold edges")
+    assert merged.filled is None and "holes_filled" not in merged.info
