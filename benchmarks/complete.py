@@ -177,7 +177,11 @@ def _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, depth, holed=False)
 
 def repair_facts(report, n_ref, d_ref, V):
     """The verdict, the plane's errors and the validity of the written replica, from a repair's report."""
-    facts = {"verdict": report.verdict.get("verdict", "failed"), "angle": float("nan"), "offset": float("nan"), "valid": False}
+    facts = {"verdict": report.verdict.get("verdict", "failed"), "angle": float("nan"), "offset": float("nan"), "valid": False,
+             # the merge's path, as the refusal benchmark records it, and why the exact one was not taken
+             "merge": "as-is" if report.merge.get("skipped") else "exact" if report.merge.get("exact") else "poisson"}
+    if report.merge.get("exact_reason"):
+        facts["merge_reason"] = report.merge["exact_reason"]
     if report.planes:
         p = report.planes[0]
         facts["angle"], facts["offset"] = plane_errors(np.asarray(p["normal"]), p["offset"], n_ref, d_ref, V)
@@ -243,7 +247,7 @@ def run_complete(args):
                 metrics = evaluate(result, V, F, data["removed"], P, n_ref, d_ref, data["kept_tree"], diag, data["input_mesh"])
                 row = {"mesh": name, "case": case, "method": method, "time": elapsed, **metrics, **facts}
                 rows.append(row)
-                plane = f" plane {facts['angle']:.2f}deg {facts['offset']:.4f} valid {facts['valid']}" if facts else ""
+                plane = f" plane {facts['angle']:.2f}deg {facts['offset']:.4f} valid {facts['valid']} merge {facts['merge']}" if facts else ""
                 print(
                     f"  {name:16s} {case:10s} {method:9s} recovery {row['recovery']:.1%} (raw {row['raw_recovery']:.1%}, restorable {row['restorable']:.1%}) "
                     f"fidelity {row['fidelity']:.1%} strict {row['strict_fidelity']:.1%} invented {row['invented']:.2%} (p99 {row['invented_p99']:.4f}) "

@@ -313,6 +313,20 @@ def _loop_cap(V, loop):
     return ring[_backends.triangulate_polygon(xy)]
 
 
+#: rounds of trimming a hole's rim where its cap crosses the faces there (:func:`holes_closed`)
+RIM_TRIM_ROUNDS = 3
+#: a crossing face within this many rings of a hole's rim is the rim's, which a trim may remove;
+#: one farther away means the mesh crosses itself there, which no cap causes
+RIM_RINGS = 2
+
+
+def _pinched_rim_vertices(F, n):
+    """``(n,) bool``: the vertices two open edges start from (two holes, or a hole's rim with itself, touching there)."""
+    table = _mesh.EdgeTable(F)
+    starts = np.bincount(table.half[(table.count == 1)[table.edge]][:, 0], minlength=n)
+    return starts > 1
+
+
 def holes_closed(V, F, source="<array>"):
     """One open mesh closed by capping its holes, every face of it kept exactly, or None with the reason it cannot be.
 
@@ -322,8 +336,13 @@ def holes_closed(V, F, source="<array>"):
     instead.  Each hole's rim is projected on its best-fit plane and
     triangulated there (manifold3d's ear clipping): a flat-ish cap, as a
     cut leaves, which the mirror image may replace.  The result must be
-    closed and 2-manifold, and cross itself nowhere (a rim that folds over
-    itself in its plane, a cap that cuts through the surface).
+    closed and 2-manifold, and cross itself nowhere.  Where a jagged rim's
+    cap crosses the faces along the rim, those faces are trimmed off the
+    rim and the hole capped again (up to :data:`RIM_TRIM_ROUNDS` times), as
+    a MeshLab user trims a scan's ragged border before filling its holes;
+    a crossing farther from every rim (:data:`RIM_RINGS`) is the mesh's own,
+    and it is not capped.  Where two holes touch at a vertex (or one rim
+    touches itself), the faces at that vertex are trimmed the same way.
 
     Parameters
     ----------
@@ -337,10 +356,11 @@ def holes_closed(V, F, source="<array>"):
     -------
     (V, F, filled) or None
         The closed mesh, wound outwards (the input's faces first, in their
-        order), and which of its faces the caps added.
+        order, less those trimmed off a rim), and which of its faces the caps added.
     info : dict
-        ``holes_filled`` (the holes, their open edges, the faces added), or
-        ``exact_reason`` when it cannot stand for the input.
+        ``holes_filled`` (the holes, their open edges, the faces added and
+        the input's faces trimmed off the rims), or ``exact_reason`` when it
+        cannot stand for the input.
 
     Example
     -------
@@ -349,30 +369,57 @@ def holes_closed(V, F, source="<array>"):
     >>> closed, info = holes_closed(box.vertices, box.faces[2:])  # one side of the box open
     >>> V, F, filled = closed
     >>> len(F), int(filled.sum()), info["holes_filled"]
-    (12, 2, {'holes': 1, 'open_edges': 4, 'faces_added': 2})
+    (12, 2, {'holes': 1, 'open_edges': 4, 'faces_added': 2, 'faces_trimmed': 0})
     """
     open_edges, non_manifold, reversed_faces = _mesh.EdgeTable(F).counts()
     if non_manifold or reversed_faces:
         return None, {"exact_reason": f"{source}: {non_manifold} non-manifold edges, {reversed_faces} edges wound both ways: its holes cannot be capped as they are"}
-    loops = _mesh.boundary_loops(F)
-    if loops is None:
-        return None, {"exact_reason": f"{source}: two holes touch at a vertex: their rims are no separate loops to cap"}
-    caps = [_loop_cap(V, loop) for loop in loops]
-    if any(c is None for c in caps):
-        return None, {"exact_reason": f"{source}: a hole's rim has fewer than three corners"}
-    added = np.concatenate(caps) if caps else np.zeros((0, 3), np.int64)
-    Fc = np.r_[np.asarray(F, np.int64), added]
-    if not is_watertight_manifold(V, Fc):
-        return None, {"exact_reason": f"{source}: capping its {len(loops)} holes did not close it into a 2-manifold"}
-    info = {"holes_filled": {"holes": len(loops), "open_edges": int(open_edges), "faces_added": int(len(added))}}
-    # a mesh that crosses itself is no solid to print or unite (Poisson's surface crosses nowhere);
-    # shells passing through each other are not united here: a scan's many overlapping shells (the
-    # ogre's 44) took 6 s to unite and still crossed
-    crossing = int(_backends.self_intersecting_mask(*_mesh.weld(V, Fc)).sum())
-    if crossing:
-        return None, {"exact_reason": f"{source}: closed by capping its {len(loops)} holes, it has {crossing} self-intersecting faces"}
-    filled = np.r_[np.zeros(len(F), bool), np.ones(len(added), bool)]
-    return (np.asarray(V, float), _mesh.wound_outwards(V, Fc), filled), info
+    F = np.asarray(F, np.int64)
+    holes = None
+    parts = _mesh.part_count(F, len(V))
+    kept = F
+    for trim in range(RIM_TRIM_ROUNDS + 1):
+        loops = _mesh.boundary_loops(kept)
+        if loops is None:
+            pinched = _pinched_rim_vertices(kept, len(V))
+            if trim == RIM_TRIM_ROUNDS or not pinched.any():
+                return None, {"exact_reason": f"{source}: two holes touch at a vertex{' once its rims were trimmed' if trim else ''}: their rims are no separate loops to cap"}
+            kept = kept[~pinched[kept].any(axis=1)]  # the faces at a vertex where two rims meet go: one rim runs past it
+            continue
+        holes = len(loops) if holes is None else holes
+        caps = [_loop_cap(V, loop) for loop in loops]
+        if any(c is None for c in caps):
+            return None, {"exact_reason": f"{source}: a hole's rim has fewer than three corners"}
+        added = np.concatenate(caps) if caps else np.zeros((0, 3), np.int64)
+        Fc = np.r_[kept, added]
+        if not is_watertight_manifold(V, Fc) or (trim and _mesh.part_count(Fc, len(V)) != parts):
+            return None, {"exact_reason": f"{source}: capping its {holes} holes did not close it into a 2-manifold{' of as many parts' if trim else ''}"}
+        # a mesh that crosses itself is no solid to print or unite (Poisson's surface crosses nowhere);
+        # shells passing through each other are not united here: a scan's many overlapping shells (the
+        # ogre's 44) took 6 s to unite and still crossed
+        crossing = _backends.self_intersecting_mask(*_mesh.weld(V, Fc))
+        if not crossing.any():
+            break
+        rim = np.zeros(len(V), bool)
+        rim[np.concatenate(loops)] = True
+        near = rim.copy()
+        near[_mesh.ring_adjacency(kept, len(V), RIM_RINGS)[np.flatnonzero(rim)].indices] = True
+        near_faces = near[kept].all(axis=1)
+        own = crossing[: len(kept)]
+        if trim == RIM_TRIM_ROUNDS or (own & ~near_faces).any():
+            return None, {"exact_reason": f"{source}: closed by capping its {holes} holes, it has {int(crossing.sum())} self-intersecting faces"}
+        # what the caps cross, and the faces at the corners of caps that cross each other, go
+        at_crossing_caps = np.zeros(len(V), bool)
+        at_crossing_caps[added[crossing[len(kept):]].ravel()] = True
+        drop = own | (near_faces & at_crossing_caps[kept].any(axis=1))
+        kept = kept[~drop]
+    filled = np.r_[np.zeros(len(kept), bool), np.ones(len(added), bool)]
+    info = {"holes_filled": {"holes": holes, "open_edges": int(open_edges), "faces_added": int(len(added)), "faces_trimmed": int(len(F) - len(kept))}}
+    V = np.asarray(V, float)
+    if len(kept) < len(F):  # the trimmed faces' own corners are left out
+        used, Fc = np.unique(Fc, return_inverse=True)
+        V, Fc = V[used], Fc.reshape(-1, 3)
+    return (V, _mesh.wound_outwards(V, Fc), filled), info
 
 
 #: more shells, or overlapping pairs of shells' bounding boxes, than this: the crossings are counted on the whole mesh
@@ -508,7 +555,7 @@ def fragments_holes_closed(fragments):
     >>> a, b = trimesh.creation.box(), trimesh.creation.box().apply_translation([0.5, 0, 0])
     >>> capped, caps, info = fragments_holes_closed([Fragment("a.ply", a.vertices, a.faces), Fragment("b.ply", b.vertices, b.faces[2:])])
     >>> [int(c.sum()) for c in caps], info
-    ([0, 2], {'holes_filled': {'b.ply': {'holes': 1, 'open_edges': 4, 'faces_added': 2}}})
+    ([0, 2], {'holes_filled': {'b.ply': {'holes': 1, 'open_edges': 4, 'faces_added': 2, 'faces_trimmed': 0}}})
     """
     capped, caps, filled_info = [], [], {}
     for f in fragments:

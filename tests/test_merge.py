@@ -283,7 +283,7 @@ def test_fragments_with_scanner_holes_are_capped_and_united_exactly():
     assert open_edges > 0 and len(M.boundary_loops(F)) == 2
     merged = merge([Fragment("left.ply", V, F), Fragment("right.ply", *right)], depth=6, points=40000)
     assert merged.info["exact"], merged.info.get("exact_reason")
-    assert merged.info["holes_filled"] == {"left.ply": {"holes": 2, "open_edges": open_edges, "faces_added": merged.info["holes_filled"]["left.ply"]["faces_added"]}}
+    assert merged.info["holes_filled"] == {"left.ply": {"holes": 2, "open_edges": open_edges, "faces_added": merged.info["holes_filled"]["left.ply"]["faces_added"], "faces_trimmed": 0}}
     backends.to_manifold(merged.V, merged.F)
     # the pieces' own surface is kept: every vertex of the union lies on a piece (the caps add none)
     real = M.concatenate([(V, F), right])
@@ -312,3 +312,33 @@ def test_a_fragment_whose_holes_cannot_be_capped_is_merged_by_poisson_and_named(
     merged = merge([Fragment("left.ply", V2, F2), Fragment("right.ply", *right)], depth=6, points=40000)
     assert not merged.info["exact"] and merged.info["exact_reason"].startswith("left.ply: 1 non-manifold edges")
     assert merged.filled is None and "holes_filled" not in merged.info
+
+
+def test_a_jagged_rim_whose_cap_crosses_it_is_trimmed_and_capped_again(mesh_path, reference_planes, monkeypatch, tmp_path):
+    # homer's second piece of the completion benchmark's holed fragment set: the flat cap over one of
+    # its scanner holes crosses faces along the hole's jagged rim; trimmed off, the hole is capped cleanly
+    from chrepair import backends, damage
+    from chrepair import merge as merge_module
+    from chrepair import mesh as M
+    from chrepair.io import load_mesh
+
+    V, F = load_mesh(mesh_path("homer.obj"))
+    ref = reference_planes["homer.obj"]
+    pieces, _ = damage.fragment_case(V, F, np.asarray(ref["normal"]), ref["offset"])
+    Vp, Fp = pieces[1]
+    Fh = damage.scan_holes(Vp, Fp, count=2, radius=0.015 * M.bbox_diagonal(V) / M.bbox_diagonal(Vp), keep=damage.break_surface(V, F, Vp, Fp), seed=1)
+    path = tmp_path / "piece-1.ply"  # written and read back as the benchmark's piece (float32, welded)
+    trimesh.Trimesh(Vp, Fh, process=False).export(path)
+    Vp, Fh = load_mesh(path)
+    monkeypatch.setattr(merge_module, "RIM_TRIM_ROUNDS", 0)
+    closed, info = merge_module.holes_closed(Vp, Fh, "piece-1.ply")
+    assert closed is None and "self-intersecting faces" in info["exact_reason"]
+    monkeypatch.undo()
+    (Vc, Fc, filled), info = merge_module.holes_closed(Vp, Fh, "piece-1.ply")
+    trimmed = info["holes_filled"]["faces_trimmed"]
+    assert 0 < trimmed < 50 and len(Fc) - filled.sum() == len(Fh) - trimmed
+    backends.to_manifold(Vc, Fc)
+    assert not backends.self_intersecting_mask(*M.weld(Vc, Fc)).any()
+    # what was kept is the scan's own faces, bit for bit
+    key = lambda Vx, Fx: {tuple(sorted(map(tuple, Vx[f]))) for f in Fx}
+    assert key(Vc, Fc[~filled]) <= key(Vp, Fh)

@@ -435,6 +435,34 @@ def test_an_open_scan_keeps_its_own_surface_and_is_restored_over_its_hole(mesh_p
     assert len(lost) > 500 and (d <= 0.01 * diag).mean() > 0.9
 
 
+def test_fragments_with_scanner_holes_keep_their_surface_and_give_the_samples_replica(sample_run, tmp_path):
+    # the sample's pieces each with three holes where a scanner saw nothing (off the breaks): they are
+    # capped and united exactly, not made again by Poisson, and the replica is the closed pieces' one
+    out, base = sample_run
+    folder = tmp_path / "holed"
+    folder.mkdir()
+    pieces = [load_mesh(path) for path in sorted(SAMPLE.glob("*.ply"))]
+    Vall, Fall = M.concatenate(pieces)
+    for k, (path, (V, F)) in enumerate(zip(sorted(SAMPLE.glob("*.ply")), pieces)):
+        others = M.concatenate([p for j, p in enumerate(pieces) if j != k])
+        _, _, d = backends.closest_on_surface(*others, V[F].mean(axis=1), signed=False)
+        on_break = d < 1e-3 * M.bbox_diagonal(Vall)  # the faces another piece covers
+        trimesh.Trimesh(V, damage.scan_holes(V, F, count=3, radius=0.02, keep=on_break, seed=k), process=False).export(folder / path.name)
+    report = repair([folder], tmp_path / "out", RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    assert report.merge["exact"] is True
+    assert len(report.merge["holes_filled"]) == 3 and "input_surface_moved" not in report.merge
+    assert report.volumes["merged"] == pytest.approx(base.volumes["merged"], rel=2e-3)  # the caps' flats lose a little
+    assert report.volumes["replica"] == pytest.approx(base.volumes["replica"], rel=2e-3)
+    # as much of the pieces' own surface lies on the replica (within 1e-5 of the diagonal) as of the
+    # closed pieces' on theirs (the rest: the breaks the union removes, the seams); Poisson's: 4 %
+    tol = 1e-5 * M.bbox_diagonal(Vall)
+    Vh, Fh = M.concatenate([load_mesh(path) for path in sorted(folder.glob("*.ply"))])
+    share, _ = _surface_share_within(Vh, Fh, *load_mesh(tmp_path / "out" / "replica.ply"), tol)
+    closed_share, _ = _surface_share_within(Vall, Fall, *load_mesh(out / "replica.ply"), tol)
+    assert closed_share > 0.6 and share > closed_share - 0.01
+
+
 def test_a_broken_half_whose_shells_cross_is_printable(mesh_path, tmp_path, reference_planes):
     # the cow's 25 % broken half: two closed shells passing through each other (the severed tip of
     # the tail reaches into the body); the seams of the mirror image over them crossed at 439 faces
