@@ -156,7 +156,7 @@ def _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, depth, holed=False)
     """Four pieces, one dropped (:func:`chrepair.damage.fragment_case`): the input folder, the ground truth, Poisson's merge.
 
     ``holed``: each piece given with two holes where a scanner saw nothing
-    (:func:`chrepair.damage.scan_holes`, 1.5 % of the diagonal across, on
+    (:func:`chrepair.damage.scan_holes`, of radius 1.5 % of the diagonal, on
     the object's surface, not on the break)."""
     diag = _mesh.bbox_diagonal(V)
     pieces, (Vd, Fd) = damage.fragment_case(V, F, n_ref, d_ref)
