@@ -30,8 +30,9 @@ the input lacks:
   fitted on the mirrored surface around it that lies on original surface,
   moves it onto the object where the missing part begins;
 - each remaining piece is split by a grid into patches, and each patch gives
-  a convex hull of its vertices, their closest points on ``O``, and the
-  invented faces of ``O`` it covers; ``K`` is the union of those hulls, each
+  a convex hull of its vertices, their closest points on ``O``, the
+  invented faces of ``O`` it covers and the break faces that look out onto
+  the piece (``BREAK_REACH``); ``K`` is the union of those hulls, each
   grown a little so that neighbours overlap (one hull per piece would reach
   across concave parts of the object and replace original surface there).
 
@@ -214,6 +215,10 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     hulls, regions = [], []
     O_normals = ring_faces = None
     invented_idx, invented_labels = _mesh.face_components(O_F, invented_O)
+    break_idx = np.flatnonzero(replaceable_O & ~invented_O)
+    if len(break_idx):
+        break_normals = _mesh.face_normals_and_areas(O_V, O_F[break_idx])[0]
+        break_centroids = O_V[O_F[break_idx]].mean(axis=1)
     for lab in np.unique(labels):
         faces = idx[labels == lab]
         area = float(R_areas[faces].sum())
@@ -233,7 +238,14 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
             ring_faces = ~over_replaceable & ~rim
         T, model = seat_piece(O_V, O_F, R_V, R_F, faces, d_real_R, ring_faces, tau, 2.0 * min_height, surface, O_normals, ~replaceable_O) if seat else (np.eye(4), None)
         piece_V = R_V if model is None else apply_transform(R_V, T)
-        piece_hulls = _patch_hulls(surface, O_V, O_F, piece_V, R_F, faces, overlap, patch_size, _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels))
+        covered = _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels)
+        if len(break_idx) and BREAK_REACH:
+            # a break face looking out onto the piece bounds the lost part: without it a hull spans only
+            # the piece and its closest points, which on a deep break wall (a fragment's side) leave a
+            # crevice between the restored surface and the wall
+            t, _ = _backends.first_hits(piece_V, R_F[faces], break_centroids + 1e-6 * tau * break_normals, break_normals)
+            covered = np.union1d(covered, break_idx[np.isfinite(t) & (t <= BREAK_REACH * tau)])
+        piece_hulls = _patch_hulls(surface, O_V, O_F, piece_V, R_F, faces, overlap, patch_size, covered)
         if not piece_hulls:
             continue
         hulls += piece_hulls
@@ -245,6 +257,9 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     return hulls, regions
 
 
+#: a break face (replaceable, not invented) that looks out onto a piece of evidence within this many
+#: ``tau`` along its normal joins the piece's hulls: the space between them is the lost part (0: off)
+BREAK_REACH = 10.0
 #: bounds of a piece's seating correction: its rotation (degrees) and the
 #: shift of its ring's centre (``tau`` s)
 SEAT_MAX_DEG = 3.0
