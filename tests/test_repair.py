@@ -58,6 +58,12 @@ def test_sample_replica_restores_the_missing_piece(sample_run, mesh_path):
     assert replica_share > 0.97 and input_share < 0.93
     assert replica_mean < 0.3 * input_mean
     assert abs(report.volumes["replica"] - trimesh.Trimesh(Vc, Fc).volume) < 0.02 * trimesh.Trimesh(Vc, Fc).volume
+    # no crevice is left between the restored surface and the break walls of the pieces around the
+    # lost one: no part of the replica lies deep inside the complete object (with the walls left out
+    # of the hulls, 3.8 % of its surface lay more than 1 % of the diagonal inside, up to 7 %)
+    P, _, _ = M.sample_surface(Vr, Fr, 30000, seed=1)
+    _, _, depth = backends.closest_on_surface(Vc, Fc, P, signed=True)
+    assert (depth < -0.01 * diag).mean() < 0.002 and depth.min() > -0.03 * diag
 
 
 def test_a_fragment_sets_break_faces_are_no_evidence_for_or_against_a_plane(sample_run, reference_planes, mesh_path):
