@@ -322,9 +322,7 @@ RIM_RINGS = 2
 
 def _pinched_rim_vertices(F, n):
     """``(n,) bool``: the vertices two open edges start from (two holes, or a hole's rim with itself, touching there)."""
-    table = _mesh.EdgeTable(F)
-    starts = np.bincount(table.half[(table.count == 1)[table.edge]][:, 0], minlength=n)
-    return starts > 1
+    return np.bincount(_mesh.open_half_edges(F)[:, 0], minlength=n) > 1
 
 
 def holes_closed(V, F, source="<array>"):

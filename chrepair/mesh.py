@@ -313,6 +313,18 @@ class EdgeTable:
         return int((self.count == 1).sum()), int((self.count > 2).sum()), int(len(bad_faces))
 
 
+def open_half_edges(F):
+    """The half-edges ``(a, b)`` of the edges only one face has (the rims of the holes), ``(k, 2) int``.
+
+    Example
+    -------
+    >>> sorted(open_half_edges(np.array([[0, 1, 2], [0, 2, 3]])).tolist())  # a quad of two triangles
+    [[0, 1], [1, 2], [2, 3], [3, 0]]
+    """
+    table = EdgeTable(F)
+    return table.half[(table.count == 1)[table.edge]]
+
+
 def boundary_loops(F):
     """The holes' rims of a mesh: each a loop of vertices in the order its faces run its open edges.
 
@@ -334,8 +346,7 @@ def boundary_loops(F):
     >>> [loop.tolist() for loop in loops]
     [[0, 1, 2, 3]]
     """
-    table = EdgeTable(F)
-    half = table.half[(table.count == 1)[table.edge]]
+    half = open_half_edges(F)
     if len(half) == 0:
         return []
     if len(np.unique(half[:, 0])) < len(half):
