@@ -324,7 +324,7 @@ def main(argv=None):
     parser.add_argument("--open", type=int, nargs="*", default=[25], help="levels of the cuts given to the repair without their caps (a scan with a hole)")
     parser.add_argument("--no-fragments", dest="fragments", action="store_false")
     parser.add_argument("--holed", action="store_true", help="also the fragment case with two scanner holes in each piece (fragments-holed)")
-    parser.add_argument("--depth", type=int, default=7)
+    parser.add_argument("--depth", type=int, help="Poisson octree depth (default: the repair's, chrepair.merge.poisson_depth)")
     parser.add_argument("--work", default="bench-out", help="folder for the damaged inputs")
     parser.add_argument("--no-speed", dest="speed", action="store_false")
     parser.add_argument("--out", help="write all rows as JSON here")

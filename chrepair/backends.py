@@ -139,6 +139,29 @@ def decimate(V, F, reduction):
     return _mesh.clean(Vd.astype(np.float64), Fd.astype(np.int64))
 
 
+def decimate_preserving(V, F, faces):
+    """``(V, F)`` decimated to about ``faces`` faces by MeshLab's quadric edge collapse, no collapse
+    allowed to turn a face over or change the topology (``preservenormal``, ``preservetopology``),
+    then :func:`chrepair.mesh.clean`.
+
+    Slower than :func:`decimate` (about 2 s against 0.2 s at 190k faces), but
+    a collapse that would fold a face is refused, so a surface that crossed
+    itself nowhere seldom does afterwards (fast-simplification's result of a
+    depth-8 Poisson surface crossed itself at 2--10 faces).
+
+    Example
+    -------
+    >>> import trimesh
+    >>> s = trimesh.creation.icosphere(subdivisions=4)
+    >>> V, F = decimate_preserving(s.vertices, s.faces, 1280)
+    >>> len(F)
+    1280
+    """
+    ms = to_pymeshlab(V, F)
+    ms.meshing_decimation_quadric_edge_collapse(targetfacenum=int(faces), preservetopology=True, preservenormal=True)
+    return _mesh.clean(*from_pymeshlab(ms))
+
+
 class SurfaceQueries:
     """Closest points, inside tests and ray hits on one surface, its open3d scene built once.
 

@@ -285,7 +285,7 @@ def _run(args):
 def _add_repair_options(r):
     r.add_argument("--planes", type=_planes_arg, default="best", help="best (default), all, or N heaviest")
     r.add_argument("--plane", type=_plane_arg, help="use this plane nx,ny,nz,d instead of detecting")
-    r.add_argument("--depth", type=int, default=7, help="Poisson octree depth (default 7, see docs/benchmarks.md)")
+    r.add_argument("--depth", type=int, help="Poisson octree depth (default: 7, or 8 for a scan whose edges are finer than half a depth-7 cell; docs/repair.md §2)")
     r.add_argument("--force-merge", action="store_true", help="run Poisson even on a single watertight mesh or one open mesh whose holes could be filled")
     r.add_argument("--keep-fracture", action="store_true", help="keep fracture faces of fragments for Poisson")
     r.add_argument("--units", default="mm", choices=["mm", "cm", "m", "in"], help="units of the input (outputs are mm)")

@@ -616,14 +616,102 @@ def _coherently_wound(fragments):
     return out, ({"faces_reoriented": turned} if turned else {})
 
 
-def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.03, points=200000, exact=True):
+#: Poisson's octree depth when none is given, and the finer one for inputs that sample more detail than its cell holds
+DEFAULT_DEPTH = 7
+FINE_DEPTH = 8
+#: an octree cell (the bounding box's longest side over 2**depth) wider than this many of the input's
+#: median edges (point clouds: median spacings) smooths away detail the input has
+CELL_EDGES = 2.0
+
+
+def input_spacing(fragments):
+    """The input's resolution: the median edge length of its meshes' faces, or the median
+    nearest-neighbour spacing of a point cloud's points (of all fragments together).
+
+    Example
+    -------
+    >>> import trimesh
+    >>> from chrepair.io import Fragment
+    >>> box = trimesh.creation.box()  # a unit cube's edges: 12 of length 1, 6 diagonals
+    >>> input_spacing([Fragment("box", box.vertices, box.faces)])
+    1.0
+    """
+    lengths = []
+    for frag in fragments:
+        if frag.is_mesh:
+            F = np.asarray(frag.F)
+            lengths.append(np.linalg.norm(frag.V[F] - frag.V[np.roll(F, 1, axis=1)], axis=2).ravel())
+        elif len(frag.V) > 1:
+            lengths.append(cKDTree(frag.V).query(frag.V, k=2)[0][:, 1])
+    lengths = np.concatenate(lengths) if lengths else np.zeros(0)
+    lengths = lengths[lengths > 0]
+    return float(np.median(lengths)) if len(lengths) else 0.0
+
+
+def poisson_depth(fragments):
+    """The octree depth for Poisson's surface: :data:`DEFAULT_DEPTH`, or :data:`FINE_DEPTH` when a cell at
+    the default depth is wider than :data:`CELL_EDGES` of the input's spacing (:func:`input_spacing`).
+
+    A scan finer than the default cell keeps detail that Poisson at that depth
+    smooths away (the ogre, 124k faces: a cell 2.9 of its median edges wide,
+    12 % of its surface moved by more than 0.25 % of the diagonal at depth 7,
+    4 % at depth 8).  Depth 8 costs about 2.5x the merge's time (its surface
+    is then decimated to the default depth's face count), so coarser inputs
+    (every other shared mesh: 0.15--1.4 edges per cell) keep the default;
+    depth 9 is left to ``--depth``.
+
+    Example
+    -------
+    >>> from chrepair.io import Fragment
+    >>> def square(n):  # a point cloud on a unit square, n x n points
+    ...     u, v = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
+    ...     return Fragment("square", np.c_[u.ravel(), v.ravel(), np.zeros(n * n)])
+    >>> poisson_depth([square(100)]), poisson_depth([square(400)])  # a cell of 1/128 against spacings of 1/99 and 1/399
+    (7, 8)
+    """
+    all_V = np.concatenate([f.V for f in fragments])
+    longest = float((all_V.max(axis=0) - all_V.min(axis=0)).max())
+    spacing = input_spacing(fragments)
+    if spacing <= 0.0 or longest / 2.0**DEFAULT_DEPTH <= CELL_EDGES * spacing:
+        return DEFAULT_DEPTH
+    return FINE_DEPTH
+
+
+def _as_dense_as_default(V, F, depth):
+    """Poisson's surface at a depth above :data:`DEFAULT_DEPTH` decimated to the faces the default depth
+    gives (a quarter per level: the octree's cells halve), where the result stays closed, 2-manifold
+    and free of crossings.
+
+    The finer depth is chosen for its more accurate surface, not for more
+    faces, and every later stage's cost follows the face count: on the
+    ogre the depth-8 surface's 193k faces decimated to 48k keep the same
+    share of the scan within 0.25 % of the diagonal (95.8 %).
+
+    Returns
+    -------
+    V, F : arrays
+    decimated : dict
+        ``faces_before``, ``faces`` and, when it was kept as it was, ``kept_because``.
+    """
+    target = int(np.ceil(len(F) / 4.0 ** (depth - DEFAULT_DEPTH)))
+    record = {"faces_before": int(len(F)), "faces": int(len(F))}
+    Vd, Fd = _backends.decimate_preserving(V, F, target)
+    if not is_watertight_manifold(Vd, Fd):
+        return V, F, record | {"kept_because": "decimated, it was not closed and 2-manifold"}
+    if _backends.self_intersecting_mask(Vd, Fd).any():
+        return V, F, record | {"kept_because": "decimated, it crossed itself"}
+    return Vd, Fd, record | {"faces": int(len(Fd))}
+
+
+def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=0.03, points=200000, exact=True):
     """Merge fragments into one watertight, 2-manifold mesh.
 
     Parameters
     ----------
     fragments : list of Fragment
-    depth : int
-        Poisson octree depth (the paper used 6 and 10; see docs/benchmarks.md).
+    depth : int, optional
+        Poisson octree depth (the paper used 6 and 10; see docs/benchmarks.md);
+        None: :func:`poisson_depth` of the input.
     force : bool
         Reconstruct even a single watertight mesh (otherwise it is kept exact).
     drop_fracture : bool
@@ -677,6 +765,8 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
             fill_failed = fill_info  # Poisson's surface then, and the report says why
     # point clouds without normals get estimated ones, on copies: the caller's fragments stay as given
     fragments, reoriented = _oriented_clouds(fragments)
+    depth_given = depth is not None
+    depth = int(depth) if depth_given else poisson_depth(fragments)
     masks = fracture_faces(fragments, 0.005 * diag) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)
     dropped = sum(int(m.sum()) for m in masks if m is not None)
     P, N, on_break, surfaces = _oriented_points(fragments, masks, points)
@@ -710,6 +800,7 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
             raise MergeError("Poisson reconstruction is not closed and 2-manifold, and MeshLab's repair did not fix it (manifold3d rejected it)")
     info = {
         "depth": int(depth),
+        "depth_chosen": "given" if depth_given else "from the input's spacing",
         "points": int(len(P)),
         "fracture_faces_dropped": int(dropped),
         "blobs_removed": removed,
@@ -735,6 +826,8 @@ def merge(fragments, depth=8, force=False, drop_fracture=True, blob_distance=0.0
                 if cap_info:
                     info.update(cap_info)
                     filled = faces_on_caps(V, F, capped, caps)
+    if not info.get("exact") and not depth_given and depth > DEFAULT_DEPTH:
+        V, F, info["decimated"] = _as_dense_as_default(V, F, depth)
     if not info.get("exact"):
         # Poisson's surface stands for the input: how far it lies from the real surface is what it smoothed
         moved = _backends.closest_on_surface(V, F, P, signed=False)[2]

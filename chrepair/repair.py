@@ -67,8 +67,9 @@ class RepairOptions:
         ``"best"``, ``"all"`` or the number of heaviest planes to use.
     plane : tuple of 4 floats, optional
         Use this plane ``(nx, ny, nz, d)`` instead of detecting one.
-    depth : int
-        Poisson octree depth.
+    depth : int, optional
+        Poisson octree depth; None: 7, or 8 for an input finer than that
+        depth's cells (:func:`chrepair.merge.poisson_depth`).
     force_merge : bool
         Reconstruct even a single watertight input.
     drop_fracture : bool
@@ -103,7 +104,7 @@ class RepairOptions:
 
     planes: object = "best"
     plane: object = None
-    depth: int = 7
+    depth: object = None
     force_merge: bool = False
     drop_fracture: bool = True
     units: str = "mm"

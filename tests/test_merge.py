@@ -342,3 +342,28 @@ def test_a_jagged_rim_whose_cap_crosses_it_is_trimmed_and_capped_again(mesh_path
     # what was kept is the scan's own faces, bit for bit
     key = lambda Vx, Fx: {tuple(sorted(map(tuple, Vx[f]))) for f in Fx}
     assert key(Vc, Fc[~filled]) <= key(Vp, Fh)
+
+
+def test_a_scan_finer_than_the_default_octree_is_merged_at_the_finer_depth_and_keeps_more_of_its_surface(mesh_path):
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.io import load_mesh
+    from chrepair.merge import DEFAULT_DEPTH, FINE_DEPTH, SMOOTHED_DISTANCE, merge
+
+    # the ogre crosses itself once its holes are capped, so Poisson's surface stands for it
+    V, F = load_mesh(mesh_path("ogre.obj"))
+    fine = merge([Fragment("ogre.obj", V, F)])
+    assert fine.info["depth"] == FINE_DEPTH and fine.info["depth_chosen"] == "from the input's spacing"
+    # decimated to the default depth's density (a quarter), still a closed 2-manifold crossing itself nowhere
+    decimated = fine.info["decimated"]
+    assert "kept_because" not in decimated and len(fine.F) == decimated["faces"] <= 1.01 * decimated["faces_before"] / 4
+    backends.to_manifold(fine.V, fine.F)
+    assert not backends.self_intersecting_mask(fine.V, fine.F).any()
+    coarse = merge([Fragment("ogre.obj", V, F)], depth=DEFAULT_DEPTH, exact=False)
+    assert coarse.info["depth_chosen"] == "given" and "decimated" not in coarse.info
+    # the scan's own samples, measured the same way for both
+    P, _, _ = M.sample_surface(V, F, 20000, seed=3)
+    diag = M.bbox_diagonal(V)
+    moved = [(backends.closest_on_surface(m.V, m.F, P, signed=False)[2] > SMOOTHED_DISTANCE * diag).mean() for m in (fine, coarse)]
+    assert moved[0] < 0.06 and moved[1] > 0.10, moved
+
