@@ -13,6 +13,9 @@ from the inputs.  Choices, all checked:
   components that lie far from every input point (spurious blobs) are removed.
   The largest-component rule is never used: with a middle piece missing, real
   parts of the object are disconnected;
+- the octree depth follows the input's resolution: 7, or 8 for a scan whose
+  edges are finer than half a depth-7 cell, that surface then decimated to
+  depth 7's face count (:func:`poisson_depth`);
 - the result is checked to be closed and 2-manifold (manifold3d accepts it);
   otherwise the run fails with the reason;
 - when every fragment is a closed mesh and they join without gaps, their
