@@ -25,7 +25,12 @@ samples of the complete mesh:
 - fidelity: share of the kept surface within 1 % of the result, and strictly
   within 0.25 %;
 - Chamfer (mean of the two mean distances) and Hausdorff distance between the
-  result and the complete mesh, over the diagonal; time.
+  result and the complete mesh, over the diagonal; time;
+- invented: the share of the result's surface that was added and lies more
+  than 1 % of the diagonal outside the complete mesh, with its p99; beside it
+  the *mirror floor*, the same of an ideal mirror restoration with the
+  reference plane (:func:`mirror_floor`): what the object's own asymmetry
+  makes any mirror invent.
 """
 import argparse
 import json
@@ -94,6 +99,53 @@ def evaluate(result, V, F, removed_mask, P, n_ref, d_ref, kept_tree, diag, input
         "chamfer": float(0.5 * (d_gt_to_res.mean() + d_res_to_gt.mean()) / diag),
         "hausdorff": float(max(d_gt_to_res.max(), d_res_to_gt.max()) / diag),
     }
+
+
+def mirror_floor(V, F, P, removed_mask, n_ref, d_ref, diag, input_mesh):
+    """The invented share and p99 of an ideal mirror restoration: the object's own asymmetry.
+
+    The ideal restoration replaces each removed sample of the complete mesh
+    by the reflection, across the reference plane, of the kept surface that
+    lands there: the input's kept surface plus ``reflect(P[j])`` for every
+    kept sample ``j`` whose reflection's nearest complete sample was removed.
+    Where the object is not exactly symmetric, that reflection lies off the
+    true surface; the share of the ideal replica that is added (farther than
+    1 % of the diagonal from ``input_mesh``) and lies more than 1 % of the
+    diagonal outside the complete mesh is what no mirror can avoid inventing.
+    Counts of area-uniform samples stand for areas.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+        The complete mesh.
+    P : (k, 3) float
+        Area-uniform samples of it.
+    removed_mask : (k,) bool
+        The samples the damage removed.
+    n_ref : (3,) float
+    d_ref : float
+        The reference plane.
+    diag : float
+    input_mesh : tuple of (n, 3) float, (m, 3) int
+        The damaged input.
+
+    Returns
+    -------
+    share, p99 : float, float
+        As ``invented`` and ``invented_p99`` of :func:`evaluate`; 0 and 0 when nothing is restored.
+    """
+    kept = ~removed_mask
+    mirrored = reflect_points(P[kept], n_ref, d_ref)
+    lands_removed = removed_mask[cKDTree(P).query(mirrored)[1]]
+    restored = mirrored[lands_removed]
+    if not len(restored):
+        return 0.0, 0.0
+    outside = _backends.closest_on_surface(V, F, restored, signed=True)[2]
+    added = _backends.closest_on_surface(*input_mesh, restored, signed=False)[2] > 0.01 * diag
+    share = float((added & (outside > 0.01 * diag)).sum() / (kept.sum() + len(restored)))
+    p99 = float(np.percentile(outside[added], 99) / diag) if added.any() else 0.0
+    return share, p99
 
 
 def whole_union(V, F, plane):
@@ -239,18 +291,22 @@ def run_complete(args):
                 data = _cut_case(V, F, name, case, level, n_ref, P, dense, work, args.depth, rough=case.startswith("rough"), open_input=case.startswith("open"))
             else:
                 data = _fragment_case(V, F, name, n_ref, d_ref, P, dense, work, args.depth, holed=case == "fragments-holed")
+            floor, floor_p99 = mirror_floor(V, F, P, data["removed"], n_ref, d_ref, diag, data["input_mesh"])
             for method, result, elapsed, facts in _methods(data, name, case, args.depth, n_ref, d_ref, V):
                 if result is None:
                     if method == "chrepair":
-                        rows.append({"mesh": name, "case": case, "method": method, "time": elapsed, **facts})
+                        rows.append({"mesh": name, "case": case, "method": method, "time": elapsed, **facts,
+                                     "invented_floor": floor, "invented_floor_p99": floor_p99})
                     continue
                 metrics = evaluate(result, V, F, data["removed"], P, n_ref, d_ref, data["kept_tree"], diag, data["input_mesh"])
-                row = {"mesh": name, "case": case, "method": method, "time": elapsed, **metrics, **facts}
+                row = {"mesh": name, "case": case, "method": method, "time": elapsed, **metrics, **facts,
+                       "invented_floor": floor, "invented_floor_p99": floor_p99}
                 rows.append(row)
                 plane = f" plane {facts['angle']:.2f}deg {facts['offset']:.4f} valid {facts['valid']} merge {facts['merge']}" if facts else ""
                 print(
                     f"  {name:16s} {case:10s} {method:9s} recovery {row['recovery']:.1%} (raw {row['raw_recovery']:.1%}, restorable {row['restorable']:.1%}) "
-                    f"fidelity {row['fidelity']:.1%} strict {row['strict_fidelity']:.1%} invented {row['invented']:.2%} (p99 {row['invented_p99']:.4f}) "
+                    f"fidelity {row['fidelity']:.1%} strict {row['strict_fidelity']:.1%} invented {row['invented']:.2%} (p99 {row['invented_p99']:.4f}; "
+                    f"mirror floor {floor:.2%}, p99 {floor_p99:.4f}) "
                     f"chamfer {row['chamfer']:.4f} hausdorff {row['hausdorff']:.3f}{plane} {elapsed:5.1f}s",
                     flush=True,
                 )
@@ -264,16 +320,23 @@ def run_complete(args):
 
 def print_cases(rows):
     """One line per chrepair case: the verdict, the issue's completion metrics and the plane's errors."""
-    print("\n| mesh | case | verdict | recovery | fidelity | strict fidelity | invented | invented p99 | plane angle (deg) | offset (diag) | valid |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("\n| mesh | case | verdict | recovery | fidelity | strict fidelity | invented | invented p99 | mirror floor | floor p99 | plane angle (deg) | offset (diag) | valid |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         if r["method"] != "chrepair":
             continue
         if "recovery" not in r:
-            print(f"| {r['mesh']} | {r['case']} | {r['verdict']} | | | | | | {r.get('angle', float('nan')):.2f} | {r.get('offset', float('nan')):.4f} | |")
+            print(f"| {r['mesh']} | {r['case']} | {r['verdict']} | | | | | | {_floor(r)} | {r.get('angle', float('nan')):.2f} | {r.get('offset', float('nan')):.4f} | |")
             continue
         print(f"| {r['mesh']} | {r['case']} | {r['verdict']} | {r['recovery']:.1%} | {r['fidelity']:.1%} | {r['strict_fidelity']:.1%} | {r['invented']:.2%} "
-              f"| {r['invented_p99']:.4f} | {r['angle']:.2f} | {r['offset']:.4f} | {'yes' if r['valid'] else 'no'} |")
+              f"| {r['invented_p99']:.4f} | {_floor(r)} | {r['angle']:.2f} | {r['offset']:.4f} | {'yes' if r['valid'] else 'no'} |")
+
+
+def _floor(row):
+    """The mirror floor's two cells (rows written before it was measured have none)."""
+    if "invented_floor" not in row:
+        return " | "
+    return f"{row['invented_floor']:.2%} | {row['invented_floor_p99']:.4f}"
 
 
 def print_table(rows):
