@@ -245,7 +245,8 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
             # crevice between the restored surface and the wall
             t, _ = _backends.first_hits(piece_V, R_F[faces], break_centroids + 1e-6 * tau * break_normals, break_normals)
             covered = np.union1d(covered, break_idx[np.isfinite(t) & (t <= BREAK_REACH * tau)])
-        piece_hulls = _patch_hulls(surface, O_V, O_F, piece_V, R_F, faces, overlap, patch_size, covered)
+        piece_hulls = _patch_hulls(surface, O_V, O_F, piece_V, R_F, faces[~bulging_over_original(faces, over_replaceable, d_real_R, min_height)],
+                                   overlap, patch_size, covered)
         if not piece_hulls:
             continue
         hulls += piece_hulls
@@ -447,6 +448,41 @@ def _rotation(w):
     k = w / theta
     K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
     return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
+
+
+def bulging_over_original(faces, over_replaceable, height, min_height):
+    """Which faces of a seated piece are its edge bulging over original surface, not what fills the missing part.
+
+    Where the object is only approximately symmetric, a piece of the mirror
+    image that fills a missing part runs on past the break, a little above
+    the real surface beside it (an ear posed a little differently on the
+    other side).  Those faces -- over original surface (neither their
+    closest point of ``O`` nor the point beneath them on a replaceable face)
+    and lower than ``min_height`` above the data, as a piece of the object's
+    asymmetry is -- are left out of the piece's hulls, so the replica keeps
+    the real surface there.  A piece with nothing else is kept whole.
+
+    Parameters
+    ----------
+    faces : (k,) int
+        The piece's faces of ``R``.
+    over_replaceable : (l,) bool
+        Per face of ``R``: over a replaceable face of ``O``.
+    height : (l,) float
+        Per face of ``R``: distance of its centroid to the nearest real input point.
+    min_height : float
+
+    Returns
+    -------
+    (k,) bool
+
+    Example
+    -------
+    >>> bulging_over_original(np.array([0, 1, 2]), np.array([True, False, False]), np.array([0.5, 0.01, 0.5]), 0.03).tolist()
+    [False, True, False]
+    """
+    bulging = ~over_replaceable[faces] & (height[faces] < min_height)
+    return bulging if not bulging.all() else np.zeros(len(faces), bool)
 
 
 def _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels):

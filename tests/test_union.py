@@ -226,3 +226,43 @@ def test_a_deep_dent_is_restored_whole():
     assert M.signed_volume(V, F) == pytest.approx(body.volume(), rel=1e-5)
     # exactly symmetric: the mirror image is not moved
     assert region.seat_model is None
+
+
+def _eared(shrink):
+    """The ellipsoid (2, 1, 1) with an ear on each side; the right one's semi-axes ``shrink`` shorter: approximately symmetric."""
+    body = manifold3d.Manifold.sphere(1.0, 96).scale([2.0, 1.0, 1.0])
+    axes = np.array([0.35, 0.45, 0.55])
+    left = manifold3d.Manifold.sphere(1.0, 64).scale(axes.tolist()).translate([-1.2, 0.0, 0.9])
+    right = manifold3d.Manifold.sphere(1.0, 64).scale((axes - shrink).tolist()).translate([1.2, 0.0, 0.9])
+    return body + left + right
+
+
+def test_a_restored_part_keeps_the_real_surface_it_runs_on_past_the_break():
+    # the right ear is 0.08 smaller than the left (between tau and min_height) and broken off at z = 1:
+    # the left ear's mirror image fills the lost top and, below the break, hovers 0.08 over the kept ear
+    cut = _eared(0.08) - _box([0.5, -2, 1.0], [2.5, 2, 3])
+    O_V, O_F = backends.from_manifold(cut)
+    diag = M.bbox_diagonal(O_V)
+    real, _, face = M.sample_surface(O_V, O_F, 60000, seed=1)
+    on_break = breaks.break_faces(O_V, O_F, tolerance=1e-4 * diag, min_share=0.002)
+    C = O_V[O_F].mean(axis=1)
+    assert on_break[np.abs(C[:, 2] - 1.0) < 1e-9].all()
+    L = _lengths(O_V)
+    assert L["tau"] < 0.08 < L["min_height"]
+    invented, replaceable = replaceable_faces(O_V, O_F, real, on_break[face], L["tau"])
+    R_V, R_F = reflect_mesh(O_V, O_F, np.array([1.0, 0, 0]), 0.0)
+    V, F, regions, _ = compose_replica(O_V, O_F, [(R_V, R_F)], real, L["tau"], L["min_height"], 0.002 * M.surface_area(O_V, O_F),
+                                       invented_O=invented, replaceable_O=replaceable)
+    backends.to_manifold(V, F)
+    assert len(regions[0]) == 1 and regions[0][0].seated > 0.5
+    # the lost top is restored as the mirror has it (the left ear's top, z = 0.9 + 0.55) ...
+    assert V[(V[:, 0] > 0.7) & (V[:, 2] > 0.55)][:, 2].max() == pytest.approx(1.45, abs=1e-3)
+    # ... and below the break the real ear stays: every sample of it lies on the replica, and none of the
+    # replica beside it stands out (with the bulge in the hulls: 0 % on it, 53 % farther than tau)
+    S, _, _ = M.sample_surface(O_V, O_F, 40000, seed=3)
+    ear = S[(np.linalg.norm((S - [1.2, 0, 0.9]) / [0.27, 0.37, 0.47], axis=1) < 1.001) & (S[:, 2] > 0.75) & (S[:, 2] < 0.95)]
+    assert len(ear) > 300
+    assert backends.closest_on_surface(V, F, ear, signed=False)[2].max() < 1e-4 * diag
+    Q, _, _ = M.sample_surface(V, F, 40000, seed=4)
+    beside = Q[(Q[:, 0] > 0.7) & (Q[:, 2] > 0.75) & (Q[:, 2] < 0.95)]
+    assert backends.closest_on_surface(O_V, O_F, beside, signed=False)[2].max() < 1e-4 * diag
