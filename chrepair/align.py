@@ -98,7 +98,7 @@ class AlignmentResult:
         return dataclasses.asdict(self)
 
 
-def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_plane_angle=3.0, max_plane_offset=0.01, seed=0):
+def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_plane_angle=3.0, max_plane_offset=0.01, seed=0, iteration_samples=10000):
     """Align the reflection of ``(V, F)`` across ``(n, d)`` to ``(V, F)``.
 
     Parameters
@@ -110,7 +110,14 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
     d : float
         The detected symmetry plane.
     samples : int
-        Surface samples of source and target.
+        Surface samples of source and target; the fitness and RMSE are
+        measured on all of them.
+    iteration_samples : int
+        The ICP's iterations move the first this many source samples (a
+        random subset: the samples are drawn independently).  An iteration's
+        cost grows faster than its sample count (52 ms for 30000 samples,
+        10 ms for 10000 on max-planck), and on partial data the ICP runs all
+        its iterations, sliding along the overlap.
     scales : tuple of float
         Coarse-to-fine correspondence distances, in bbox diagonals; the Tukey
         kernel's scale is half of each.
@@ -126,6 +133,8 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
     """
     import open3d as o3d
 
+    if not int(iteration_samples) >= 1:
+        raise ValueError(f"align_reflection: iteration_samples must be at least 1, got {iteration_samples!r}")
     reg = o3d.pipelines.registration
     V = np.asarray(V, float)
     diag = _mesh.bbox_diagonal(V)
@@ -138,16 +147,16 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
     # silently returns the identity with fitness 0.
     target = _backends.to_open3d_points(P, N)
     source = _backends.to_open3d_points(Pr, Nr)
+    moved = _backends.to_open3d_points(Pr[: int(iteration_samples)], Nr[: int(iteration_samples)])
     T = np.eye(4)
-    result = None
     # one thread: the ICP's parallel sums change in their last bits from run to
     # run, and so would every output after it (0.8-1.0 s instead of 0.65-0.75 s on the cow)
     with _backends.open3d_single_thread():
         for scale in scales:
             dist = scale * diag
             estimation = reg.TransformationEstimationPointToPlane(reg.TukeyLoss(k=0.5 * dist))
-            result = reg.registration_icp(source, target, dist, T, estimation, reg.ICPConvergenceCriteria(max_iteration=40))
-            T = np.asarray(result.transformation)
+            T = np.asarray(reg.registration_icp(moved, target, dist, T, estimation, reg.ICPConvergenceCriteria(max_iteration=40)).transformation)
+        result = reg.evaluate_registration(source, target, scales[-1] * diag, T)
     # the plane comes refined by the detector's own mirror registration: a
     # correction must map at least as much of the reflection onto the surface
     plain = reg.evaluate_registration(source, target, scales[-1] * diag, np.eye(4))

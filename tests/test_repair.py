@@ -161,6 +161,22 @@ def test_alignment_recovers_a_perturbed_plane_and_rejects_drift(mesh_path):
     assert entry["accepted"] and entry["corrected_score"] > 0.95 > 0.7 > entry["plane_score"]
 
 
+def test_the_alignment_iterating_on_a_third_of_its_samples_lands_where_all_of_them_do(mesh_path):
+    # spot's plane 2 deg off: ICP on the first 10k of the 30k source samples (the default) and on
+    # all of them turn it back onto x = 0 alike; the fitness is measured on all 30k either way
+    V, F = load_mesh(mesh_path("spot.obj"))
+    n = np.array([1.0, 0.03, 0.02])
+    n /= np.linalg.norm(n)
+    fast = align_reflection(V, F, n, 0.01)
+    full = align_reflection(V, F, n, 0.01, iteration_samples=30000)
+    assert fast.accepted and full.accepted
+    assert np.degrees(np.arccos(min(1.0, abs(np.dot(fast.plane_normal, full.plane_normal))))) < 0.02
+    assert abs(fast.plane_offset - full.plane_offset) < 1e-4 * M.bbox_diagonal(V)
+    assert fast.fitness == pytest.approx(full.fitness, abs=0.002) and fast.plain_fitness == full.plain_fitness
+    with pytest.raises(ValueError, match="iteration_samples"):
+        align_reflection(V, F, n, 0.01, iteration_samples=0)
+
+
 def test_alignment_that_maps_less_than_the_plain_reflection_is_refused(mesh_path, reference_planes):
     # cheburashka with 10 % cut away, the cut 20 deg from the symmetry plane:
     # started at the true plane, ICP slides the reflection ~2.7 deg away (inside
