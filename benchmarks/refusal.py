@@ -179,7 +179,7 @@ def run_case(group, name, kind, meshes, ref, hand_plane, work):
         row["merge"] = "as-is" if report.merge.get("skipped") else "exact" if report.merge.get("exact") else "poisson"
     if report.planes:
         p = report.planes[0]
-        row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"])
+        row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"], buried=p.get("buried_share"))
         if ref is not None:
             row["angle"], row["offset"] = plane_errors(p["normal"], p["offset"], ref["normal"], ref["offset"], V)
     if report.rival is not None:
@@ -205,7 +205,10 @@ def decide(row, th):
         return ["error"]
     reasons = [r for r in row["forced_reasons"] if r in ("no-symmetry", "separate-objects", "detached-addition")]
     if "score" in row:
-        found = plane_reasons({"score": row["score"], "inlier_fraction": row["overlap"]}, th, hand_given=row["group"] == "hand-plane")
+        # rows recorded before the detector measured the buried share have none: the score alone decides
+        buried = row.get("buried")
+        found = plane_reasons({"score": row["score"], "inlier_fraction": row["overlap"], "buried_share": float("nan") if buried is None else buried},
+                              th, hand_given=row["group"] == "hand-plane")
         reasons += sorted({r.rule for r in found})
         if "rival_score" in row:  # rows recorded before the report named the rival have none
             reasons += [r.rule for r in rival_reasons(row["score"], {"score": row["rival_score"], "angle": row["rival_angle"]}, th)]
@@ -240,13 +243,13 @@ def print_tables(rows, th, sweep):
     for group, s in summary(rows, th).items():
         print(f"| {group} | {s['cases']} | {s['refused']} | {s['accepted']} | {s['accepted_wrong']} |")
     print("\nPer case")
-    print("| group | mesh | case | score | overlap | lead over rival | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| group | mesh | case | score | buried | overlap | lead over rival | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         f = lambda k, fmt: format(r[k], fmt) if isinstance(r.get(k), float) else "-"  # noqa: E731
         verdict = ",".join(decide(r, th)) or "repaired"
         lead = format(r["score"] - r["rival_score"], ".3f") if "rival_score" in r else "-"
-        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
+        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('buried', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
               f"| {f('added_share', '.3f')} | {f('mirrored_share', '.3f')} | {','.join(r.get('forced_reasons', [])) or r.get('error', '')} | {verdict} |")
     if sweep:
         print("\nSweep: symmetric and fragment sets refused / wrong accepted, not-symmetric (cut and fragments) accepted, hand planes accepted")
@@ -261,6 +264,17 @@ def print_tables(rows, th, sweep):
                     wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
                     nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
                     print(f"| {s} | {o} | {fit} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} | {g('hand-plane', 'accepted')} |")
+        print("\nSweep of the buried mirror image's rule (min_score, min_overlap, min_fitness at their defaults)")
+        print("| min_score_unburied | max_buried | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted | nothing to restore accepted wrongly |")
+        print("|---|---|---|---|---|---|---|---|")
+        for low in (0.5, 0.55, 0.58, 0.6, 0.62, 0.67):
+            for most in (0.005, 0.01, 0.015, 0.02, 0.03):
+                m = summary(rows, Thresholds(min_score_unburied=low, max_buried=most))
+                g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
+                wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
+                nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
+                print(f"| {low} | {most} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} | {g('hand-plane', 'accepted')} "
+                      f"| {g('nothing-to-restore', 'accepted_wrong')} |")
 
 
 def main(argv=None):
@@ -302,7 +316,7 @@ def main(argv=None):
             row = run_case(*case, work)
             rows.append(row)
             print(f"  {row['group']:13s} {row['mesh']:18s} {row['kind']:20s} reasons {','.join(decide(row, th)) or 'none':40s} "
-                  f"score {row.get('score', float('nan')):.3f} overlap {row.get('overlap', float('nan')):.3f} fitness {row.get('fitness', float('nan')):.3f} "
+                  f"score {row.get('score', float('nan')):.3f} buried {row.get('buried') if row.get('buried') is not None else float('nan'):.3f} overlap {row.get('overlap', float('nan')):.3f} fitness {row.get('fitness', float('nan')):.3f} "
                   f"angle {row.get('angle', float('nan')):.1f} {row.get('time', 0):.1f}s", flush=True)
             if args.out:
                 Path(args.out).write_text(json.dumps(rows, indent=1, default=float))

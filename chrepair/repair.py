@@ -298,7 +298,7 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
         timings["detect"] = time.perf_counter() - t0
         p = SymmetryPlane((n / length).tolist(), d / length, float("nan"), float("nan"), [], (n / length).tolist(),
                           d / length, mirror_error=evidence["mirror_error"], inlier_fraction=evidence["inlier_fraction"],
-                          score=evidence["score"], source="given")
+                          buried_share=evidence["buried_share"], score=evidence["score"], source="given")
         return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None, None
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
     t0 = time.perf_counter()
@@ -311,7 +311,7 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
         planes = planes[: max(1, options.planes)]
     reasons = []
     for p in planes:
-        reasons += plane_reasons({"score": p.score, "inlier_fraction": p.inlier_fraction}, options.thresholds)
+        reasons += plane_reasons({"score": p.score, "inlier_fraction": p.inlier_fraction, "buried_share": p.buried_share}, options.thresholds)
     rival = result.stats.get("rival")
     if rule == "best":  # with several planes asked for, a second symmetry is no rival
         reasons += rival_reasons(planes[0].score, rival, options.thresholds)
@@ -401,6 +401,12 @@ def repair(inputs, outdir, options=None, progress=None):
         separate = [dataclasses.replace(r, message=r.message + "; if they are fragments of one object, align them in one frame first "
                                         "(e.g. CloudCompare's or MeshLab's point-pair alignment)") for r in separate]
     run.judge(separate + reasons, final=not planes)
+    if planes and planes[0].score < options.thresholds.min_score:  # passed by the buried share (or forced)
+        run.input_warnings.append(
+            f"the plane's mirror score {planes[0].score:.3f} is under {options.thresholds.min_score}, and its mirror image is buried in the solid "
+            f"for {planes[0].buried_share:.1%} of the surface: the object is only approximately symmetric, or much of it is missing. "
+            "The restored surface is the mirror image of the other side; an asymmetry the object had there (a pose, a worn side) is not in it"
+        )
 
     t0 = time.perf_counter()
     reflections, alignments = _aligned_reflections(O_V, O_F, planes, not_data)

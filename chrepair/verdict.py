@@ -49,6 +49,14 @@ class Thresholds:
     min_rival_gap : float
         The best plane's mirror score must exceed that of any refined plane
         more than 20° from it (the detector's ``stats["rival"]``) by this much.
+    min_score_unburied : float
+        A plane scoring from this up to ``min_score`` passes when its mirror
+        image is buried in the solid for at most ``max_buried`` of the
+        scored samples (``buried_share``): an approximate symmetry, or a
+        large part missing, lowers the score; what is missing does not bury
+        the mirror image in material that is there.
+    max_buried : float
+        See ``min_score_unburied``.
     """
 
     min_score: float = 0.67
@@ -56,6 +64,8 @@ class Thresholds:
     min_fitness: float = 0.2
     min_part_share: float = 0.2
     min_rival_gap: float = 0.05
+    min_score_unburied: float = 0.6
+    max_buried: float = 0.01
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -171,16 +181,38 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     Parameters
     ----------
     evidence : dict
-        ``score`` and ``inlier_fraction`` of the plane, measured as the
-        detector measures its planes (:func:`chrepair.symmetry.plane_evidence`).
+        ``score``, ``inlier_fraction`` and ``buried_share`` (nan: not
+        measured) of the plane, measured as the detector measures its planes
+        (:func:`chrepair.symmetry.plane_evidence`).
     hand_given : bool
         The plane came from ``--plane``: the message says the data contradicts it.
+
+    Example
+    -------
+    >>> th = Thresholds()
+    >>> plane_reasons({"score": 0.64, "inlier_fraction": 0.6, "buried_share": 0.004}, th)   # lower score, nothing buried
+    []
+    >>> [r.message for r in plane_reasons({"score": 0.64, "inlier_fraction": 0.6, "buried_share": 0.03}, th)]   # doctest: +NORMALIZE_WHITESPACE
+    ["the best plane's mirror agreement is too weak to trust: mirror score 0.640 < 0.67, and its mirror image lies buried inside the
+      solid for 3.0% of the surface (a score from 0.6 passes with at most 1.0%)"]
     """
     rule = "plane-contradicted" if hand_given else "weak-mirror-agreement"
     what = "the plane given by hand is contradicted by the data" if hand_given else "the best plane's mirror agreement is too weak to trust"
     reasons = []
-    if not evidence["score"] >= thresholds.min_score:
-        reasons.append(Reason(rule, f"{what}: mirror score {evidence['score']:.3f} < {thresholds.min_score}", evidence["score"], thresholds.min_score))
+    score, buried = evidence["score"], evidence.get("buried_share", float("nan"))
+    unburied = score >= thresholds.min_score_unburied and buried <= thresholds.max_buried  # False for nan
+    if not score >= thresholds.min_score and not unburied:
+        if not score >= thresholds.min_score_unburied:
+            message = f"{what}: mirror score {score:.3f} < {thresholds.min_score_unburied}"
+            limit = thresholds.min_score_unburied
+        elif np.isnan(buried):
+            message = f"{what}: mirror score {score:.3f} < {thresholds.min_score} (the surface is not closed: whether its mirror image runs through the solid is not known)"
+            limit = thresholds.min_score
+        else:
+            message = (f"{what}: mirror score {score:.3f} < {thresholds.min_score}, and its mirror image lies buried inside the solid for "
+                       f"{buried:.1%} of the surface (a score from {thresholds.min_score_unburied} passes with at most {thresholds.max_buried:.1%})")
+            limit = thresholds.min_score
+        reasons.append(Reason(rule, message, score, limit))
     if not evidence["inlier_fraction"] >= thresholds.min_overlap:
         reasons.append(Reason(rule, f"{what}: it maps {evidence['inlier_fraction']:.0%} of the surface onto the surface (< {thresholds.min_overlap:.0%})",
                               evidence["inlier_fraction"], thresholds.min_overlap))

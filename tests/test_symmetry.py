@@ -717,3 +717,25 @@ def test_helper_process_errors_and_death_are_raised_and_only_a_clean_helper_is_k
     assert _IDLE._proc is None
     with pytest.raises(ValueError, match="processes must be 1 or 2"):
         Helper(3)
+
+
+def test_what_is_missing_does_not_bury_the_mirror_image_a_wrong_plane_does():
+    # an ellipsoid (semi-axes 1, 0.7, 0.5, symmetric about x = 0) with 40 % of its surface broken off
+    # one side by a cut 15 deg from the plane: the lost part lowers the true plane's score, but its
+    # mirror image lands in the air where the part was, never inside the material that is left
+    from chrepair.symmetry import plane_evidence, planes_evidence
+
+    E = trimesh.creation.icosphere(subdivisions=5).apply_scale((1.0, 0.7, 0.5))
+    V, F = np.asarray(E.vertices), np.asarray(E.faces)
+    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage_cases(V, F, {"normal": [1.0, 0.0, 0.0], "offset": 0.0}, 40))
+    turned = [math.cos(math.radians(30)), math.sin(math.radians(30)), 0.0]
+    # the true plane; one 0.15 off the middle (the long side's far end reflects into the short side's
+    # material); one turned 30 deg about the z axis through the centre (the ends reflect inside the body)
+    complete, shifted, turned = planes_evidence(V, F, [([1.0, 0.0, 0.0], 0.0), ([1.0, 0.0, 0.0], -0.15), (turned, 0.0)])
+    broken = plane_evidence(*cases["broken-half-15"], [1.0, 0.0, 0.0], 0.0)
+    assert complete["buried_share"] == 0.0 and broken["buried_share"] == 0.0
+    assert broken["score"] < complete["score"] - 0.3   # measured 0.58 against 1.00
+    assert shifted["buried_share"] > 0.15 and turned["buried_share"] > 0.15   # measured 0.25 and 0.22
+    # an open surface has no inside: not measured
+    open_part = plane_evidence(V, F[V[F].mean(axis=1)[:, 2] > -0.3], [1.0, 0.0, 0.0], 0.0)
+    assert math.isnan(open_part["buried_share"])

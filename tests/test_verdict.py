@@ -105,10 +105,14 @@ def test_a_refusal_removes_the_replica_an_earlier_run_left(sample_run, tmp_path)
 def test_nothing_is_invented_on_a_complete_mesh(mesh_path, name):
     # spot is symmetric; the armadillo's pose is not, and its mirror image bulges out of it in five
     # places (up to 9.5 % of the diagonal) over original surface: asymmetry, never mirrored in.
-    # The armadillo's plane scores 0.652, below the default limit (refused); at 0.6 it is repaired,
-    # and still nothing may be added
+    # The armadillo's plane scores 0.652, under min_score, but its mirror image is buried in the
+    # solid for 0.2 % of the surface only: an approximate symmetry, repaired, and nothing may be added
     V, F = load_mesh(mesh_path(name))
-    report = repair([mesh_path(name)], None, RepairOptions(thresholds=Thresholds(min_score=0.6)))
+    report = repair([mesh_path(name)], None)
+    if name == "armadillo.obj":
+        plane = report.planes[0]
+        assert Thresholds().min_score_unburied < plane["score"] < Thresholds().min_score and plane["buried_share"] < Thresholds().max_buried
+        assert any("only approximately symmetric" in w for w in report.warnings)
     assert report.verdict == {"verdict": "repaired", "reasons": [], "forced": False, "printable": True}
     assert report.regions == [[]] and report.areas["added"] == 0.0
     assert report.volumes["replica"] == pytest.approx(M.signed_volume(V, F), rel=1e-6)
@@ -120,6 +124,13 @@ def test_the_rules_on_their_own():
     assert plane_reasons({"score": 0.9, "inlier_fraction": 0.6}, th) == []
     assert [r.rule for r in plane_reasons({"score": 0.1, "inlier_fraction": 0.6}, th)] == ["weak-mirror-agreement"]
     assert [r.rule for r in plane_reasons({"score": 0.9, "inlier_fraction": 0.01}, th, hand_given=True)] == ["plane-contradicted"]
+    # under min_score, a plane needs its mirror image unburied in the solid, and a score from min_score_unburied
+    assert plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": 0.0}, th) == []
+    assert [r.limit for r in plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": 0.02}, th)] == [th.min_score]
+    assert [r.limit for r in plane_reasons({"score": 0.55, "inlier_fraction": 0.6, "buried_share": 0.0}, th)] == [th.min_score_unburied]
+    not_closed = plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": float("nan")}, th)
+    assert [r.rule for r in not_closed] == ["weak-mirror-agreement"] and "not closed" in not_closed[0].message
+    assert plane_reasons({"score": 0.9, "inlier_fraction": 0.6, "buried_share": 0.5}, th) == []   # the score alone suffices
     # the fitness of what is applied counts: the plain reflection's when the correction was refused
     assert alignment_reasons({"fitness": 0.9, "plain_fitness": 0.05, "accepted": False}, th)[0].value == 0.05
     assert alignment_reasons({"fitness": 0.9, "plain_fitness": 0.05, "accepted": True}, th) == []
@@ -196,6 +207,8 @@ def test_what_is_left_of_a_cut_non_symmetric_object_is_refused_though_it_maps_on
     report = _refused([src], tmp_path / "out")
     (reason,) = report["verdict"]["reasons"]
     assert reason["rule"] == "weak-mirror-agreement" and 0.6 < reason["value"] < Thresholds().min_score
+    # nor is its score in the band where an unburied mirror image would pass: 9.7 % of it runs through the solid
+    assert report["planes"][0]["buried_share"] > 3 * Thresholds().max_buried and "buried inside the solid" in reason["message"]
 
 
 def test_a_mesh_without_symmetry_is_refused_for_weak_mirror_agreement(mesh_path, tmp_path):

@@ -110,6 +110,11 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
                 found = select_planes(cand, samples, scorer, rule, params, helper, multistart)
             finally:
                 timings["refinement"] = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            surface = _solid(Vn, Fn)
+            for f in found:
+                f["buried"] = scorer.buried(f["n"], f["d"], surface) if surface is not None else float("nan")
+            timings["buried"] = time.perf_counter() - t0
     except NoSymmetry as exc:
         timings["total"] = time.perf_counter() - t_start
         return SymmetryResult([], str(exc), timings, stats, param_dict)
@@ -117,6 +122,11 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
     planes = _reported_planes(found, cand, samples, V, Vn, center, scale, params)
     timings["total"] = time.perf_counter() - t_start
     return SymmetryResult(planes, None, timings, stats, param_dict)
+
+
+def _solid(Vn, Fn):
+    """Signed distances to the mesh (:class:`chrepair.backends.SurfaceQueries`) when it is closed, else None (no inside)."""
+    return _backends.SurfaceQueries(Vn, Fn) if len(_mesh.open_half_edges(Fn)) == 0 else None
 
 
 def _checked_mask(mask, F):
@@ -147,9 +157,9 @@ def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented
     -------
     dict
         ``score`` (the selection's mirror score), ``inlier_fraction`` (share
-        of the surface mapped onto the surface within 1 % of the diagonal)
-        and ``mirror_error``, as in :class:`SymmetryPlane`; all 0 (error
-        inf) for a flat or degenerate mesh.
+        of the surface mapped onto the surface within 1 % of the diagonal),
+        ``mirror_error`` and ``buried_share``, as in :class:`SymmetryPlane`;
+        all 0 (error inf, buried share nan) for a flat or degenerate mesh.
 
     Example
     -------
@@ -190,13 +200,15 @@ def planes_evidence(V, F, planes, params=None, source="<array>", invented=None):
     try:
         center, scale, Vn, Fn = _normalized(V, F)
     except NoSymmetry:
-        return [{"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf")} for _ in unit]
+        return [{"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf"), "buried_share": float("nan")} for _ in unit]
     scorer = build_scorer(Vn, Fn, features.hull_points(Vn), params, {}, (center, scale), invented)
+    surface = _solid(Vn, Fn)
     out = []
     for normal, offset in unit:
         n, d = to_normalized_frame(normal, offset, center, scale)
         error, overlap = scorer.registration.mirror_error(n, d)
-        out.append({"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error})
+        buried = scorer.buried(n, d, surface) if surface is not None else float("nan")
+        out.append({"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error, "buried_share": buried})
     return out
 
 
@@ -315,6 +327,7 @@ def _reported_planes(found, cand, samples, V, Vn, center, scale, params):
                 refined=bool(f["refined"]),
                 mirror_error=f["error"],
                 inlier_fraction=f["overlap"],
+                buried_share=f.get("buried", float("nan")),
                 merged=int(f["merged"]),
                 score=f["score"] if rescore else float("nan"),
                 source=source,

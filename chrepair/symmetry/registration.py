@@ -28,6 +28,9 @@ COARSE_MIN_SAMPLES = 4000
 MIN_WEIGHTED_MATCHES = 12
 #: The consistency score's hull is shrunk by this much (diagonals).
 HULL_MARGIN = 0.01
+#: A reflected sample with no match lying deeper than this inside the solid
+#: (diagonals) is buried: the mirror image runs through material that is there.
+BURIED_DEPTH = 0.02
 
 
 class MirrorRegistration:
@@ -173,6 +176,46 @@ class MirrorRegistration:
         # power 0.5: the geometric mean of the overlap and of the share of
         # checkable samples that are confirmed
         return overlap / checkable**power if checkable > 0 else 0.0
+
+    def buried_share(self, n, d, surface, depth=BURIED_DEPTH, inlier_distance=OVERLAP_DISTANCE, rows=None):
+        """Share of reflected samples that match no sample and lie deeper than ``depth`` inside the solid.
+
+        Where the surface is missing, a true symmetry's mirror image lands in
+        the air (or on a break); it does not run through the material that is
+        there.  A wrong plane's, or a non-symmetric object's, often does.
+
+        Parameters
+        ----------
+        n : (3,) float
+        d : float
+        surface : object
+            The closed surface's signed distances: ``surface.closest(Q,
+            signed=True)`` returns ``(points, face, distance)``, the distance
+            negative inside (:class:`chrepair.backends.SurfaceQueries`).
+        depth, inlier_distance : float
+            In the samples' units.
+        rows : (r,) int, optional
+            The samples reflected (default all), matched against all samples.
+
+        Example
+        -------
+        >>> import trimesh
+        >>> from chrepair.backends import SurfaceQueries
+        >>> box = trimesh.creation.box(extents=(1.0, 0.6, 0.4)).subdivide().subdivide()
+        >>> P, face = trimesh.sample.sample_surface_even(box, 3000, seed=0)
+        >>> reg = MirrorRegistration(P, box.face_normals[face])
+        >>> surface = SurfaceQueries(box.vertices, box.faces)
+        >>> reg.buried_share(np.array([1.0, 0, 0]), 0.0, surface)   # its symmetry: nothing buried
+        0.0
+        >>> bool(reg.buried_share(np.array([1.0, 0, 0]), -0.3, surface) > 0.05)   # a plane off the middle buries the far end's walls
+        True
+        """
+        Pr, _, _, inlier = self._inliers(n, d, inlier_distance, rows, bound=inlier_distance)
+        loose = ~inlier
+        if not loose.any():
+            return 0.0
+        _, _, signed = surface.closest(Pr[loose], signed=True)
+        return float(np.count_nonzero(signed < -depth) / len(Pr))
 
     def refine(self, n, d, iterations=30, scale_start=0.05, scale_end=REFINE_SCALE_END):
         """Refined ``(n, d)``; lengths are in the samples' units.

@@ -41,6 +41,11 @@ class SymmetryPlane:
     inlier_fraction : float
         Share of reflected samples within 1 % of the diagonal of the surface:
         on partial meshes, the overlap of the object with its mirror image.
+    buried_share : float
+        Share of the scored samples whose reflection matches no sample and
+        lies more than 2 % of the diagonal inside the solid: mirror image
+        running through material that is there, which missing surface does
+        not explain (nan when the detected mesh is not closed).
     merged : int
         Number of voted candidates merged into this plane.
     score : float
@@ -64,6 +69,7 @@ class SymmetryPlane:
     refined: bool = False
     mirror_error: float = float("nan")
     inlier_fraction: float = float("nan")
+    buried_share: float = float("nan")
     merged: int = 1
     score: float = float("nan")
     source: str = "keypoints"

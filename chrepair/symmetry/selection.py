@@ -52,6 +52,10 @@ class Scorer:
         ab = self.ablation
         return self.registration.score(n, d, ab.score, ab.score_inlier_distance, ab.score_power, ab.score_weighting, rows=self.rows)
 
+    def buried(self, n, d, surface):
+        """:meth:`MirrorRegistration.buried_share` of the samples the score reflects, matched as the score matches."""
+        return self.registration.buried_share(n, d, surface, inlier_distance=self.ablation.score_inlier_distance, rows=self.rows)
+
 
 def build_scorer(Vn, Fn, extreme, params, stats, frame, invented=None):
     """Sample the surface, set caps and the rotational part aside, and build the :class:`Scorer`.
