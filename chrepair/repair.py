@@ -401,10 +401,13 @@ def repair(inputs, outdir, options=None, progress=None):
         separate = [dataclasses.replace(r, message=r.message + "; if they are fragments of one object, align them in one frame first "
                                         "(e.g. CloudCompare's or MeshLab's point-pair alignment)") for r in separate]
     run.judge(separate + reasons, final=not planes)
-    if planes and planes[0].score < options.thresholds.min_score:  # passed by the buried share (or forced)
+    passed_unburied = planes and planes[0].score < options.thresholds.min_score and not any(
+        r.rule in ("weak-mirror-agreement", "plane-contradicted") for r in reasons)
+    if passed_unburied:  # the score alone would have refused it: say what the replica then is
         run.input_warnings.append(
-            f"the plane's mirror score {planes[0].score:.3f} is under {options.thresholds.min_score}, and its mirror image is buried in the solid "
-            f"for {planes[0].buried_share:.1%} of the surface: the object is only approximately symmetric, or much of it is missing. "
+            f"the plane's mirror score {planes[0].score:.3f} is under {options.thresholds.min_score}; it passed because its mirror image runs "
+            f"through the solid for only {planes[0].buried_share:.1%} of the surface (at most {options.thresholds.max_buried:.0%}): "
+            "the object is only approximately symmetric, or much of it is missing. "
             "The restored surface is the mirror image of the other side; an asymmetry the object had there (a pose, a worn side) is not in it"
         )
 
