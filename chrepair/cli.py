@@ -12,6 +12,7 @@ but some were refused.
 """
 import argparse
 import json
+import math
 import sys
 
 from . import _threads
@@ -46,7 +47,7 @@ def _detect(args):
     else:
         for k, p in enumerate(result.planes):
             n = p.normal
-            buried = "buried -- (open mesh)" if p.buried_share != p.buried_share else f"buried {p.buried_share:.1%}"
+            buried = "buried -- (open mesh)" if math.isnan(p.buried_share) else f"buried {p.buried_share:.1%}"
             print(
                 f"plane {k}: normal ({n[0]: .6f}, {n[1]: .6f}, {n[2]: .6f})  offset {p.offset: .6g}  "
                 f"weight {p.weight:.1f}  score {p.score:.3f}  mirror error {p.mirror_error:.4f}  overlap {p.inlier_fraction:.0%}  {buried}"
