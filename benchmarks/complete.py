@@ -286,7 +286,12 @@ def run_complete(args):
         dense, _, _ = _mesh.sample_surface(V, F, 200000, seed=10)
         cases = ([(f"cut-{lv}", lv) for lv in args.levels] + [(f"rough-{lv}", lv) for lv in args.rough] + [(f"open-{lv}", lv) for lv in args.open]
                  + ([("fragments", None)] if args.fragments else []) + ([("fragments-holed", None)] if args.holed else []))
+        closed = len(_mesh.open_half_edges(F)) == 0
         for case, level in cases:
+            if not closed and (case.startswith("rough") or level is None):
+                # a rough fracture and the fragment sets are made by manifold3d booleans on a closed solid
+                print(f"  {name} {case}: skipped: the mesh is open (a rough cut and fragment sets need a closed one)", flush=True)
+                continue
             if level is not None:
                 data = _cut_case(V, F, name, case, level, n_ref, P, dense, work, args.depth, rough=case.startswith("rough"), open_input=case.startswith("open"))
             else:

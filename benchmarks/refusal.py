@@ -48,7 +48,7 @@ from chrepair.errors import MeshError
 from chrepair.io import load_mesh
 from chrepair.planes import plane_errors
 from chrepair.repair import RepairOptions, RepairRefused, repair
-from chrepair.verdict import Thresholds, alignment_reasons, plane_reasons, rival_reasons
+from chrepair.verdict import Thresholds, alignment_reasons, passes_as_broken, plane_reasons, rival_reasons
 
 from . import common
 
@@ -179,20 +179,28 @@ def run_case(group, name, kind, meshes, ref, hand_plane, work):
         row["merge"] = "as-is" if report.merge.get("skipped") else "exact" if report.merge.get("exact") else "poisson"
     if report.planes:
         p = report.planes[0]
-        row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"], buried=p.get("buried_share"))
+        row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"], buried=p.get("buried_share"),
+                   break_agreement=p.get("break_agreement"))
         if ref is not None:
             row["angle"], row["offset"] = plane_errors(p["normal"], p["offset"], ref["normal"], ref["offset"], V)
     if report.rival is not None:
         row["rival_score"], row["rival_angle"] = report.rival["score"], report.rival["angle"]
+        row["rival_break_agreement"] = report.rival.get("break_agreement")
+        row["set_aside_by_breaks"] = bool(report.rival.get("set_aside_by_breaks", False))
     if report.alignments:
         al = report.alignments[0]
         row["fitness"] = al["fitness"] if al["accepted"] else al["plain_fitness"]
+        row["break_fitness"] = al.get("break_fitness")
     if report.areas:
         row["added_share"] = report.areas["added"] / report.areas["replica"]
         # the mirror image's share (the added share also counts Poisson's closure of an open mesh's holes)
         row["mirrored_share"] = sum(r["area"] for rs in report.regions for r in rs) / report.areas["replica"]
         row["printable"] = report.verdict["printable"]
     return row
+
+
+def _measured(value):
+    return float("nan") if value is None else value
 
 
 def decide(row, th):
@@ -205,15 +213,18 @@ def decide(row, th):
         return ["error"]
     reasons = [r for r in row["forced_reasons"] if r in ("no-symmetry", "separate-objects", "detached-addition")]
     if "score" in row:
-        # rows recorded before the detector measured the buried share have none: the score alone decides
-        buried = row.get("buried")
-        found = plane_reasons({"score": row["score"], "inlier_fraction": row["overlap"], "buried_share": float("nan") if buried is None else buried},
-                              th, hand_given=row["group"] == "hand-plane")
+        # rows recorded before the detector measured the buried share or the break agreement have none (nan): those rules do not pass
+        evidence = {"score": row["score"], "inlier_fraction": row["overlap"], "buried_share": _measured(row.get("buried")),
+                    "break_agreement": _measured(row.get("break_agreement"))}
+        found = plane_reasons(evidence, th, hand_given=row["group"] == "hand-plane")
         reasons += sorted({r.rule for r in found})
         if "rival_score" in row:  # rows recorded before the report named the rival have none
-            reasons += [r.rule for r in rival_reasons(row["score"], {"score": row["rival_score"], "angle": row["rival_angle"]}, th)]
+            rival = {"score": row["rival_score"], "angle": row["rival_angle"], "break_agreement": _measured(row.get("rival_break_agreement"))}
+            reasons += [r.rule for r in rival_reasons(row["score"], rival, th, evidence["break_agreement"])]
     if "fitness" in row:  # the fitness recorded is already that of what was applied
-        reasons += [r.rule for r in alignment_reasons({"fitness": row["fitness"], "plain_fitness": row["fitness"], "accepted": True}, th)]
+        explained = "score" in row and passes_as_broken(evidence, th)
+        reasons += [r.rule for r in alignment_reasons({"fitness": row["fitness"], "plain_fitness": row["fitness"], "accepted": True,
+                                                       "break_fitness": _measured(row.get("break_fitness"))}, th, explained)]
     return reasons
 
 
@@ -243,13 +254,15 @@ def print_tables(rows, th, sweep):
     for group, s in summary(rows, th).items():
         print(f"| {group} | {s['cases']} | {s['refused']} | {s['accepted']} | {s['accepted_wrong']} |")
     print("\nPer case")
-    print("| group | mesh | case | score | buried | overlap | lead over rival | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| group | mesh | case | score | buried | break agreement | overlap | lead over rival | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         f = lambda k, fmt: format(r[k], fmt) if isinstance(r.get(k), float) else "-"  # noqa: E731
         verdict = ",".join(decide(r, th)) or "repaired"
         lead = format(r["score"] - r["rival_score"], ".3f") if "rival_score" in r else "-"
-        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('buried', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
+        if r.get("set_aside_by_breaks"):
+            lead += " (set aside by the breaks)"
+        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('buried', '.3f')} | {f('break_agreement', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
               f"| {f('added_share', '.3f')} | {f('mirrored_share', '.3f')} | {','.join(r.get('forced_reasons', [])) or r.get('error', '')} | {verdict} |")
     if sweep:
         print("\nSweep: symmetric and fragment sets refused / wrong accepted, not-symmetric (cut and fragments) accepted, hand planes accepted")
@@ -275,6 +288,40 @@ def print_tables(rows, th, sweep):
                 nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
                 print(f"| {low} | {most} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} | {g('hand-plane', 'accepted')} "
                       f"| {g('nothing-to-restore', 'accepted_wrong')} |")
+        print("\nSweep of the break rule (the other limits at their defaults)")
+        print("| min_score_broken | max_buried_broken | min_break_agreement | symmetric refused | fragment sets refused "
+              "| wrong accepted | not-symmetric accepted | hand planes accepted | nothing to restore accepted wrongly |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        for low in (0.4, 0.45, 0.5, 0.55, 0.6):
+            for most in (0.005, 0.01, 0.02):
+                for least in (0.75, 0.8, 0.85, 0.9):
+                    m = summary(rows, Thresholds(min_score_broken=low, max_buried_broken=most, min_break_agreement=least))
+                    g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
+                    wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
+                    nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
+                    print(f"| {low} | {most} | {least} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} "
+                          f"| {g('hand-plane', 'accepted')} | {g('nothing-to-restore', 'accepted_wrong')} |")
+        print("\nSweep of the rival's break agreement gap (1.0: no rival set aside by the verdict; the detector's break tie is in the rows)")
+        print("| min_break_agreement_gap | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted |")
+        print("|---|---|---|---|---|---|")
+        for gap in (0.05, 0.1, 0.15, 0.2, 0.25, 1.0):
+            m = summary(rows, Thresholds(min_break_agreement_gap=gap))
+            g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
+            wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
+            nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
+            print(f"| {gap} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} | {g('hand-plane', 'accepted')} |")
+        print("\nSweep of the alignment's limit beyond the breaks (the other limits at their defaults)")
+        print("| min_fitness | min_break_fitness | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted "
+              "| nothing to restore accepted wrongly |")
+        print("|---|---|---|---|---|---|---|---|")
+        for fit in (0.15, 0.2, 0.25):
+            for least in (0.3, 0.4, 0.45, 0.5, 0.6, 1.0):
+                m = summary(rows, Thresholds(min_fitness=fit, min_break_fitness=least))
+                g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
+                wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
+                nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
+                print(f"| {fit} | {least} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} "
+                      f"| {g('hand-plane', 'accepted')} | {g('nothing-to-restore', 'accepted_wrong')} |")
 
 
 def main(argv=None):
@@ -316,7 +363,8 @@ def main(argv=None):
             row = run_case(*case, work)
             rows.append(row)
             print(f"  {row['group']:13s} {row['mesh']:18s} {row['kind']:20s} reasons {','.join(decide(row, th)) or 'none':40s} "
-                  f"score {row.get('score', float('nan')):.3f} buried {row.get('buried') if row.get('buried') is not None else float('nan'):.3f} overlap {row.get('overlap', float('nan')):.3f} fitness {row.get('fitness', float('nan')):.3f} "
+                  f"score {row.get('score', float('nan')):.3f} buried {_measured(row.get('buried')):.3f} break {_measured(row.get('break_agreement')):.3f} "
+                  f"break-fit {_measured(row.get('break_fitness')):.3f} overlap {row.get('overlap', float('nan')):.3f} fitness {row.get('fitness', float('nan')):.3f} "
                   f"angle {row.get('angle', float('nan')):.1f} {row.get('time', 0):.1f}s", flush=True)
             if args.out:
                 Path(args.out).write_text(json.dumps(rows, indent=1, default=float))

@@ -197,6 +197,71 @@ def align_reflection(V, F, n, d, samples=30000, scales=(0.02, 0.01, 0.004), max_
     )
 
 
+#: A mirror sample that misses the surface is explained by a break when it lies outside the solid (or
+#: less than this deep inside, in diagonals) and a break is within EXPLAINED_SLACK of as near as any surface:
+#: the detector's limits (``chrepair.symmetry.registration``).
+EXPLAINED_DEPTH = 0.02
+EXPLAINED_SLACK = 0.01
+
+
+def fitness_beyond_breaks(V, F, breaks, Rv, Rf, distance=0.004, samples=30000, seed=2):
+    """Share of the applied mirror image lying on the surface, of the part that does not land beyond a break.
+
+    On an object with a large part missing, the mirror image of the intact
+    side lands where the lost part was, just beyond the break, and open3d's
+    fitness is capped by what is left.  Leaving those samples out measures
+    how well the rest of the mirror image fits.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+        The object: closed (its inside is known).
+    breaks : (m,) bool
+        Its faces on a break (caps, fracture faces, bridges over holes).
+    Rv : (k, 3) float
+    Rf : (l, 3) int
+        The mirror image as applied (reflected and aligned).
+    distance : float
+        On the surface within this, in diagonals of ``V`` (the alignment's
+        finest correspondence distance).
+    samples, seed : int
+        Samples of the mirror image.
+
+    Returns
+    -------
+    float
+        ``on_surface / (samples - explained)``; nan without break faces.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(0.7, 0.6, 0.4)).subdivide().subdivide().subdivide()
+    >>> _ = box.apply_translation([-0.15, 0, 0])    # a box from x = -0.5 to 0.5 with its end beyond 0.2 cut off
+    >>> cap = np.isclose(box.triangles_center[:, 0], 0.2)
+    >>> Rv, Rf = reflect_mesh(box.vertices, box.faces, np.array([1.0, 0, 0]), 0.0)
+    >>> round(fitness_beyond_breaks(box.vertices, box.faces, cap, Rv, Rf), 2)   # all but the mirrored cap, buried in the solid
+    0.78
+    >>> Rv, Rf = reflect_mesh(box.vertices, box.faces, np.array([0.8, 0.6, 0]), 0.0)
+    >>> round(fitness_beyond_breaks(box.vertices, box.faces, cap, Rv, Rf), 2)   # a plane 37° off
+    0.4
+    """
+    breaks = np.asarray(breaks, bool)
+    if breaks.shape != (len(F),):
+        raise ValueError(f"fitness_beyond_breaks: breaks must be one flag per face ({len(F)}), got shape {breaks.shape}")
+    if not breaks.any():
+        return float("nan")
+    diag = _mesh.bbox_diagonal(V)
+    Q, _, _ = _mesh.sample_surface(Rv, Rf, samples, seed=seed)
+    _, _, signed = _backends.SurfaceQueries(V, F).closest(Q, signed=True)
+    on = np.abs(signed) <= distance * diag
+    _, _, to_break = _backends.SurfaceQueries(V, F[breaks]).closest(Q[~on], signed=False)
+    off = signed[~on]
+    explained = (off >= -EXPLAINED_DEPTH * diag) & (to_break <= np.abs(off) + EXPLAINED_SLACK * diag)
+    counted = len(Q) - int(np.count_nonzero(explained))
+    return float(np.count_nonzero(on) / counted) if counted else 1.0
+
+
 def rotation_deg(R):
     """Angle of the rotation matrix ``R`` (3 x 3), in degrees."""
     return math.degrees(math.acos(max(-1.0, min(1.0, (float(np.trace(R)) - 1) / 2))))

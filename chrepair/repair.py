@@ -20,7 +20,7 @@ from . import backends as _backends
 from . import export as _export
 from . import mesh as _mesh
 from ._json import jsonable
-from .align import align_reflection, apply_transform, reflect_mesh
+from .align import align_reflection, apply_transform, fitness_beyond_breaks, reflect_mesh
 from .check import check_mesh, is_solid
 from .seams import clean_seams
 from .io import load_inputs, local_origin, shifted, write_text_atomic
@@ -28,7 +28,7 @@ from .merge import SMOOTHED_DISTANCE, merge
 from .planes import axial_plane_facing, reflection_matrix
 from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence, planes_evidence, start_helper, stop_helper
 from .union import UnionError, compose_replica, replaceable_faces
-from .verdict import (REFUSED, REPAIRED, Reason, Thresholds, Verdict, added_parts, alignment_reasons, plane_reasons, print_reasons, rival_reasons,
+from .verdict import (REFUSED, REPAIRED, Reason, Thresholds, Verdict, added_parts, alignment_reasons, passes_as_broken, plane_reasons, print_reasons, rival_reasons,
                       separate_objects)
 
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
@@ -275,7 +275,7 @@ def _smoothing_warnings(merged, diag_mm):
             f"up to {moved['max'] * diag_mm:.3g} mm: the scan's detail there is smoothed"]
 
 
-def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)):
+def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0), breaks=None):
     """The planes to mirror across, the refusal reasons their evidence gives, the best plane's rival, and the
     axis of revolution the detector found (``{"direction", "point"}``, or None).
 
@@ -284,8 +284,11 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
     supports it.  ``invented`` marks the merged mesh's faces that are not
     the object's surface (Poisson's bridges over missing parts, the pieces'
     uncovered break faces): they neither confirm nor refute a plane.
-    ``V`` lies relative to ``origin`` in the input's frame, in which a plane
-    given by hand is.
+    ``breaks`` marks the faces the mirror image may replace (caps, fracture
+    faces, bridges): a mirror image landing just beyond them is explained
+    by the missing part (the planes' ``break_agreement``).  ``V`` lies
+    relative to ``origin`` in the input's frame, in which a plane given by
+    hand is.
     """
     if options.plane is not None:
         n = np.asarray(options.plane[:3], float)
@@ -294,15 +297,15 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
         length = float(np.linalg.norm(n))
         d = float(options.plane[3]) + float(n @ np.asarray(origin, float))  # n.x + d = 0 with x = x_local + origin
         t0 = time.perf_counter()
-        evidence = plane_evidence(V, F, n, d, invented=invented)
+        evidence = plane_evidence(V, F, n, d, invented=invented, breaks=breaks)
         timings["detect"] = time.perf_counter() - t0
         p = SymmetryPlane((n / length).tolist(), d / length, float("nan"), float("nan"), [], (n / length).tolist(),
                           d / length, mirror_error=evidence["mirror_error"], inlier_fraction=evidence["inlier_fraction"],
-                          buried_share=evidence["buried_share"], score=evidence["score"], source="given")
+                          buried_share=evidence["buried_share"], break_agreement=evidence["break_agreement"], score=evidence["score"], source="given")
         return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None, None
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
     t0 = time.perf_counter()
-    result = detect_symmetry(V, F, rule=rule, params=DetectorParams(), invented=invented)
+    result = detect_symmetry(V, F, rule=rule, params=DetectorParams(), invented=invented, breaks=breaks)
     timings["detect"] = time.perf_counter() - t0
     if not result.planes:
         return [], [Reason("no-symmetry", f"no symmetry found: {result.reason}")], None, None
@@ -311,11 +314,16 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
         planes = planes[: max(1, options.planes)]
     reasons = []
     for p in planes:
-        reasons += plane_reasons({"score": p.score, "inlier_fraction": p.inlier_fraction, "buried_share": p.buried_share}, options.thresholds)
+        reasons += plane_reasons(_evidence(p), options.thresholds)
     rival = result.stats.get("rival")
     if rule == "best":  # with several planes asked for, a second symmetry is no rival
-        reasons += rival_reasons(planes[0].score, rival, options.thresholds)
+        reasons += rival_reasons(planes[0].score, rival, options.thresholds, planes[0].break_agreement)
     return planes, reasons, rival, result.stats.get("revolution_axis")
+
+
+def _evidence(plane):
+    """What :func:`chrepair.verdict.plane_reasons` weighs, of a :class:`SymmetryPlane`."""
+    return {"score": plane.score, "inlier_fraction": plane.inlier_fraction, "buried_share": plane.buried_share, "break_agreement": plane.break_agreement}
 
 
 def repair(inputs, outdir, options=None, progress=None):
@@ -389,7 +397,7 @@ def repair(inputs, outdir, options=None, progress=None):
     not_data = None if merged.skipped else replaceable if len(fragments) > 1 else invented
     _, face_areas = _mesh.face_normals_and_areas(O_V, O_F)
     run.report.merge["left_out_of_detection"] = 0.0 if not_data is None else float(face_areas[not_data].sum() / face_areas.sum())
-    planes, reasons, run.report.rival, axis = _choose_planes(O_V, O_F, options, run.timings, not_data, origin)
+    planes, reasons, run.report.rival, axis = _choose_planes(O_V, O_F, options, run.timings, not_data, origin, replaceable)
     if axis is not None and any(r.rule == "ambiguous-plane" for r in reasons):
         run.report.revolution, reasons = _revolution_hint(O_V, O_F, replaceable, axis, origin, reasons, (planes[0].normal, planes[0].offset))
     stop_helper()  # a repair detects once: the idle helper's memory goes back before the union and the check
@@ -401,21 +409,34 @@ def repair(inputs, outdir, options=None, progress=None):
         separate = [dataclasses.replace(r, message=r.message + "; if they are fragments of one object, align them in one frame first "
                                         "(e.g. CloudCompare's or MeshLab's point-pair alignment)") for r in separate]
     run.judge(separate + reasons, final=not planes)
-    passed_unburied = planes and planes[0].score < options.thresholds.min_score and not any(
-        r.rule in ("weak-mirror-agreement", "plane-contradicted") for r in reasons)
-    if passed_unburied:  # the score alone would have refused it: say what the replica then is
+    th = options.thresholds
+    if run.report.rival and run.report.rival.get("set_aside_by_breaks"):
+        rv = run.report.rival
         run.input_warnings.append(
-            f"the plane's mirror score {planes[0].score:.3f} is under {options.thresholds.min_score}; it passed because its mirror image runs "
-            f"through the solid for only {planes[0].buried_share:.1%} of the surface (at most {options.thresholds.max_buried:.0%}): "
+            f"a plane {rv['angle']:.0f}° from the chosen one scores as well or better (mirror score {rv['score']:.3f} against {planes[0].score:.3f}); "
+            f"it was set aside because the breaks explain what its mirror image misses far less: of its mirror image that does not land beyond a break, "
+            f"{rv['break_agreement']:.0%} lies on the surface, against {planes[0].break_agreement:.0%} for the chosen plane")
+    passed_below = planes and planes[0].score < th.min_score and not any(r.rule in ("weak-mirror-agreement", "plane-contradicted") for r in reasons)
+    if passed_below:  # the score alone would have refused it: say what the replica then is
+        why = (f"its mirror image runs through the solid for only {planes[0].buried_share:.1%} of the surface (at most {th.max_buried:.0%})"
+               if planes[0].score >= th.min_score_unburied else
+               f"of its mirror image that does not land beyond a break, {planes[0].break_agreement:.0%} lies on the surface (at least "
+               f"{th.min_break_agreement:.0%}) and only {planes[0].buried_share:.1%} runs through the solid")
+        run.input_warnings.append(
+            f"the plane's mirror score {planes[0].score:.3f} is under {th.min_score}; it passed because {why}: "
             "the object is only approximately symmetric, or much of it is missing. "
             "The restored surface is the mirror image of the other side; an asymmetry the object had there (a pose, a worn side) is not in it"
         )
 
     t0 = time.perf_counter()
     reflections, alignments = _aligned_reflections(O_V, O_F, planes, not_data)
+    if replaceable.any() and len(_mesh.open_half_edges(O_F)) == 0:  # the mirror image beyond a break needs an inside
+        for (Rv, Rf), entry in zip(reflections, alignments):
+            entry["break_fitness"] = fitness_beyond_breaks(O_V, O_F, replaceable, Rv, Rf)
     run.done("align", t0)
     run.report.alignments = alignments
-    run.judge([r for al in alignments for r in alignment_reasons(al, options.thresholds)])
+    explained = [passes_as_broken(_evidence(p), th) for p in planes]
+    run.judge([r for al, ex in zip(alignments, explained) for r in alignment_reasons(al, th, explained=ex)])
 
     t0 = time.perf_counter()
     V, F, regions, union_info = compose_replica(

@@ -57,6 +57,27 @@ class Thresholds:
         the mirror image in material that is there.
     max_buried : float
         See ``min_score_unburied``.
+    min_score_broken : float
+        A plane scoring from this up to ``min_score_unburied`` passes when
+        its mirror image is buried for at most ``max_buried_broken`` and
+        lands beyond the breaks where it matches nothing: its
+        ``break_agreement`` is at least ``min_break_agreement``.  A large
+        part missing caps the score; it does not make the mirror image run
+        past real surface or through the solid.
+    max_buried_broken : float
+        See ``min_score_broken``: a lower score asks for less buried.
+    min_break_agreement : float
+        See ``min_score_broken``.
+    min_break_agreement_gap : float
+        A rival plane scoring near the best one is no rival when the best
+        plane's break agreement exceeds the rival's by this much: the
+        breaks explain the one plane's unmatched mirror image, not the other's.
+    min_break_fitness : float
+        The alignment of a plane the breaks explain (:func:`passes_as_broken`)
+        passes under ``min_fitness`` when, of its mirror image that does not
+        land beyond a break, at least this share lies on the surface within
+        0.4 % of the diagonal (``break_fitness``,
+        :func:`chrepair.align.fitness_beyond_breaks`).
     """
 
     min_score: float = 0.67
@@ -66,6 +87,11 @@ class Thresholds:
     min_rival_gap: float = 0.05
     min_score_unburied: float = 0.6
     max_buried: float = 0.01
+    min_score_broken: float = 0.5
+    max_buried_broken: float = 0.005
+    min_break_agreement: float = 0.85
+    min_break_agreement_gap: float = 0.15
+    min_break_fitness: float = 0.45
 
     def __post_init__(self):
         for field in dataclasses.fields(self):
@@ -181,8 +207,9 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     Parameters
     ----------
     evidence : dict
-        ``score``, ``inlier_fraction`` and ``buried_share`` (nan: not
-        measured) of the plane, measured as the detector measures its planes
+        ``score``, ``inlier_fraction``, and ``buried_share`` and
+        ``break_agreement`` (nan or absent: not measured) of the plane,
+        measured as the detector measures its planes
         (:func:`chrepair.symmetry.plane_evidence`).
     hand_given : bool
         The plane came from ``--plane``: the message says the data contradicts it.
@@ -195,15 +222,33 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     >>> [r.message for r in plane_reasons({"score": 0.64, "inlier_fraction": 0.6, "buried_share": 0.03}, th)]   # doctest: +NORMALIZE_WHITESPACE
     ["the best plane's mirror agreement is too weak to trust: mirror score 0.640 < 0.67, and its mirror image lies buried inside the
       solid for 3.0% of the surface (a score from 0.6 passes with at most 1.0%)"]
+    >>> plane_reasons({"score": 0.55, "inlier_fraction": 0.35, "buried_share": 0.0, "break_agreement": 0.95}, th)   # a large part missing
+    []
+    >>> [r.message for r in plane_reasons({"score": 0.55, "inlier_fraction": 0.5, "buried_share": 0.0, "break_agreement": 0.6}, th)]   # doctest: +NORMALIZE_WHITESPACE
+    ["the best plane's mirror agreement is too weak to trust: mirror score 0.550 < 0.6, and of its mirror image that does not land beyond a
+      break only 60% lies on the surface (a score from 0.5 passes with at least 85% and at most 0.5% buried)"]
     """
     rule = "plane-contradicted" if hand_given else "weak-mirror-agreement"
     what = "the plane given by hand is contradicted by the data" if hand_given else "the best plane's mirror agreement is too weak to trust"
     reasons = []
     score, buried = evidence["score"], evidence.get("buried_share", float("nan"))
+    agreement = evidence.get("break_agreement", float("nan"))
     unburied = score >= thresholds.min_score_unburied and buried <= thresholds.max_buried  # False for nan
-    if not score >= thresholds.min_score and not unburied:
-        if not score >= thresholds.min_score_unburied:
-            message = f"{what}: mirror score {score:.3f} < {thresholds.min_score_unburied}"
+    broken = passes_as_broken(evidence, thresholds)
+    if not score >= thresholds.min_score and not unburied and not broken:
+        if not score >= thresholds.min_score_broken:
+            message = f"{what}: mirror score {score:.3f} < {thresholds.min_score_broken}"
+            limit = thresholds.min_score_broken
+        elif not score >= thresholds.min_score_unburied:
+            if np.isnan(buried) or np.isnan(agreement):
+                message = f"{what}: mirror score {score:.3f} < {thresholds.min_score_unburied} (where its mirror image lands, inside the solid or beyond a break, is not known)"
+            elif buried > thresholds.max_buried_broken:
+                message = (f"{what}: mirror score {score:.3f} < {thresholds.min_score_unburied}, and its mirror image lies buried inside the solid for "
+                           f"{buried:.1%} of the surface (a score from {thresholds.min_score_broken} passes with at most {thresholds.max_buried_broken:.1%})")
+            else:
+                message = (f"{what}: mirror score {score:.3f} < {thresholds.min_score_unburied}, and of its mirror image that does not land beyond a break "
+                           f"only {agreement:.0%} lies on the surface (a score from {thresholds.min_score_broken} passes with at least "
+                           f"{thresholds.min_break_agreement:.0%} and at most {thresholds.max_buried_broken:.1%} buried)")
             limit = thresholds.min_score_unburied
         elif np.isnan(buried):
             message = f"{what}: mirror score {score:.3f} < {thresholds.min_score} (the surface is not closed: whether its mirror image runs through the solid is not known)"
@@ -219,32 +264,68 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     return reasons
 
 
-def rival_reasons(best_score, rival, thresholds):
+def passes_as_broken(evidence, thresholds):
+    """Whether a plane under the other score limits passes because the breaks explain what its mirror image misses.
+
+    ``evidence`` as for :func:`plane_reasons`; False when the buried share
+    or the break agreement was not measured.
+    """
+    return bool(evidence["score"] >= thresholds.min_score_broken and evidence.get("buried_share", float("nan")) <= thresholds.max_buried_broken
+                and evidence.get("break_agreement", float("nan")) >= thresholds.min_break_agreement)
+
+
+def rival_reasons(best_score, rival, thresholds, best_agreement=float("nan")):
     """Reasons to refuse when another plane, far from the best, agrees with the data almost as well.
 
     ``rival``: ``{"score", "angle"}`` of the best refined plane more than 20°
-    from the best one, or None.  A body of revolution broken on one side is
-    symmetric about many planes through its axis; which one the object had is
-    then not in the data.
+    from the best one, and its ``break_agreement`` when measured, or None.
+    A body of revolution broken on one side is symmetric about many planes
+    through its axis; which one the object had is then not in the data,
+    unless the breaks tell: the best plane's unmatched mirror image lands
+    beyond them (``best_agreement``) and the rival's, by
+    ``min_break_agreement_gap`` less of it, does not.
+
+    Example
+    -------
+    >>> th = Thresholds()
+    >>> [r.rule for r in rival_reasons(0.80, {"score": 0.79, "angle": 76.0}, th)]
+    ['ambiguous-plane']
+    >>> rival_reasons(0.79, {"score": 0.80, "angle": 76.0, "break_agreement": 0.70}, th, best_agreement=0.98)
+    []
     """
     if rival is None or not best_score - rival["score"] < thresholds.min_rival_gap:
+        return []
+    if best_agreement - rival.get("break_agreement", float("nan")) >= thresholds.min_break_agreement_gap:  # False for nan
         return []
     return [Reason("ambiguous-plane", f"a plane {rival['angle']:.0f}° from the best one maps the surface onto itself almost as well "
                    f"(mirror score {rival['score']:.3f} against {best_score:.3f}, a gap < {thresholds.min_rival_gap}): "
                    "the data do not tell which is the object's symmetry", best_score - rival["score"], thresholds.min_rival_gap)]
 
 
-def alignment_reasons(alignment, thresholds):
+def alignment_reasons(alignment, thresholds, explained=False):
     """Reasons to refuse when the aligned mirror image maps too little of itself onto the surface.
 
     ``alignment`` is an :class:`chrepair.align.AlignmentResult` as a dict;
     the fitness of what is applied counts (the correction's when accepted,
-    the plain reflection's otherwise).
+    the plain reflection's otherwise).  For a plane the breaks explain
+    (``explained``: :func:`passes_as_broken` of its evidence), its
+    ``break_fitness`` may pass instead: where a large part is missing, the
+    mirror image of the rest lands beyond the breaks, not on the surface.
+
+    Example
+    -------
+    >>> th = Thresholds()
+    >>> [r.rule for r in alignment_reasons({"fitness": 0.17, "accepted": True, "break_fitness": 0.8}, th)]
+    ['alignment-maps-too-little']
+    >>> alignment_reasons({"fitness": 0.17, "accepted": True, "break_fitness": 0.8}, th, explained=True)   # the rest lands beyond the breaks
+    []
     """
     fitness = alignment["fitness"] if alignment["accepted"] else alignment["plain_fitness"]
-    if not fitness >= thresholds.min_fitness:
+    beyond = alignment.get("break_fitness", float("nan")) if explained else float("nan")
+    if not fitness >= thresholds.min_fitness and not beyond >= thresholds.min_break_fitness:
+        also = "" if np.isnan(beyond) else f"; of it that does not land beyond a break, {beyond:.0%} (< {thresholds.min_break_fitness:.0%})"
         return [Reason("alignment-maps-too-little",
-                       f"the aligned mirror image lies on the surface for {fitness:.0%} of its area (< {thresholds.min_fitness:.0%})",
+                       f"the aligned mirror image lies on the surface for {fitness:.0%} of its area (< {thresholds.min_fitness:.0%}){also}",
                        fitness, thresholds.min_fitness)]
     return []
 

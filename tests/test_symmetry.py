@@ -739,3 +739,29 @@ def test_what_is_missing_does_not_bury_the_mirror_image_a_wrong_plane_does():
     # an open surface has no inside: not measured
     open_part = plane_evidence(V, F[V[F].mean(axis=1)[:, 2] > -0.3], [1.0, 0.0, 0.0], 0.0)
     assert math.isnan(open_part["buried_share"])
+
+
+def test_the_breaks_explain_what_the_true_planes_mirror_image_misses_not_a_wrong_planes():
+    # the same broken ellipsoid: the true plane's unmatched mirror image lands just beyond the cut's cap,
+    # so of what the breaks do not explain, nearly all matches; a plane turned 30 deg runs past real surface
+    from chrepair.breaks import flat_regions
+    from chrepair.symmetry import planes_evidence
+
+    E = trimesh.creation.icosphere(subdivisions=5).apply_scale((1.0, 0.7, 0.5))
+    V, F = np.asarray(E.vertices), np.asarray(E.faces)
+    Vc, Fc = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage_cases(V, F, {"normal": [1.0, 0.0, 0.0], "offset": 0.0}, 40))["broken-half-15"]
+    cap = flat_regions(Vc, Fc)
+    assert 0.0 < cap.mean() < 0.2
+    turned = [math.cos(math.radians(30)), math.sin(math.radians(30)), 0.0]
+    true, wrong, shifted = planes_evidence(Vc, Fc, [([1.0, 0.0, 0.0], 0.0), (turned, 0.0), ([1.0, 0.0, 0.0], -0.15)], breaks=cap)
+    assert true["score"] < 0.65 and true["break_agreement"] > 0.95   # the score is capped by the loss, the agreement is not (0.58, 0.998)
+    assert wrong["break_agreement"] < 0.7   # measured 0.42
+    # a plane moved toward the break sends most of its mirror image beyond it too, but maps little of the
+    # surface onto itself: the ratio alone cannot tell, the score's floor under the rule does (0.25)
+    from chrepair.verdict import Thresholds
+
+    assert shifted["break_agreement"] > 0.9 and shifted["score"] < Thresholds().min_score_broken - 0.1
+    # without the breaks, or on an open surface, it is not measured
+    assert math.isnan(planes_evidence(Vc, Fc, [([1.0, 0.0, 0.0], 0.0)])[0]["break_agreement"])
+    keep = Vc[Fc].mean(axis=1)[:, 2] > -0.3
+    assert math.isnan(planes_evidence(Vc, Fc[keep], [([1.0, 0.0, 0.0], 0.0)], breaks=cap[keep])[0]["break_agreement"])

@@ -13,7 +13,7 @@ from chrepair import damage
 from chrepair import mesh as M
 from chrepair.io import load_mesh
 from chrepair.repair import RepairOptions, RepairRefused, repair
-from chrepair.verdict import Thresholds, added_parts, alignment_reasons, plane_reasons, rival_reasons, separate_objects
+from chrepair.verdict import Thresholds, added_parts, alignment_reasons, passes_as_broken, plane_reasons, rival_reasons, separate_objects
 
 
 def _refused(inputs, out, options=None):
@@ -87,9 +87,11 @@ def test_no_symmetry_is_refused_with_the_detectors_reason(tmp_path):
 
 
 def test_an_alignment_below_the_fitness_limit_is_refused(mesh_path, tmp_path):
-    report = _refused([mesh_path("spot.obj")], tmp_path / "out", RepairOptions(thresholds=Thresholds(min_fitness=0.99)))
+    # homer complete has no break face: the fitness alone decides
+    report = _refused([mesh_path("homer.obj")], tmp_path / "out", RepairOptions(thresholds=Thresholds(min_fitness=0.99)))
     (reason,) = report["verdict"]["reasons"]
     assert reason["rule"] == "alignment-maps-too-little" and reason["value"] < 0.99 and report["alignments"]
+    assert "break_fitness" not in report["alignments"][0]
 
 
 def test_a_refusal_removes_the_replica_an_earlier_run_left(sample_run, tmp_path):
@@ -131,6 +133,28 @@ def test_the_rules_on_their_own():
     not_closed = plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": float("nan")}, th)
     assert [r.rule for r in not_closed] == ["weak-mirror-agreement"] and "not closed" in not_closed[0].message
     assert plane_reasons({"score": 0.9, "inlier_fraction": 0.6, "buried_share": 0.5}, th) == []   # the score alone suffices
+    # from min_score_broken, a plane passes when besides that the breaks explain what its mirror image misses
+    broken = {"score": 0.55, "inlier_fraction": 0.35, "buried_share": 0.0, "break_agreement": 0.9}
+    assert plane_reasons(broken, th) == []
+    assert [r.limit for r in plane_reasons(broken | {"break_agreement": 0.8}, th)] == [th.min_score_unburied]
+    assert [r.limit for r in plane_reasons(broken | {"buried_share": 0.02}, th)] == [th.min_score_unburied]
+    assert [r.limit for r in plane_reasons(broken | {"score": 0.45}, th)] == [th.min_score_broken]
+    unknown = plane_reasons(broken | {"break_agreement": float("nan")}, th)
+    assert [r.limit for r in unknown] == [th.min_score_unburied] and "not known" in unknown[0].message
+    # a rival is none when the breaks explain the best plane's mirror image by min_break_agreement_gap more
+    rival = {"score": 0.79, "angle": 76.0, "break_agreement": 0.80}
+    assert rival_reasons(0.80, rival, th, best_agreement=0.96) == []
+    assert [r.rule for r in rival_reasons(0.80, rival, th, best_agreement=0.90)] == ["ambiguous-plane"]
+    assert [r.rule for r in rival_reasons(0.80, rival, th)] == ["ambiguous-plane"]   # the best plane's not measured
+    # a lower score asks for less of the mirror image buried
+    assert [r.limit for r in plane_reasons(broken | {"buried_share": 0.008}, th)] == [th.min_score_unburied]
+    # the alignment of a plane the breaks explain passes under min_fitness when the part of its mirror
+    # image not beyond a break lies on the surface; any other plane's alignment needs min_fitness
+    assert passes_as_broken(broken, th) and not passes_as_broken(broken | {"break_agreement": 0.8}, th)
+    assert alignment_reasons({"fitness": 0.17, "accepted": True, "break_fitness": th.min_break_fitness}, th, explained=True) == []
+    assert [r.rule for r in alignment_reasons({"fitness": 0.17, "accepted": True, "break_fitness": 0.9}, th)] == ["alignment-maps-too-little"]
+    low = alignment_reasons({"fitness": 0.17, "accepted": True, "break_fitness": 0.3}, th, explained=True)
+    assert [r.rule for r in low] == ["alignment-maps-too-little"] and "beyond a break, 30%" in low[0].message
     # the fitness of what is applied counts: the plain reflection's when the correction was refused
     assert alignment_reasons({"fitness": 0.9, "plain_fitness": 0.05, "accepted": False}, th)[0].value == 0.05
     assert alignment_reasons({"fitness": 0.9, "plain_fitness": 0.05, "accepted": True}, th) == []
@@ -179,21 +203,27 @@ def test_the_rules_on_their_own():
     assert [r.rule for r in rival_reasons(0.80, {"score": 0.79, "angle": 76.0}, th)] == ["ambiguous-plane"]
 
 
-def test_a_body_of_revolution_broken_on_one_side_is_refused_as_ambiguous(mesh_path, reference_planes, tmp_path):
-    # the teapot without its spout side: planes through its axis 76 deg apart score 0.798 and 0.787
-    # (the wrong one first); the symmetric cases' right planes lead their rivals by 0.094 or more
+def test_a_body_of_revolution_broken_on_one_side_is_mirrored_across_the_plane_the_breaks_explain(mesh_path, reference_planes, tmp_path):
+    # the teapot without its spout side: planes through its axis 76 deg apart score 0.802 and 0.787, the
+    # wrong one first.  The right plane's unmatched mirror image lands beyond the break (99 % of the rest
+    # matches); the wrong one's runs past the body (70 %): the breaks decide, and the report says so
+    from chrepair.planes import plane_errors
+
     V, F = load_mesh(mesh_path("teapot.obj"))
-    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, reference_planes["teapot.obj"], 40))
+    ref = reference_planes["teapot.obj"]
+    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, ref, 40))
     src = tmp_path / "teapot-broken.ply"
     trimesh.Trimesh(*cases["broken-half-15"], process=False).export(src)
-    report = _refused([src], tmp_path / "out")
-    reasons = report["verdict"]["reasons"]
-    assert [r["rule"] for r in reasons] == ["ambiguous-plane"] and reasons[0]["value"] < 0.05
-    # the report names the rival the rule weighed
-    assert report["rival"]["angle"] > 20 and report["planes"][0]["score"] - report["rival"]["score"] == pytest.approx(reasons[0]["value"])
-    # its spout and handle are not turned: no plane facing the break is offered (it would mirror the spout over the handle)
-    assert report["revolution"]["not_turned"] > 0.05 and report["revolution"]["suggested_plane"] is None
-    assert "neither turned nor a break" in reasons[0]["message"]
+    report = repair([src], tmp_path / "out")
+    assert report.verdict["verdict"] == "repaired" and report.verdict["reasons"] == [] and report.verdict["printable"]
+    plane = report.planes[0]
+    assert plane_errors(plane["normal"], plane["offset"], ref["normal"], ref["offset"], V)[0] < 1.0
+    rival = report.rival
+    assert rival["set_aside_by_breaks"] and rival["angle"] > 20 and rival["score"] > plane["score"]
+    assert plane["break_agreement"] > 0.95 and rival["break_agreement"] < plane["break_agreement"] - Thresholds().min_break_agreement_gap
+    assert any("set aside because the breaks explain" in w for w in report.warnings)
+    # without the breaks' verdict on the rival, the same planes are ambiguous
+    assert [r.rule for r in rival_reasons(plane["score"], {k: rival[k] for k in ("score", "angle")}, Thresholds())] == ["ambiguous-plane"]
 
 
 def test_what_is_left_of_a_cut_non_symmetric_object_is_refused_though_it_maps_onto_itself(mesh_path, tmp_path):

@@ -41,7 +41,7 @@ FLAT_THICKNESS = 1e-6
 DETECT_MAX_FACES = 250_000
 
 
-def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=None):
+def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=None, breaks=None):
     """Detect approximate reflective symmetry planes.
 
     Parameters
@@ -61,6 +61,15 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
         over a hole, a fragment's uncovered break face, as the repair knows
         them): the mirror registration and score leave them out, as they
         leave out a cut's cap.
+    breaks : (m,) bool, optional
+        Faces where the object ends because it was damaged (caps, fracture
+        faces, bridges over holes: what the repair may replace).  With them,
+        each plane gets its ``break_agreement``
+        (:meth:`.registration.MirrorRegistration.break_agreement`), and of
+        the best plane and its rival, scoring within
+        :data:`BREAK_TIE_SCORE` of each other, the one whose unmatched mirror
+        image the breaks explain better by :data:`BREAK_TIE_MARGIN` is chosen
+        (``stats["break_tie"]``).
 
     A mesh of more than :data:`DETECT_MAX_FACES` faces is detected on its
     quadric decimation to that many (``stats["detected_faces"]``).
@@ -92,8 +101,9 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
     param_dict = dataclasses.asdict(params) | {"rule": rule}
     t_start = time.perf_counter()
     invented = _checked_mask(invented, F)
+    breaks = _checked_mask(breaks, F, "breaks")
     if len(F) > DETECT_MAX_FACES:
-        V, F, invented = _bounded(V, F, invented)
+        V, F, invented, breaks = _bounded(V, F, invented, breaks)
         timings["decimation"] = time.perf_counter() - t_start
     stats["detected_faces"] = int(len(F))
     try:
@@ -115,10 +125,16 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
             for f in found:
                 f["buried"] = scorer.buried(f["n"], f["d"], surface) if surface is not None else float("nan")
             timings["buried"] = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            break_surface = _break_surface(Vn, Fn, breaks) if surface is not None else None
+            if break_surface is not None:
+                found = _break_tie(found, scorer, surface, break_surface, rule, stats)
+                timings["break_agreement"] = time.perf_counter() - t0
     except NoSymmetry as exc:
         timings["total"] = time.perf_counter() - t_start
         return SymmetryResult([], str(exc), timings, stats, param_dict)
     stats["rival"] = found[0].pop("rival", None)
+    found[0].pop("rival_plane", None)
     planes = _reported_planes(found, cand, samples, V, Vn, center, scale, params)
     timings["total"] = time.perf_counter() - t_start
     return SymmetryResult(planes, None, timings, stats, param_dict)
@@ -129,16 +145,55 @@ def _solid(Vn, Fn):
     return _backends.SurfaceQueries(Vn, Fn) if len(_mesh.open_half_edges(Fn)) == 0 else None
 
 
-def _checked_mask(mask, F):
+#: Of the best plane and its rival (another plane more than 20 deg from it), scoring within this of
+#: each other, the one whose break agreement is higher by BREAK_TIE_MARGIN is the object's symmetry.
+BREAK_TIE_SCORE = 0.05
+BREAK_TIE_MARGIN = 0.15
+
+
+def _break_surface(Vn, Fn, breaks):
+    """Closest-point queries on the break faces alone, or None without any."""
+    if breaks is None or not breaks.any():
+        return None
+    return _backends.SurfaceQueries(Vn, Fn[breaks])
+
+
+def _break_tie(found, scorer, surface, break_surface, rule, stats):
+    """Each plane's break agreement, and of the best plane and a near-tied rival the one the breaks explain.
+
+    On an object with a large part missing, a wrong plane (one through a
+    body of revolution's axis, or a partial symmetry of what is left) can
+    score as well as the true one, whose overlap the missing part caps.
+    The true plane's unmatched mirror image lands beyond the breaks; the
+    wrong one's runs past real surface.
+    """
+    for f in found:
+        f["break_agreement"] = scorer.break_agreement(f["n"], f["d"], surface, break_surface)
+    best, rival = found[0], found[0].get("rival_plane")
+    if rival is None:
+        return found
+    rival_agreement = scorer.break_agreement(rival["n"], rival["d"], surface, break_surface)
+    best["rival"] = dict(best["rival"], break_agreement=rival_agreement)
+    if rule != "best" or rival["score"] < best["score"] - BREAK_TIE_SCORE or rival_agreement < best["break_agreement"] + BREAK_TIE_MARGIN:
+        return found
+    chosen = dict(rival, break_agreement=rival_agreement, buried=scorer.buried(rival["n"], rival["d"], surface))
+    chosen["rival"] = {"score": float(best["score"]), "angle": float(best["rival"]["angle"]), "break_agreement": best["break_agreement"],
+                       "set_aside_by_breaks": True}
+    stats["break_tie"] = {"score": float(best["score"]), "break_agreement": best["break_agreement"],
+                          "chosen_score": float(rival["score"]), "chosen_break_agreement": rival_agreement, "angle": float(best["rival"]["angle"])}
+    return [chosen]
+
+
+def _checked_mask(mask, F, name="invented"):
     if mask is None:
         return None
     mask = np.asarray(mask)
     if mask.shape != (len(F),) or mask.dtype != bool:
-        raise ValueError(f"invented must be a (m,) bool mask over the {len(F)} faces, got {mask.dtype} {mask.shape}")
+        raise ValueError(f"{name} must be a (m,) bool mask over the {len(F)} faces, got {mask.dtype} {mask.shape}")
     return mask
 
 
-def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented=None):
+def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented=None, breaks=None):
     """How well a given plane maps the surface onto itself, measured as the detector measures its planes.
 
     Parameters
@@ -150,7 +205,7 @@ def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented
         coordinates (need not be unit).
     offset : float
     params : DetectorParams, optional
-    invented : (m,) bool, optional
+    invented, breaks : (m,) bool, optional
         As for :func:`detect_symmetry`.
 
     Returns
@@ -158,8 +213,9 @@ def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented
     dict
         ``score`` (the selection's mirror score), ``inlier_fraction`` (share
         of the surface mapped onto the surface within 1 % of the diagonal),
-        ``mirror_error`` and ``buried_share``, as in :class:`SymmetryPlane`;
-        all 0 (error inf, buried share nan) for a flat or degenerate mesh.
+        ``mirror_error``, ``buried_share`` and ``break_agreement``, as in
+        :class:`SymmetryPlane`; all 0 (error inf, buried share and break
+        agreement nan) for a flat or degenerate mesh.
 
     Example
     -------
@@ -170,10 +226,10 @@ def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented
     >>> good["score"] > 0.9, bad["score"] < 0.3   # random samples: even an exact symmetry maps about 80 % within 1 %
     (True, True)
     """
-    return planes_evidence(V, F, [(normal, offset)], params, source, invented)[0]
+    return planes_evidence(V, F, [(normal, offset)], params, source, invented, breaks)[0]
 
 
-def planes_evidence(V, F, planes, params=None, source="<array>", invented=None):
+def planes_evidence(V, F, planes, params=None, source="<array>", invented=None, breaks=None):
     """:func:`plane_evidence` of several planes ``[(normal, offset), ...]``, measured on one set of samples.
 
     The scorer (samples, caps, hull) is built once, so the planes are compared
@@ -196,35 +252,41 @@ def planes_evidence(V, F, planes, params=None, source="<array>", invented=None):
         if not length > 0 or not np.isfinite(offset):
             raise ValueError(f"plane_evidence: the plane needs a non-zero normal and a finite offset, got {normal.tolist()}, {offset}")
         unit.append((normal / length, float(offset) / length))
-    V, F, invented = _bounded(V, F, _checked_mask(invented, F))
+    V, F, invented, breaks = _bounded(V, F, _checked_mask(invented, F), _checked_mask(breaks, F, "breaks"))
     try:
         center, scale, Vn, Fn = _normalized(V, F)
     except NoSymmetry:
-        return [{"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf"), "buried_share": float("nan")} for _ in unit]
+        return [{"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf"), "buried_share": float("nan"), "break_agreement": float("nan")}
+                for _ in unit]
     scorer = build_scorer(Vn, Fn, features.hull_points(Vn), params, {}, (center, scale), invented)
     surface = _solid(Vn, Fn)
+    break_surface = _break_surface(Vn, Fn, breaks) if surface is not None else None
     out = []
     for normal, offset in unit:
         n, d = to_normalized_frame(normal, offset, center, scale)
         error, overlap = scorer.registration.mirror_error(n, d)
         buried = scorer.buried(n, d, surface) if surface is not None else float("nan")
-        out.append({"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error, "buried_share": buried})
+        agreement = scorer.break_agreement(n, d, surface, break_surface) if break_surface is not None else float("nan")
+        out.append({"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error, "buried_share": buried, "break_agreement": agreement})
     return out
 
 
-def _bounded(V, F, invented, max_faces=None):
-    """``(V, F)`` quadric-decimated to ``max_faces`` (:data:`DETECT_MAX_FACES`) when larger, and ``invented`` carried over.
+def _bounded(V, F, *masks, max_faces=None):
+    """``(V, F)`` quadric-decimated to ``max_faces`` (:data:`DETECT_MAX_FACES`) when larger, and each face mask carried over.
 
-    A decimated face is invented when the input face nearest its centroid is.
+    A decimated face is marked (invented, a break) when the input face nearest its centroid is.
     """
     max_faces = DETECT_MAX_FACES if max_faces is None else max_faces
     if len(F) <= max_faces:
-        return V, F, invented
+        return (V, F, *masks)
     Vd, Fd = _backends.decimate(V, F, 1.0 - max_faces / len(F))
-    if invented is not None:
-        nearest = cKDTree(V[F].mean(axis=1)).query(Vd[Fd].mean(axis=1))[1]
-        invented = invented[nearest]
-    return Vd, Fd, invented
+    nearest = None
+    carried = []
+    for mask in masks:
+        if mask is not None and nearest is None:
+            nearest = cKDTree(V[F].mean(axis=1)).query(Vd[Fd].mean(axis=1))[1]
+        carried.append(None if mask is None else mask[nearest])
+    return (Vd, Fd, *carried)
 
 
 def _normalized(V, F):
@@ -328,6 +390,7 @@ def _reported_planes(found, cand, samples, V, Vn, center, scale, params):
                 mirror_error=f["error"],
                 inlier_fraction=f["overlap"],
                 buried_share=f.get("buried", float("nan")),
+                break_agreement=f.get("break_agreement", float("nan")),
                 merged=int(f["merged"]),
                 score=f["score"] if rescore else float("nan"),
                 source=source,

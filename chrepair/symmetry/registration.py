@@ -217,6 +217,69 @@ class MirrorRegistration:
         _, _, signed = surface.closest(Pr[loose], signed=True)
         return float(np.count_nonzero(signed < -depth) / len(Pr))
 
+    def break_agreement(self, n, d, surface, breaks, depth=BURIED_DEPTH, inlier_distance=OVERLAP_DISTANCE, rows=None):
+        """Share of the reflected samples that match, among those that either match or are contradicted.
+
+        A reflected sample that matches no sample is *explained* when it
+        lands outside the solid (or less than ``depth`` inside) and a break
+        is as near it as any surface (within ``inlier_distance``): there the
+        object ends because it was damaged, and a true symmetry's mirror
+        image of the lost part lands just beyond it.  Every other unmatched
+        reflection (beside real surface, or buried in the solid) contradicts
+        the plane.  Where a large part is missing the score falls with the
+        overlap; this ratio does not, while a wrong plane's mirror image
+        still runs past real surface.
+
+        Parameters
+        ----------
+        n : (3,) float
+        d : float
+        surface : object
+            The closed surface's closest points and signed distances:
+            ``surface.closest(Q, signed=True)`` returns ``(points, face,
+            distance)`` (:class:`chrepair.backends.SurfaceQueries`).
+        breaks : object
+            The same queries on the surface's break faces alone (caps,
+            fracture faces, bridges over holes).
+        depth, inlier_distance : float
+            In the samples' units.
+        rows : (r,) int, optional
+            The samples reflected (default all), matched against all samples.
+
+        Returns
+        -------
+        float
+            ``matched / (matched + contradicted)``; 1.0 when nothing is either.
+
+        Example
+        -------
+        >>> import trimesh
+        >>> from chrepair.backends import SurfaceQueries
+        >>> box = trimesh.creation.box(extents=(0.7, 0.6, 0.4)).subdivide().subdivide().subdivide()
+        >>> _ = box.apply_translation([-0.15, 0, 0])   # a box from x = -0.5 to 0.5 with its end beyond 0.2 cut off
+        >>> P, face = trimesh.sample.sample_surface_even(box, 4000, seed=0)
+        >>> cap = np.isclose(box.triangles_center[:, 0], 0.2)   # the cut's cap is the break
+        >>> reg = MirrorRegistration(P, box.face_normals[face])
+        >>> surface, breaks = SurfaceQueries(box.vertices, box.faces), SurfaceQueries(box.vertices, box.faces[cap])
+        >>> walls = np.flatnonzero(~cap[face])
+        >>> round(reg.overlap(np.array([1.0, 0, 0]), 0.0, inlier_distance=0.05), 2)   # the far end has no mirror image
+        0.42
+        >>> round(reg.break_agreement(np.array([1.0, 0, 0]), 0.0, surface, breaks, inlier_distance=0.05, rows=walls), 2)
+        0.99
+        >>> round(reg.break_agreement(np.array([0.8, 0.6, 0]), 0.0, surface, breaks, inlier_distance=0.05, rows=walls), 2)   # a wrong plane
+        0.51
+        """
+        Pr, _, _, inlier = self._inliers(n, d, inlier_distance, rows, bound=inlier_distance)
+        loose = np.flatnonzero(~inlier)
+        if len(loose) == 0:
+            return 1.0
+        _, _, signed = surface.closest(Pr[loose], signed=True)
+        _, _, to_break = breaks.closest(Pr[loose], signed=False)
+        explained = (signed >= -depth) & (to_break <= np.abs(signed) + inlier_distance)
+        matched = int(np.count_nonzero(inlier))
+        contradicted = len(loose) - int(np.count_nonzero(explained))
+        return float(matched / (matched + contradicted)) if matched + contradicted else 1.0
+
     def refine(self, n, d, iterations=30, scale_start=0.05, scale_end=REFINE_SCALE_END):
         """Refined ``(n, d)``; lengths are in the samples' units.
 

@@ -46,6 +46,12 @@ class SymmetryPlane:
         lies more than 2 % of the diagonal inside the solid: mirror image
         running through material that is there, which missing surface does
         not explain (nan when the detected mesh is not closed).
+    break_agreement : float
+        Of the scored samples whose reflection either matches a sample or
+        is contradicted, the share that matches; a reflection that lands
+        just beyond a break (outside the solid, a cap or fracture face as
+        near as any surface) is neither: the missing part explains it (nan
+        without the breaks or a closed mesh).
     merged : int
         Number of voted candidates merged into this plane.
     score : float
@@ -70,6 +76,7 @@ class SymmetryPlane:
     mirror_error: float = float("nan")
     inlier_fraction: float = float("nan")
     buried_share: float = float("nan")
+    break_agreement: float = float("nan")
     merged: int = 1
     score: float = float("nan")
     source: str = "keypoints"

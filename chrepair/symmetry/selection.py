@@ -56,6 +56,10 @@ class Scorer:
         """:meth:`MirrorRegistration.buried_share` of the samples the score reflects, matched as the score matches."""
         return self.registration.buried_share(n, d, surface, inlier_distance=self.ablation.score_inlier_distance, rows=self.rows)
 
+    def break_agreement(self, n, d, surface, breaks):
+        """:meth:`MirrorRegistration.break_agreement` of the samples the score reflects, matched as the score matches."""
+        return self.registration.break_agreement(n, d, surface, breaks, inlier_distance=self.ablation.score_inlier_distance, rows=self.rows)
+
 
 def build_scorer(Vn, Fn, extreme, params, stats, frame, invented=None):
     """Sample the surface, set caps and the rotational part aside, and build the :class:`Scorer`.
@@ -268,7 +272,8 @@ def select_planes(cand, samples, scorer, rule, params, helper=None, multistart=N
         and ``overlap`` (mirror error and inlier share), ``merged``; the
         first also ``rival``: ``score`` and ``angle`` of the best refined
         plane more than :data:`RIVAL_ANGLE` from it (another symmetry the
-        data may support as well), or None.
+        data may support as well), or None, and ``rival_plane``: that
+        plane's own dict (or None).
 
     Raises
     ------
@@ -298,5 +303,6 @@ def select_planes(cand, samples, scorer, rule, params, helper=None, multistart=N
         found = [found[k] for k in sorted(parallel)]
     if top <= 0:
         raise NoSymmetry("no refined plane received a vote")
-    found[0] = dict(found[0], rival=None if rival is None else {"score": float(rival["score"]), "angle": float(plane_angle_deg(rival["n"], best["n"]))})
+    found[0] = dict(found[0], rival=None if rival is None else {"score": float(rival["score"]), "angle": float(plane_angle_deg(rival["n"], best["n"]))},
+                    rival_plane=rival)
     return found
