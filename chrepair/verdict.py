@@ -2,9 +2,11 @@
 
 A replica is a claim about what the object looked like.  It is made only
 when the evidence supports it: the plane maps enough of the surface onto
-itself, closely (its mirror score and overlap); the aligned mirror image
-lies on the surface; the input is one object; and what the mirror image adds
-is attached to the object (or is the mirror twin of a loose piece of it).
+itself, closely (its mirror score and overlap), or, where a large part is
+missing, its unmatched mirror image lands beyond the breaks rather than past
+real surface or through the solid; the aligned mirror image lies on the
+surface; the input is one object; and what the mirror image adds is attached
+to the object (or is the mirror twin of a loose piece of it).
 Otherwise the repair is *refused* with its reasons and writes no replica
 (``--force`` overrides, and the report says so).  A replica that is made
 but does not pass the print check is *repaired* but not printable.  The
@@ -265,8 +267,10 @@ def plane_reasons(evidence, thresholds, hand_given=False):
 
 
 def passes_as_broken(evidence, thresholds):
-    """Whether a plane under the other score limits passes because the breaks explain what its mirror image misses.
+    """Whether the breaks explain what a plane's mirror image misses: the break band's conditions.
 
+    The score reaches ``min_score_broken``, at most ``max_buried_broken``
+    is buried, and the break agreement reaches ``min_break_agreement``.
     ``evidence`` as for :func:`plane_reasons`; False when the buried share
     or the break agreement was not measured.
     """
@@ -295,10 +299,14 @@ def rival_reasons(best_score, rival, thresholds, best_agreement=float("nan")):
     """
     if rival is None or not best_score - rival["score"] < thresholds.min_rival_gap:
         return []
-    if best_agreement - rival.get("break_agreement", float("nan")) >= thresholds.min_break_agreement_gap:  # False for nan
+    rival_agreement = rival.get("break_agreement", float("nan"))
+    if best_agreement - rival_agreement >= thresholds.min_break_agreement_gap:  # False for nan
         return []
+    breaks = ("" if np.isnan(best_agreement) or np.isnan(rival_agreement) else
+              f"; nor do the breaks: of the mirror image not beyond a break, {rival_agreement:.0%} matches against {best_agreement:.0%} "
+              f"(a gap < {thresholds.min_break_agreement_gap})")
     return [Reason("ambiguous-plane", f"a plane {rival['angle']:.0f}° from the best one maps the surface onto itself almost as well "
-                   f"(mirror score {rival['score']:.3f} against {best_score:.3f}, a gap < {thresholds.min_rival_gap}): "
+                   f"(mirror score {rival['score']:.3f} against {best_score:.3f}, a gap < {thresholds.min_rival_gap}){breaks}: "
                    "the data do not tell which is the object's symmetry", best_score - rival["score"], thresholds.min_rival_gap)]
 
 

@@ -144,7 +144,8 @@ def test_the_rules_on_their_own():
     # a rival is none when the breaks explain the best plane's mirror image by min_break_agreement_gap more
     rival = {"score": 0.79, "angle": 76.0, "break_agreement": 0.80}
     assert rival_reasons(0.80, rival, th, best_agreement=0.96) == []
-    assert [r.rule for r in rival_reasons(0.80, rival, th, best_agreement=0.90)] == ["ambiguous-plane"]
+    near = rival_reasons(0.80, rival, th, best_agreement=0.90)
+    assert [r.rule for r in near] == ["ambiguous-plane"] and "nor do the breaks: of the mirror image not beyond a break, 80% matches against 90%" in near[0].message
     assert [r.rule for r in rival_reasons(0.80, rival, th)] == ["ambiguous-plane"]   # the best plane's not measured
     # a lower score asks for less of the mirror image buried
     assert [r.limit for r in plane_reasons(broken | {"buried_share": 0.008}, th)] == [th.min_score_unburied]
