@@ -207,7 +207,7 @@ def test_the_rules_on_their_own():
 def test_a_body_of_revolution_broken_on_one_side_is_mirrored_across_the_plane_the_breaks_explain(mesh_path, reference_planes, tmp_path):
     # the teapot without its spout side: planes through its axis 76 deg apart score 0.802 and 0.787, the
     # wrong one first.  The right plane's unmatched mirror image lands beyond the break (99 % of the rest
-    # matches); the wrong one's runs past the body (70 %): the breaks decide, and the report says so
+    # matches); the wrong one's runs past the body (77 %): the breaks decide, and the report says so
     from chrepair.planes import plane_errors
 
     V, F = load_mesh(mesh_path("teapot.obj"))

@@ -114,7 +114,11 @@ class SymmetryResult:
         with ``Ablation.rescore``, ``revolution_share`` (share of rotational samples)
         and, for a body of revolution, ``revolution_axis`` (``direction``
         and ``point`` in the input's coordinates); with ``ignore_caps``,
-        ``cap_share`` (share of the samples on flat or spherical regions).
+        ``cap_share`` (share of the samples on flat or spherical regions);
+        ``rival`` (``score``, ``angle``, with breaks its
+        ``break_agreement``, and ``set_aside_by_breaks`` when the break tie
+        chose the other plane) and ``break_tie`` (both planes' scores and
+        agreements) when it did.
     params : dict
         The parameters used.
     """
