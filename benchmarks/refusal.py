@@ -271,23 +271,13 @@ def print_tables(rows, th, sweep):
         for s in (0.5, 0.55, 0.6, 0.62, 0.65, 0.67, 0.68, 0.7):
             for o in (0.15, 0.25, 0.35):
                 for fit in (0.1, 0.2, 0.3):
-                    t = Thresholds(min_score=s, min_overlap=o, min_fitness=fit)
-                    m = summary(rows, t)
-                    g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
-                    wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
-                    nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
-                    print(f"| {s} | {o} | {fit} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} | {g('hand-plane', 'accepted')} |")
+                    print(f"| {s} | {o} | {fit} | " + " | ".join(_sweep_counts(rows, Thresholds(min_score=s, min_overlap=o, min_fitness=fit))[:5]) + " |")
         print("\nSweep of the buried mirror image's rule (min_score, min_overlap, min_fitness at their defaults)")
         print("| min_score_unburied | max_buried | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted | nothing to restore accepted wrongly |")
         print("|---|---|---|---|---|---|---|---|")
         for low in (0.5, 0.55, 0.58, 0.6, 0.62, 0.67):
             for most in (0.005, 0.01, 0.015, 0.02, 0.03):
-                m = summary(rows, Thresholds(min_score_unburied=low, max_buried=most))
-                g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
-                wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
-                nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
-                print(f"| {low} | {most} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} | {g('hand-plane', 'accepted')} "
-                      f"| {g('nothing-to-restore', 'accepted_wrong')} |")
+                print(f"| {low} | {most} | " + " | ".join(_sweep_counts(rows, Thresholds(min_score_unburied=low, max_buried=most))) + " |")
         print("\nSweep of the break rule (the other limits at their defaults)")
         print("| min_score_broken | max_buried_broken | min_break_agreement | symmetric refused | fragment sets refused "
               "| wrong accepted | not-symmetric accepted | hand planes accepted | nothing to restore accepted wrongly |")
@@ -295,34 +285,30 @@ def print_tables(rows, th, sweep):
         for low in (0.4, 0.45, 0.5, 0.55, 0.6):
             for most in (0.005, 0.01, 0.02):
                 for least in (0.75, 0.8, 0.85, 0.9):
-                    m = summary(rows, Thresholds(min_score_broken=low, max_buried_broken=most, min_break_agreement=least))
-                    g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
-                    wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
-                    nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
-                    print(f"| {low} | {most} | {least} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} "
-                          f"| {g('hand-plane', 'accepted')} | {g('nothing-to-restore', 'accepted_wrong')} |")
+                    t = Thresholds(min_score_broken=low, max_buried_broken=most, min_break_agreement=least)
+                    print(f"| {low} | {most} | {least} | " + " | ".join(_sweep_counts(rows, t)) + " |")
         print("\nSweep of the rival's break agreement gap (1.0: no rival set aside by the verdict; the detector's break tie is in the rows)")
         print("| min_break_agreement_gap | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted |")
         print("|---|---|---|---|---|---|")
         for gap in (0.05, 0.1, 0.15, 0.2, 0.25, 1.0):
-            m = summary(rows, Thresholds(min_break_agreement_gap=gap))
-            g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
-            wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
-            nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
-            print(f"| {gap} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} | {g('hand-plane', 'accepted')} |")
+            print(f"| {gap} | " + " | ".join(_sweep_counts(rows, Thresholds(min_break_agreement_gap=gap))[:5]) + " |")
         print("\nSweep of the alignment's limit beyond the breaks (the other limits at their defaults)")
         print("| min_fitness | min_break_fitness | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted "
               "| nothing to restore accepted wrongly |")
         print("|---|---|---|---|---|---|---|---|")
         for fit in (0.15, 0.2, 0.25):
             for least in (0.3, 0.4, 0.45, 0.5, 0.6, 1.0):
-                m = summary(rows, Thresholds(min_fitness=fit, min_break_fitness=least))
-                g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
-                wrong = g('symmetric', 'accepted_wrong') + g('fragments', 'accepted_wrong')
-                nonsym = g('not-symmetric', 'accepted') + g('fragments-not-symmetric', 'accepted')
-                print(f"| {fit} | {least} | {g('symmetric', 'refused')} | {g('fragments', 'refused')} | {wrong} | {nonsym} "
-                      f"| {g('hand-plane', 'accepted')} | {g('nothing-to-restore', 'accepted_wrong')} |")
+                print(f"| {fit} | {least} | " + " | ".join(_sweep_counts(rows, Thresholds(min_fitness=fit, min_break_fitness=least))) + " |")
 
+
+def _sweep_counts(rows, th):
+    """A sweep row's counts under ``th``, as text: symmetric refused, fragment sets refused, wrong planes
+    accepted, non-symmetric (cut and fragments) accepted, hand planes accepted, nothing to restore accepted wrongly."""
+    m = summary(rows, th)
+    g = lambda k, v: m.get(k, {}).get(v, 0)  # noqa: E731
+    return [str(v) for v in (g("symmetric", "refused"), g("fragments", "refused"), g("symmetric", "accepted_wrong") + g("fragments", "accepted_wrong"),
+                             g("not-symmetric", "accepted") + g("fragments-not-symmetric", "accepted"), g("hand-plane", "accepted"),
+                             g("nothing-to-restore", "accepted_wrong"))]
 
 def main(argv=None):
     common.start()
