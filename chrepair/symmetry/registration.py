@@ -177,6 +177,13 @@ class MirrorRegistration:
         # checkable samples that are confirmed
         return overlap / checkable**power if checkable > 0 else 0.0
 
+    def _unmatched(self, n, d, surface, inlier_distance, rows):
+        """The inlier mask of the reflected samples, the unmatched reflections, and their signed distances to ``surface``."""
+        Pr, _, _, inlier = self._inliers(n, d, inlier_distance, rows, bound=inlier_distance)
+        loose = Pr[~inlier]
+        signed = surface.closest(loose, signed=True)[2] if len(loose) else np.zeros(0)
+        return inlier, loose, signed
+
     def buried_share(self, n, d, surface, depth=BURIED_DEPTH, inlier_distance=OVERLAP_DISTANCE, rows=None):
         """Share of reflected samples that match no sample and lie deeper than ``depth`` inside the solid.
 
@@ -210,12 +217,8 @@ class MirrorRegistration:
         >>> bool(reg.buried_share(np.array([1.0, 0, 0]), -0.3, surface) > 0.05)   # a plane off the middle buries the far end's walls
         True
         """
-        Pr, _, _, inlier = self._inliers(n, d, inlier_distance, rows, bound=inlier_distance)
-        loose = ~inlier
-        if not loose.any():
-            return 0.0
-        _, _, signed = surface.closest(Pr[loose], signed=True)
-        return float(np.count_nonzero(signed < -depth) / len(Pr))
+        inlier, _, signed = self._unmatched(n, d, surface, inlier_distance, rows)
+        return float(np.count_nonzero(signed < -depth) / len(inlier))
 
     def break_agreement(self, n, d, surface, breaks, depth=BURIED_DEPTH, inlier_distance=OVERLAP_DISTANCE, rows=None):
         """Share of the reflected samples that match, among those that either match or are contradicted.
@@ -269,12 +272,10 @@ class MirrorRegistration:
         >>> round(reg.break_agreement(np.array([0.8, 0.6, 0]), 0.0, surface, breaks, inlier_distance=0.05, rows=walls), 2)   # a wrong plane
         0.51
         """
-        Pr, _, _, inlier = self._inliers(n, d, inlier_distance, rows, bound=inlier_distance)
-        loose = np.flatnonzero(~inlier)
+        inlier, loose, signed = self._unmatched(n, d, surface, inlier_distance, rows)
         if len(loose) == 0:
             return 1.0
-        _, _, signed = surface.closest(Pr[loose], signed=True)
-        _, _, to_break = breaks.closest(Pr[loose], signed=False)
+        _, _, to_break = breaks.closest(loose, signed=False)
         explained = (signed >= -depth) & (to_break <= np.abs(signed) + inlier_distance)
         matched = int(np.count_nonzero(inlier))
         contradicted = len(loose) - int(np.count_nonzero(explained))
