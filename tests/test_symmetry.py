@@ -402,7 +402,7 @@ def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
 @pytest.mark.parametrize(
     "bad",
     [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"revolution_share": 1.5},
-     {"ignore_caps": "yes"}, {"cap_max_share": -0.1}, {"multistart": -1}, {"score_weighting": "soft"},
+     {"ignore_caps": "yes"}, {"cap_max_share": -0.1}, {"multistart": -1}, {"multistart_offsets": -1}, {"score_weighting": "soft"},
      {"polish_iterations": -1}, {"refine_scale_start": 0.0}, {"screen_stride": 0}, {"narrow_scale_start": -0.01}],
 )
 def test_bad_ablation_raises_value_error_naming_the_field(bad):
@@ -491,6 +491,9 @@ def _damaged(mesh_path, reference_planes, name, level, kind):
         pytest.param("cow.obj", "broken-half-15", {"ignore_caps": "off", "narrow_scale_start": 0.0}, 30.0, id="cow-with-the-cap-used"),
         # no voted candidate comes near the true plane (§5, multi-start)
         pytest.param("horse.ply", "broken-half-30", {"multistart": 0}, 30.0, id="horse-without-multistart"),
+        # started through the centroid of what is left, 0.06 off the plane, every multi-start plane
+        # converges into another basin (§5, multi-start)
+        pytest.param("homer.obj", "broken-half-15", {"multistart_offsets": 1}, 30.0, id="homer-multistart-through-the-centroid"),
     ],
 )
 def test_regression_forty_percent_cut_without_a_design_choice(mesh_path, reference_planes, name, kind, ablation, min_angle):
@@ -541,6 +544,37 @@ def test_horse_broken_half_found_by_multistart(mesh_path, reference_planes):
     angle, offset = plane_errors(res.planes[0], ref, V)
     assert angle < 5.0 and offset < 0.02  # the horse is only approximately symmetric
     assert res.planes[0].source == "multi-start"
+
+
+def test_homer_broken_half_found_by_multistart_with_its_offset_searched(mesh_path, reference_planes):
+    # 40 % broken off one side: the centroid of what is left lies 0.06 diagonals off the plane, and no
+    # voted candidate is near it; a multi-start plane whose offset is searched first converges to it
+    V, ref, Vc, Fc = _damaged(mesh_path, reference_planes, "homer.obj", 40, "broken-half-15")
+    res = detect_symmetry(Vc, Fc)
+    angle, offset = plane_errors(res.planes[0], ref, V)
+    assert angle < 1.0 and offset < 0.005   # measured 0.28 deg, 0.000
+    assert res.planes[0].source == "multi-start"
+
+
+def test_the_offset_search_finds_a_broken_objects_plane_where_its_centroid_is_far_off_it():
+    # the ellipsoid (symmetric about x = 0) with 40 % broken off one side: the centroid of what is
+    # left is 0.17 diagonals off the plane; the offset of most mirror support is the plane's own
+    from chrepair import mesh as M
+    from chrepair.breaks import flat_regions
+
+    E = trimesh.creation.icosphere(subdivisions=5).apply_scale((1.0, 0.7, 0.5))
+    V, F = np.asarray(E.vertices), np.asarray(E.faces)
+    Vc, Fc = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage_cases(V, F, {"normal": [1.0, 0.0, 0.0], "offset": 0.0}, 40))["broken-half-15"]
+    P, N, face = M.sample_surface(Vc, Fc, 4000, seed=0)
+    keep = ~flat_regions(Vc, Fc)[face]   # the cap is no evidence
+    diag = M.bbox_diagonal(Vc)
+    reg = MirrorRegistration(P[keep] / diag, N[keep])
+    centroid = P[keep].mean(axis=0) / diag
+    assert -centroid[0] > 0.15   # measured 0.169
+    n = np.array([1.0, 0.0, 0.0])
+    # 21 offsets 0.02 apart: the one nearest the plane's
+    assert abs(reg.best_offset(n, centroid, 0.2, 21, 0.03)) < 0.01 + 1e-9
+    assert reg.support(n, 0.0, 0.03) > 3.0 * reg.support(n, -float(n @ centroid), 0.03)
 
 
 def test_tukey_score_counts_close_matches_more_than_loose_ones():

@@ -25,6 +25,13 @@ MULTI_START = -2
 #: A keypoint exceeds its neighbours' ``H`` by more than this share of ``max H``.
 KEYPOINT_MARGIN = 1e-9
 
+#: A multi-start plane's offset is searched this far (diagonals) either side
+#: of the centroid, by the mirror support at this Tukey scale (diagonals): a
+#: 40 % break moves the centroid up to 0.11 off the plane, and a scale near
+#: the narrow registration's tells the offsets apart.
+MULTISTART_OFFSET_SPAN = 0.2
+MULTISTART_OFFSET_SCALE = 0.03
+
 #: Sample-pair cells closer than this (degrees) and two offset cells are one plane.
 PAIR_MERGE_ANGLE = 5.0
 
@@ -223,27 +230,52 @@ def _direction_lattice(directions):
     return NearestSamples(_planes.hemisphere_directions(directions))
 
 
-def multistart_planes(registration, centroid, count, iterations, scale_start):
-    """``count`` planes through ``centroid``, directions on a hemisphere, each registered.
+def multistart_planes(registration, centroid, count, iterations, scale_start, offsets=1):
+    """Planes from ``count`` directions on a hemisphere, near ``centroid``, each registered.
 
     Parameters
     ----------
     registration : MirrorRegistration
         On the samples (typically a thinned copy: the registration is coarse).
     centroid : (3,) float
-        The point every starting plane passes through (the samples' centroid).
+        The samples' centroid.
     count, iterations : int
     scale_start : float
         First Tukey scale of the registration.
+    offsets : int
+        1: each direction's plane starts through ``centroid``.  More: a
+        second plane starts at the offset of most
+        :meth:`.MirrorRegistration.support` at :data:`MULTISTART_OFFSET_SCALE`
+        among this many within :data:`MULTISTART_OFFSET_SPAN` of it (a broken
+        object's centroid lies off its plane), unless that is the centroid's.
 
     Returns
     -------
-    normals : (count, 3) float
-    offsets : (count,) float
+    normals : (s, 3) float
+        ``count <= s <= 2 count``: each direction's planes in turn.
+    offsets : (s,) float
+
+    Example
+    -------
+    >>> import trimesh
+    >>> from chrepair.symmetry.registration import MirrorRegistration
+    >>> box = trimesh.creation.box(extents=(1.0, 0.6, 0.4)).subdivide().subdivide()
+    >>> P, face = trimesh.sample.sample_surface_even(box, 3000, seed=0)
+    >>> reg = MirrorRegistration(P, box.face_normals[face])
+    >>> len(multistart_planes(reg, P.mean(axis=0), 12, 12, 0.1)[0])   # one plane per direction
+    12
+    >>> len(multistart_planes(reg, P.mean(axis=0), 12, 12, 0.1, offsets=21)[0])   # for 4 directions the best offset is the centroid's
+    20
     """
     found_n, found_d = [], []
     for n0 in _planes.hemisphere_directions(count):
-        n1, d1 = registration.refine(n0, -float(n0 @ centroid), iterations, scale_start=scale_start)
-        found_n.append(n1)
-        found_d.append(d1)
+        starts = [-float(n0 @ centroid)]
+        if offsets > 1:
+            best = registration.best_offset(n0, centroid, MULTISTART_OFFSET_SPAN, offsets, MULTISTART_OFFSET_SCALE)
+            if best != starts[0]:
+                starts.append(best)
+        for d0 in starts:
+            n1, d1 = registration.refine(n0, d0, iterations, scale_start=scale_start)
+            found_n.append(n1)
+            found_d.append(d1)
     return np.array(found_n).reshape(-1, 3), np.array(found_d)

@@ -73,6 +73,10 @@ class Ablation:
         the pool, so a symmetry no voted candidate comes near can be found.
     multistart_iterations : int
         Registration iterations of each multi-start plane.
+    multistart_offsets : int
+        Offsets searched for each multi-start direction: besides the plane
+        through the centroid, one starts at the offset that maps most surface
+        onto itself.  0 or 1: through the centroid only.
     screen_refine : int
         When positive, each pooled plane is first registered coarsely (this
         many iterations on a quarter of the samples) and screened by the
@@ -143,6 +147,7 @@ class Ablation:
     pair_normal_angle: float = 20.0
     multistart: int = 30
     multistart_iterations: int = 12
+    multistart_offsets: int = 21
     screen_refine: int = 20
     score: str = "consistency"
     score_power: float = 0.5
@@ -174,7 +179,7 @@ class Ablation:
             if getattr(self, name) < 1:
                 raise ValueError(f"Ablation: {name} must be at least 1, got {getattr(self, name)!r}")
         for name in ("rescore", "rescore_pool", "pair_candidates", "screen_refine", "multistart",
-                     "multistart_iterations", "polish_iterations", "refine_iterations", "screen_keep", "curvature_rings"):
+                     "multistart_iterations", "multistart_offsets", "polish_iterations", "refine_iterations", "screen_keep", "curvature_rings"):
             if getattr(self, name) < 0:
                 raise ValueError(f"Ablation: {name} must not be negative, got {getattr(self, name)!r}")
         for name in ("revolution_share", "cap_max_share", "screen_ratio"):

@@ -109,6 +109,10 @@ class MirrorRegistration:
         bit for bit (:class:`.nearest.NearestSamples`).
         """
         P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
+        return self._matches(P, N, n, d, bound)
+
+    def _matches(self, P, N, n, d, bound):
+        """:meth:`residuals` of the points ``P`` with normals ``N``; ``d`` a float or one offset per point."""
         Pr = reflect_points(P, n, d)
         Nr = reflect_points(N, n, 0.0)  # a direction: the plane through the origin
         dist, idx = self.nearest.query(Pr, bound)
@@ -281,6 +285,61 @@ class MirrorRegistration:
         contradicted = len(loose) - int(np.count_nonzero(explained))
         return float(matched / (matched + contradicted)) if matched + contradicted else 1.0
 
+    def _tukey(self, n, d, c, rows=None):
+        """The reflected samples' point-to-plane residuals to their nearest samples, Tukey weights at scale ``c``, matched normals."""
+        P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
+        return self._tukey_of(P, N, n, d, c)
+
+    def _tukey_of(self, P, N, n, d, c):
+        """:meth:`_tukey` of the points ``P`` with normals ``N``; ``d`` a float or one offset per point."""
+        # matches at 3 c or beyond get zero weight: the query need not find them
+        Pr, Nr, dist, idx = self._matches(P, N, n, d, 3 * c)
+        Ny = self.N[idx]
+        res = np.einsum("ij,ij->i", Pr - self.P[idx], Ny)
+        normal_ok = np.einsum("ij,ij->i", Nr, Ny) > NORMAL_AGREEMENT_COS
+        u = res / c
+        w = np.where((np.abs(u) < 1) & normal_ok & (dist < 3 * c), (1 - u**2) ** 2, 0.0)
+        return res, w, Ny
+
+    def support(self, n, d, scale):
+        """The sum of the refinement's Tukey weights at ``scale``: how much surface the plane maps onto the surface.
+
+        Example
+        -------
+        >>> t = np.linspace(0.0, 2.0 * np.pi, 400, endpoint=False)
+        >>> P = np.stack([2.0 * np.cos(t), np.sin(t), np.zeros_like(t)], axis=1)   # an ellipse
+        >>> N = np.stack([np.cos(t), 2.0 * np.sin(t), np.zeros_like(t)], axis=1)
+        >>> N /= np.linalg.norm(N, axis=1)[:, None]
+        >>> reg = MirrorRegistration(P, N)
+        >>> bool(reg.support(np.array([1.0, 0, 0]), 0.0, 0.02) > 399.0 > 2.0 * reg.support(np.array([1.0, 0, 0]), -0.3, 0.02))
+        True
+        """
+        return float(self._tukey(n, d, scale)[1].sum())
+
+    def best_offset(self, n, point, span, steps, scale):
+        """Of ``steps`` offsets spread over ``point`` +- ``span`` along ``n``, the one of most :meth:`support`.
+
+        Where a large part is missing, the centroid of what is left lies far
+        off the symmetry plane, and a registration started through it
+        converges to another basin; the offset is the one unknown a
+        one-dimensional search finds robustly.
+
+        Example
+        -------
+        >>> t = np.linspace(0.0, 2.0 * np.pi, 400, endpoint=False)
+        >>> P = np.stack([2.0 * np.cos(t), np.sin(t), np.zeros_like(t)], axis=1)   # an ellipse
+        >>> N = np.stack([np.cos(t), 2.0 * np.sin(t), np.zeros_like(t)], axis=1)
+        >>> N /= np.linalg.norm(N, axis=1)[:, None]
+        >>> round(MirrorRegistration(P, N).best_offset(np.array([1.0, 0, 0]), np.array([0.5, 0, 0]), 1.0, 21, 0.05), 6)
+        0.0
+        """
+        n = np.asarray(n, float)
+        offsets = -float(n @ point) + np.linspace(-span, span, steps)
+        # every offset's reflections in one query: the same matches as one query per offset
+        k = len(self.P)
+        w = self._tukey_of(np.tile(self.P, (steps, 1)), np.tile(self.N, (steps, 1)), n, np.repeat(offsets, k), scale)[1]
+        return float(offsets[int(np.argmax(w.reshape(steps, k).sum(axis=1)))])
+
     def refine(self, n, d, iterations=30, scale_start=0.05, scale_end=REFINE_SCALE_END):
         """Refined ``(n, d)``; lengths are in the samples' units.
 
@@ -304,13 +363,7 @@ class MirrorRegistration:
             c = scale_start * (scale_end / scale_start) ** (k / max(iterations - 1, 1))
             rows = coarse_rows if coarse_rows is not None and c > COARSE_SCALE_FACTOR * scale_end else None
             P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
-            # matches at 3 c or beyond get zero weight: the query need not find them
-            Pr, Nr, dist, idx = self.residuals(n, d, rows=rows, bound=3 * c)
-            Ny = self.N[idx]
-            res = np.einsum("ij,ij->i", Pr - self.P[idx], Ny)
-            normal_ok = np.einsum("ij,ij->i", Nr, Ny) > NORMAL_AGREEMENT_COS
-            u = res / c
-            w = np.where((np.abs(u) < 1) & normal_ok & (dist < 3 * c), (1 - u**2) ** 2, 0.0)
+            res, w, Ny = self._tukey(n, d, c, rows)
             if np.count_nonzero(w) < MIN_WEIGHTED_MATCHES:
                 break
             t1, t2 = in_plane_axes(n)

@@ -124,7 +124,7 @@ def prepare_scorer(Vn, Fn, extreme, params, frame, invented=None):
     if ab.rescore > 0 and ab.multistart > 0:
         P, Np = scorer.registration.P, scorer.registration.N
         coarse = MirrorRegistration(P[::MULTISTART_SAMPLE_STRIDE], Np[::MULTISTART_SAMPLE_STRIDE])
-        found_n, found_d = multistart_planes(coarse, P.mean(axis=0), ab.multistart, ab.multistart_iterations, ab.refine_scale_start)
+        found_n, found_d = multistart_planes(coarse, P.mean(axis=0), ab.multistart, ab.multistart_iterations, ab.refine_scale_start, ab.multistart_offsets)
     return scorer, stats, (found_n, found_d)
 
 
