@@ -285,13 +285,11 @@ class MirrorRegistration:
         contradicted = len(loose) - int(np.count_nonzero(explained))
         return float(matched / (matched + contradicted)) if matched + contradicted else 1.0
 
-    def _tukey(self, n, d, c, rows=None):
-        """The reflected samples' point-to-plane residuals to their nearest samples, Tukey weights at scale ``c``, matched normals."""
-        P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
-        return self._tukey_of(P, N, n, d, c)
+    def _tukey(self, P, N, n, d, c):
+        """Points ``P`` (normals ``N``) reflected: point-to-plane residuals to their nearest samples, Tukey weights at scale ``c``, matched normals.
 
-    def _tukey_of(self, P, N, n, d, c):
-        """:meth:`_tukey` of the points ``P`` with normals ``N``; ``d`` a float or one offset per point."""
+        ``d`` is a float or one offset per point.
+        """
         # matches at 3 c or beyond get zero weight: the query need not find them
         Pr, Nr, dist, idx = self._matches(P, N, n, d, 3 * c)
         Ny = self.N[idx]
@@ -314,7 +312,7 @@ class MirrorRegistration:
         >>> bool(reg.support(np.array([1.0, 0, 0]), 0.0, 0.02) > 399.0 > 2.0 * reg.support(np.array([1.0, 0, 0]), -0.3, 0.02))
         True
         """
-        return float(self._tukey(n, d, scale)[1].sum())
+        return float(self._tukey(self.P, self.N, n, d, scale)[1].sum())
 
     def best_offset(self, n, point, span, steps, scale):
         """Of ``steps`` offsets spread over ``point`` +- ``span`` along ``n``, the one of most :meth:`support`.
@@ -337,7 +335,7 @@ class MirrorRegistration:
         offsets = -float(n @ point) + np.linspace(-span, span, steps)
         # every offset's reflections in one query: the same matches as one query per offset
         k = len(self.P)
-        w = self._tukey_of(np.tile(self.P, (steps, 1)), np.tile(self.N, (steps, 1)), n, np.repeat(offsets, k), scale)[1]
+        w = self._tukey(np.tile(self.P, (steps, 1)), np.tile(self.N, (steps, 1)), n, np.repeat(offsets, k), scale)[1]
         return float(offsets[int(np.argmax(w.reshape(steps, k).sum(axis=1)))])
 
     def refine(self, n, d, iterations=30, scale_start=0.05, scale_end=REFINE_SCALE_END):
@@ -363,7 +361,7 @@ class MirrorRegistration:
             c = scale_start * (scale_end / scale_start) ** (k / max(iterations - 1, 1))
             rows = coarse_rows if coarse_rows is not None and c > COARSE_SCALE_FACTOR * scale_end else None
             P, N = (self.P, self.N) if rows is None else (self.P[rows], self.N[rows])
-            res, w, Ny = self._tukey(n, d, c, rows)
+            res, w, Ny = self._tukey(P, N, n, d, c)
             if np.count_nonzero(w) < MIN_WEIGHTED_MATCHES:
                 break
             t1, t2 = in_plane_axes(n)
