@@ -489,10 +489,10 @@ def _damaged(mesh_path, reference_planes, name, level, kind):
         # used, the cap turns the wide registration toward a plane perpendicular to it (the narrow
         # registrations of §6 stay at the true plane even then: they are off here)
         pytest.param("cow.obj", "broken-half-15", {"ignore_caps": "off", "narrow_scale_start": 0.0}, 30.0, id="cow-with-the-cap-used"),
-        # no voted candidate comes near the true plane (§5, multi-start)
+        # no voted candidate comes near the true plane (§3, multi-start)
         pytest.param("horse.ply", "broken-half-30", {"multistart": 0}, 30.0, id="horse-without-multistart"),
         # started through the centroid of what is left, 0.06 off the plane, every multi-start plane
-        # converges into another basin (§5, multi-start)
+        # converges into another basin (§3, the multi-start plane's offset)
         pytest.param("homer.obj", "broken-half-15", {"multistart_offsets": 1}, 30.0, id="homer-multistart-through-the-centroid"),
     ],
 )
