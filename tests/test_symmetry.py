@@ -575,6 +575,13 @@ def test_the_offset_search_finds_a_broken_objects_plane_where_its_centroid_is_fa
     # 21 offsets 0.02 apart: the one nearest the plane's
     assert abs(reg.best_offset(n, centroid, 0.2, 21, 0.03)) < 0.01 + 1e-9
     assert reg.support(n, 0.0, 0.03) > 3.0 * reg.support(n, -float(n @ centroid), 0.03)
+    # the one query over all offsets picks what one support per offset picks (a fast path equal to the slow one)
+    rng = np.random.default_rng(3)
+    for m in rng.normal(size=(20, 3)):
+        m /= np.linalg.norm(m)
+        offsets = -float(m @ centroid) + np.linspace(-0.2, 0.2, 21)
+        slow = offsets[int(np.argmax([reg.support(m, d, 0.03) for d in offsets]))]
+        assert reg.best_offset(m, centroid, 0.2, 21, 0.03) == slow
 
 
 def test_tukey_score_counts_close_matches_more_than_loose_ones():
