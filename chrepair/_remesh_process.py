@@ -3,11 +3,12 @@ and :func:`chrepair.backends.refill_faces` its hole filling.
 
 ``python -m chrepair._remesh_process``: the mesh and the parameters as
 ``.npz`` bytes on standard input (``params`` for the remeshing, ``refill``
-for the filling), the new mesh as ``.npz`` bytes on standard output.  It
+for the filling, ``cpu_seconds`` for a limit on its processor time), the new mesh as ``.npz`` bytes on standard output.  It
 imports only numpy and pymeshlab, so that it starts in about a third of a
 second.
 """
 import io
+import signal
 import sys
 
 import numpy as np
@@ -30,13 +31,66 @@ def _arrays(ms):
     return np.asarray(m.vertex_matrix(), np.float64), np.asarray(m.face_matrix(), np.int64)
 
 
+#: rings of faces around the cut-out faces that the hole filling sees: its refinement passes over
+#: every face of the mesh it is given (10 s for a hole of three faces in a 104k-face replica), so it
+#: is given the cut-out region's neighbourhood; the holes' rims lie this many rings inside it
+REFILL_PATCH_RINGS = 4
+
+
 def refill(V, F, mask, rings):
-    """The faces ``mask`` and ``rings`` rings around them removed, the holes closed (refined to the mesh's edge length)."""
+    """The faces ``mask`` and ``rings`` rings around them removed, the holes closed (MeshLab's hole filling, refined).
+
+    The filling runs on the faces within :data:`REFILL_PATCH_RINGS` rings of
+    the removed ones, cut out of the mesh with the rims of its holes selected,
+    so that only those holes are closed; the rest of the mesh is put back
+    around the result unchanged.  The removed faces' rims and everything
+    beyond them keep their vertices, so the result is the mesh without the
+    removed faces (in their order) and the new faces after them, as MeshLab
+    gives it on the whole mesh.
+    """
     ms = _selected(V, F, mask, rings)
-    ms.meshing_remove_selected_faces()
-    ms.meshing_remove_unreferenced_vertices()
-    ms.meshing_close_holes(maxholesize=100000, selfintersection=False, refinehole=True)
-    return _arrays(ms)
+    cut = np.asarray(ms.current_mesh().face_selection_array(), bool)
+    for _ in range(REFILL_PATCH_RINGS):
+        ms.apply_selection_dilatation()
+    near = np.asarray(ms.current_mesh().face_selection_array(), bool)
+    F = np.asarray(F, np.int64)
+    used = np.unique(F[near])
+    local = np.full(len(V), -1, np.int64)
+    local[used] = np.arange(len(used))
+    # the faces beside the removed ones (sharing a vertex) are selected: the holes closed are those
+    # whose rim has a selected face, which leaves the patch's outer rim open
+    touches = np.zeros(len(V), bool)
+    touches[F[cut].ravel()] = True
+    kind = np.where(cut, 1.0, np.where(touches[F].any(axis=1), 2.0, 0.0))[near]
+    import pymeshlab
+
+    patch = pymeshlab.MeshSet()
+    patch.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(V, np.float64)[used], face_matrix=local[F[near]].astype(np.int32), f_scalar_array=kind))
+    patch.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
+    patch.meshing_remove_selected_faces()
+    patch.compute_selection_by_scalar_per_face(minq=1.5, maxq=2.5)
+    kept = ~near | ~cut
+    kept_faces = F[kept]
+    referenced = np.unique(kept_faces)
+    if not len(referenced):
+        return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
+    # the refinement's edge length is MeshLab's default, 3 % of the diagonal of the whole mesh left
+    lo, hi = np.asarray(V, np.float64)[referenced].min(axis=0), np.asarray(V, np.float64)[referenced].max(axis=0)
+    patch.meshing_close_holes(maxholesize=100000, selected=True, selfintersection=False, refinehole=True,
+                              refineholeedgelen=pymeshlab.PureValue(0.03 * float(np.linalg.norm(hi - lo))))
+    Vp, Fp = _arrays(patch)
+    # the patch keeps its vertices in order: those of the faces not removed come first, then the new ones
+    old_count = int(np.count_nonzero(near & ~cut))
+    patch_old = used[np.unique(local[F[near & ~cut]])] if old_count else np.zeros(0, np.int64)
+    if not np.array_equal(Vp[: len(patch_old)], np.asarray(V, np.float64)[patch_old]) or not np.array_equal(
+            patch_old[Fp[:old_count]] if old_count else Fp[:0], F[near & ~cut]):
+        raise RuntimeError("MeshLab's hole filling reordered the patch's vertices or faces")
+    index = np.full(len(V), -1, np.int64)
+    index[referenced] = np.arange(len(referenced))
+    to_full = np.concatenate([index[patch_old], len(referenced) + np.arange(len(Vp) - len(patch_old))])
+    V_out = np.vstack([np.asarray(V, np.float64)[referenced], Vp[len(patch_old):]])
+    F_out = np.vstack([index[kept_faces], to_full[Fp[old_count:]]])
+    return V_out, F_out
 
 
 def remesh(V, F, mask, rings, target_length, max_distance, iterations):
@@ -50,6 +104,10 @@ def remesh(V, F, mask, rings, target_length, max_distance, iterations):
 
 def main():
     data = np.load(io.BytesIO(sys.stdin.buffer.read()))
+    if "cpu_seconds" in data:
+        # the kernel stops the process with SIGPROF once it has used this much processor time
+        # (all threads): a limit that does not depend on what else the machine runs
+        signal.setitimer(signal.ITIMER_PROF, max(float(data["cpu_seconds"][0]), 1e-6))
     if "refill" in data:
         V, F = refill(data["V"], data["F"], data["mask"], int(data["refill"][0]))
     else:

@@ -328,7 +328,7 @@ def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
     return _in_meshlab_process("remeshing", V, F, mask, params=np.array([rings, target_length, max_distance, iterations], np.float64))
 
 
-def refill_faces(V, F, mask, rings, timeout=None):
+def refill_faces(V, F, mask, rings, cpu_seconds=None):
     """The faces ``mask`` and ``rings`` rings of faces around them cut out and the holes closed (MeshLab's hole filling).
 
     For a fold of the surface that crosses itself more than a remeshing held
@@ -341,22 +341,23 @@ def refill_faces(V, F, mask, rings, timeout=None):
     F : (m, 3) int
     mask : (m,) bool
     rings : int
-    timeout : float, optional
-        Seconds after which the process is killed and None returned:
+    cpu_seconds : float, optional
+        Processor time after which the process is stopped and None returned:
         MeshLab's ear cutting can loop without end on some hole rims (the
-        horse's broken half, cut out along its seam: over 8 minutes).
+        horse's broken half, cut out along its seam: over 8 minutes).  The
+        limit counts the process's own processor time, not the time on the
+        clock, so whether a filling finishes does not depend on what else
+        the machine runs.
 
     Returns
     -------
-    V, F : arrays, or None after ``timeout``
+    V, F : arrays, or None after ``cpu_seconds``
         Check the result: the filling is not guaranteed to close every hole
         or to keep from crossing the rest.
     """
-    import subprocess
-
     try:
-        return _in_meshlab_process("hole filling", V, F, mask, timeout=timeout, refill=np.array([rings], np.int64))
-    except subprocess.TimeoutExpired:
+        return _in_meshlab_process("hole filling", V, F, mask, cpu_seconds=cpu_seconds, refill=np.array([rings], np.int64))
+    except OutOfProcessorTime:
         return None
 
 
@@ -389,18 +390,37 @@ class MeshLabError(RuntimeError):
 
     def __init__(self, what, returncode, stderr):
         lines = [line.strip() for line in stderr.splitlines() if line.strip()]
-        self.detail = lines[-1].removeprefix("pymeshlab.pmeshlab.PyMeshLabException: ") if lines else f"exit {returncode}"
+        # MeshLab's exception names the filter on its first line and may give the details on the next
+        start = max((k for k, line in enumerate(lines) if line.startswith("pymeshlab.pmeshlab.PyMeshLabException: ")), default=len(lines) - 1)
+        self.detail = " ".join(lines[start:]).removeprefix("pymeshlab.pmeshlab.PyMeshLabException: ") if lines else f"exit {returncode}"
         super().__init__(f"MeshLab's {what} failed in its process (exit {returncode}): {stderr[-800:]}")
 
 
-def _in_meshlab_process(what, V, F, mask, timeout=None, **params):
+class OutOfProcessorTime(RuntimeError):
+    """A MeshLab filter run in its own process used up the processor time it was given."""
+
+
+#: a process given a processor-time limit is also stopped after this many times as long on the
+#: clock (plus a minute): only one that waits without computing, which MeshLab's filters do not, meets it
+WALL_CLOCK_FACTOR = 10.0
+
+
+def _in_meshlab_process(what, V, F, mask, cpu_seconds=None, **params):
     import io
+    import signal
     import subprocess
     import sys
 
     buf = io.BytesIO()
-    np.savez(buf, V=np.asarray(V, np.float64), F=np.asarray(F, np.int64), mask=np.asarray(mask, bool), **params)
-    proc = subprocess.run([sys.executable, "-m", "chrepair._remesh_process"], input=buf.getvalue(), capture_output=True, timeout=timeout)
+    limit = {} if cpu_seconds is None else {"cpu_seconds": np.array([float(cpu_seconds)])}
+    np.savez(buf, V=np.asarray(V, np.float64), F=np.asarray(F, np.int64), mask=np.asarray(mask, bool), **limit, **params)
+    wall = None if cpu_seconds is None else WALL_CLOCK_FACTOR * float(cpu_seconds) + 60.0
+    try:
+        proc = subprocess.run([sys.executable, "-m", "chrepair._remesh_process"], input=buf.getvalue(), capture_output=True, timeout=wall)
+    except subprocess.TimeoutExpired as exc:
+        raise OutOfProcessorTime(f"MeshLab's {what} did not finish in {wall:.0f} s on the clock") from exc
+    if proc.returncode == -signal.SIGPROF:
+        raise OutOfProcessorTime(f"MeshLab's {what} used up its {cpu_seconds:g} s of processor time")
     if proc.returncode != 0:
         raise MeshLabError(what, proc.returncode, proc.stderr.decode(errors="replace"))
     out = np.load(io.BytesIO(proc.stdout))

@@ -41,9 +41,10 @@ REFILL_RINGS = (0, 1, 1, 2, 2, 3, 3)
 #: is shallow (the shared cow's, along its middle, 1.6 %); where a part passes through another
 #: the filling would reshape the object (two boxes through each other: 15 %), and is not kept
 REFILL_MAX_MOVE = 0.02
-#: seconds a refill step may take, plus as many per million faces (the cow's take under 2 s):
-#: MeshLab's hole filling can loop without end on some rims (the horse's broken half, cut out
-#: along its seam: over 8 minutes); the refill then stops
+#: processor seconds a refill step may take, plus as many per million faces (the cow's and the
+#: horse's take under 1 s): MeshLab's hole filling can loop without end on some rims (the horse's
+#: broken half, cut out along its seam: over 8 minutes); the refill then stops.  Processor time,
+#: not time on the clock, so that a replica's printability does not depend on the machine's load
 REFILL_TIMEOUT = 20.0
 
 
@@ -172,7 +173,7 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
         if not crossing.any():
             break
         try:
-            filled = _backends.refill_faces(V, F, crossing, rings, timeout=REFILL_TIMEOUT * (1.0 + len(F) / 1e6))
+            filled = _backends.refill_faces(V, F, crossing, rings, cpu_seconds=REFILL_TIMEOUT * (1.0 + len(F) / 1e6))
         except _backends.MeshLabError as exc:
             failed.append(exc.detail)
             continue

@@ -1,5 +1,6 @@
 import numpy as np
 import trimesh
+from scipy.spatial import cKDTree
 
 from chrepair import backends
 from chrepair import mesh as M
@@ -66,11 +67,60 @@ def test_a_refill_that_does_not_finish_in_time_is_stopped_and_reported(mesh_path
 
     V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
     mask = backends.self_intersecting_mask(V, F)
-    assert backends.refill_faces(V, F, mask, 0, timeout=1e-3) is None
+    assert backends.refill_faces(V, F, mask, 0, cpu_seconds=1e-3) is None
     monkeypatch.setattr(seams, "REFILL_TIMEOUT", 1e-3)
     V2, F2, report = clean_seams(V, F, M.bbox_diagonal(V), original=(V, F))
     assert report.refill_timed_out and report.refill_steps == 0 and report.crossing_after == 82
     assert len(F2) == len(F)
+
+
+def test_a_refill_steps_limit_counts_processor_time_not_the_clock(mesh_path):
+    # on a machine busy with other work, a step that needs less processor time than its limit
+    # finishes, however long it takes on the clock: printability must not depend on the load
+    import os
+    import subprocess
+    import sys
+    import time
+
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
+    mask = backends.self_intersecting_mask(V, F)
+    alone = backends.refill_faces(V, F, mask, 0)
+    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(4 * (os.cpu_count() or 1))]
+    try:
+        t0 = time.perf_counter()
+        loaded = backends.refill_faces(V, F, mask, 0, cpu_seconds=1.0)
+        wall = time.perf_counter() - t0
+    finally:
+        for p in busy:
+            p.kill()
+            p.wait()
+    assert wall > 1.0  # the clock passed the limit: a limit on it would have stopped the step
+    assert loaded is not None and np.array_equal(loaded[0], alone[0]) and np.array_equal(loaded[1], alone[1])
+
+
+def test_the_refill_fills_only_the_cut_out_holes_and_keeps_the_rest_of_the_mesh_as_it_was(mesh_path):
+    # the filling runs on a patch around the cut-out faces; put back, the mesh is the input
+    # without those faces, in order, and the new faces after them, closed
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
+    mask = backends.self_intersecting_mask(V, F)
+    V2, F2 = backends.refill_faces(V, F, mask, 1)
+    cut = _dilated(F, mask, 1)
+    kept = F[~cut]
+    assert np.array_equal(V2[F2[: len(kept)]], V[kept])
+    assert M.EdgeTable(F2).counts() == (0, 0, 0) and len(F2) > len(kept)
+    # the new faces lie where the cut-out ones were
+    new = V2[F2[len(kept):]].mean(axis=1)
+    assert cKDTree(V[F[cut]].mean(axis=1)).query(new)[0].max() < 0.02 * M.bbox_diagonal(V)
+
+
+def _dilated(F, mask, rings):
+    """Faces sharing a vertex with ``mask``'s, ``rings`` times (MeshLab's selection dilation)."""
+    mask = mask.copy()
+    for _ in range(rings):
+        touched = np.zeros(F.max() + 1, bool)
+        touched[F[mask].ravel()] = True
+        mask = touched[F].any(axis=1)
+    return mask
 
 
 def test_a_step_meshlab_fails_on_is_counted_with_its_reason_and_not_kept():
