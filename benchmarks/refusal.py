@@ -180,7 +180,7 @@ def run_case(group, name, kind, meshes, ref, hand_plane, work):
     if report.planes:
         p = report.planes[0]
         row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"], buried=p.get("buried_share"),
-                   break_agreement=p.get("break_agreement"))
+                   break_agreement=p.get("break_agreement"), checked_agreement=p.get("checked_agreement"))
         if ref is not None:
             row["angle"], row["offset"] = plane_errors(p["normal"], p["offset"], ref["normal"], ref["offset"], V)
     if report.rival is not None:
@@ -213,9 +213,9 @@ def decide(row, th):
         return ["error"]
     reasons = [r for r in row["forced_reasons"] if r in ("no-symmetry", "separate-objects", "detached-addition")]
     if "score" in row:
-        # rows recorded before the detector measured the buried share or the break agreement have none (nan): those rules do not pass
+        # rows recorded before the detector measured the buried share or the checked agreement have none (nan): those rules do not pass
         evidence = {"score": row["score"], "inlier_fraction": row["overlap"], "buried_share": _measured(row.get("buried")),
-                    "break_agreement": _measured(row.get("break_agreement"))}
+                    "break_agreement": _measured(row.get("break_agreement")), "checked_agreement": _measured(row.get("checked_agreement"))}
         found = plane_reasons(evidence, th, hand_given=row["group"] == "hand-plane")
         reasons += sorted({r.rule for r in found})
         if "rival_score" in row:  # rows recorded before the report named the rival have none
@@ -254,15 +254,15 @@ def print_tables(rows, th, sweep):
     for group, s in summary(rows, th).items():
         print(f"| {group} | {s['cases']} | {s['refused']} | {s['accepted']} | {s['accepted_wrong']} |")
     print("\nPer case")
-    print("| group | mesh | case | score | buried | break agreement | overlap | lead over rival | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| group | mesh | case | score | buried | break agreement | checked agreement | overlap | lead over rival | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         f = lambda k, fmt: format(r[k], fmt) if isinstance(r.get(k), float) else "-"  # noqa: E731
         verdict = ",".join(decide(r, th)) or "repaired"
         lead = format(r["score"] - r["rival_score"], ".3f") if "rival_score" in r else "-"
         if r.get("set_aside_by_breaks"):
             lead += " (set aside by the breaks)"
-        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('buried', '.3f')} | {f('break_agreement', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
+        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('buried', '.3f')} | {f('break_agreement', '.3f')} | {f('checked_agreement', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
               f"| {f('added_share', '.3f')} | {f('mirrored_share', '.3f')} | {','.join(r.get('forced_reasons', [])) or r.get('error', '')} | {verdict} |")
     if sweep:
         print("\nSweep: symmetric and fragment sets refused / wrong accepted, not-symmetric (cut and fragments) accepted, hand planes accepted")
@@ -279,13 +279,13 @@ def print_tables(rows, th, sweep):
             for most in (0.005, 0.01, 0.015, 0.02, 0.03):
                 print(f"| {low} | {most} | " + " | ".join(_sweep_counts(rows, Thresholds(min_score_unburied=low, max_buried=most))) + " |")
         print("\nSweep of the break rule (the other limits at their defaults)")
-        print("| min_score_broken | max_buried_broken | min_break_agreement | symmetric refused | fragment sets refused "
+        print("| min_score_broken | max_buried_broken | min_checked_agreement | symmetric refused | fragment sets refused "
               "| wrong accepted | not-symmetric accepted | hand planes accepted | nothing to restore accepted wrongly |")
         print("|---|---|---|---|---|---|---|---|---|")
         for low in (0.4, 0.45, 0.5, 0.55, 0.6):
             for most in (0.005, 0.01, 0.02):
                 for least in (0.75, 0.8, 0.85, 0.9):
-                    t = Thresholds(min_score_broken=low, max_buried_broken=most, min_break_agreement=least)
+                    t = Thresholds(min_score_broken=low, max_buried_broken=most, min_checked_agreement=least)
                     print(f"| {low} | {most} | {least} | " + " | ".join(_sweep_counts(rows, t)) + " |")
         print("\nSweep of the rival's break agreement gap (1.0: no rival set aside by the verdict; the detector's break tie is in the rows)")
         print("| min_break_agreement_gap | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted |")
@@ -350,6 +350,7 @@ def main(argv=None):
             rows.append(row)
             print(f"  {row['group']:13s} {row['mesh']:18s} {row['kind']:20s} reasons {','.join(decide(row, th)) or 'none':40s} "
                   f"score {row.get('score', float('nan')):.3f} buried {_measured(row.get('buried')):.3f} break {_measured(row.get('break_agreement')):.3f} "
+                  f"checked {_measured(row.get('checked_agreement')):.3f} "
                   f"break-fit {_measured(row.get('break_fitness')):.3f} overlap {row.get('overlap', float('nan')):.3f} fitness {row.get('fitness', float('nan')):.3f} "
                   f"angle {row.get('angle', float('nan')):.1f} {row.get('time', 0):.1f}s", flush=True)
             if args.out:

@@ -286,7 +286,7 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
     uncovered break faces): they neither confirm nor refute a plane.
     ``breaks`` marks the faces the mirror image may replace (caps, fracture
     faces, bridges): a mirror image landing just beyond them is explained
-    by the missing part (the planes' ``break_agreement``).  ``V`` lies
+    by the missing part (the planes' ``break_agreement`` and ``checked_agreement``).  ``V`` lies
     relative to ``origin`` in the input's frame, in which a plane given by
     hand is.
     """
@@ -301,7 +301,8 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
         timings["detect"] = time.perf_counter() - t0
         p = SymmetryPlane((n / length).tolist(), d / length, float("nan"), float("nan"), [], (n / length).tolist(),
                           d / length, mirror_error=evidence["mirror_error"], inlier_fraction=evidence["inlier_fraction"],
-                          buried_share=evidence["buried_share"], break_agreement=evidence["break_agreement"], score=evidence["score"], source="given")
+                          buried_share=evidence["buried_share"], break_agreement=evidence["break_agreement"],
+                          checked_agreement=evidence["checked_agreement"], score=evidence["score"], source="given")
         return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None, None
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
     t0 = time.perf_counter()
@@ -323,7 +324,8 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
 
 def _evidence(plane):
     """What :func:`chrepair.verdict.plane_reasons` weighs, of a :class:`SymmetryPlane`."""
-    return {"score": plane.score, "inlier_fraction": plane.inlier_fraction, "buried_share": plane.buried_share, "break_agreement": plane.break_agreement}
+    return {"score": plane.score, "inlier_fraction": plane.inlier_fraction, "buried_share": plane.buried_share, "break_agreement": plane.break_agreement,
+            "checked_agreement": plane.checked_agreement}
 
 
 def repair(inputs, outdir, options=None, progress=None):
@@ -420,8 +422,8 @@ def repair(inputs, outdir, options=None, progress=None):
     if passed_below:  # the score alone would have refused it: say what the replica then is
         why = (f"its mirror image runs through the solid for only {planes[0].buried_share:.1%} of the surface (at most {th.max_buried:.0%})"
                if planes[0].score >= th.min_score_unburied else
-               f"of its mirror image that does not land beyond a break, {planes[0].break_agreement:.0%} lies on the surface (at least "
-               f"{th.min_break_agreement:.0%}) and only {planes[0].buried_share:.1%} runs through the solid")
+               f"of its mirror image that lands neither beyond a break nor out in the air, {planes[0].checked_agreement:.0%} lies on the surface "
+               f"(at least {th.min_checked_agreement:.0%}) and only {planes[0].buried_share:.1%} runs through the solid")
         run.input_warnings.append(
             f"the plane's mirror score {planes[0].score:.3f} is under {th.min_score}; it passed because {why}: "
             "the object is only approximately symmetric, or much of it is missing. "

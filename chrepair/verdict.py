@@ -62,13 +62,13 @@ class Thresholds:
     min_score_broken : float
         A plane scoring from this up to ``min_score_unburied`` passes when
         its mirror image is buried for at most ``max_buried_broken`` and
-        lands beyond the breaks where it matches nothing: its
-        ``break_agreement`` is at least ``min_break_agreement``.  A large
-        part missing caps the score; it does not make the mirror image run
-        past real surface or through the solid.
+        lands beyond the breaks or out in the air where it matches nothing:
+        its ``checked_agreement`` is at least ``min_checked_agreement``.  A
+        large part missing caps the score; it does not make the mirror image
+        run past real surface or through the solid.
     max_buried_broken : float
         See ``min_score_broken``: a lower score asks for less buried.
-    min_break_agreement : float
+    min_checked_agreement : float
         See ``min_score_broken``.
     min_break_agreement_gap : float
         A rival plane scoring near the best one is no rival when the best
@@ -91,7 +91,7 @@ class Thresholds:
     max_buried: float = 0.01
     min_score_broken: float = 0.5
     max_buried_broken: float = 0.005
-    min_break_agreement: float = 0.85
+    min_checked_agreement: float = 0.85
     min_break_agreement_gap: float = 0.15
     min_break_fitness: float = 0.45
 
@@ -210,7 +210,7 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     ----------
     evidence : dict
         ``score``, ``inlier_fraction``, and ``buried_share`` and
-        ``break_agreement`` (nan or absent: not measured) of the plane,
+        ``checked_agreement`` (nan or absent: not measured) of the plane,
         measured as the detector measures its planes
         (:func:`chrepair.symmetry.plane_evidence`).
     hand_given : bool
@@ -224,17 +224,17 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     >>> [r.message for r in plane_reasons({"score": 0.64, "inlier_fraction": 0.6, "buried_share": 0.03}, th)]   # doctest: +NORMALIZE_WHITESPACE
     ["the best plane's mirror agreement is too weak to trust: mirror score 0.640 < 0.67, and its mirror image lies buried inside the
       solid for 3.0% of the surface (a score from 0.6 passes with at most 1.0%)"]
-    >>> plane_reasons({"score": 0.55, "inlier_fraction": 0.35, "buried_share": 0.0, "break_agreement": 0.95}, th)   # a large part missing
+    >>> plane_reasons({"score": 0.55, "inlier_fraction": 0.35, "buried_share": 0.0, "checked_agreement": 0.95}, th)   # a large part missing
     []
-    >>> [r.message for r in plane_reasons({"score": 0.55, "inlier_fraction": 0.5, "buried_share": 0.0, "break_agreement": 0.6}, th)]   # doctest: +NORMALIZE_WHITESPACE
-    ["the best plane's mirror agreement is too weak to trust: mirror score 0.550 < 0.6, and of its mirror image that does not land beyond a
-      break only 60% lies on the surface (a score from 0.5 passes with at least 85% and at most 0.5% buried)"]
+    >>> [r.message for r in plane_reasons({"score": 0.55, "inlier_fraction": 0.5, "buried_share": 0.0, "checked_agreement": 0.6}, th)]   # doctest: +NORMALIZE_WHITESPACE
+    ["the best plane's mirror agreement is too weak to trust: mirror score 0.550 < 0.6, and of its mirror image that lands neither beyond a
+      break nor out in the air only 60% lies on the surface (a score from 0.5 passes with at least 85% and at most 0.5% buried)"]
     """
     rule = "plane-contradicted" if hand_given else "weak-mirror-agreement"
     what = "the plane given by hand is contradicted by the data" if hand_given else "the best plane's mirror agreement is too weak to trust"
     reasons = []
     score, buried = evidence["score"], evidence.get("buried_share", float("nan"))
-    agreement = evidence.get("break_agreement", float("nan"))
+    agreement = evidence.get("checked_agreement", float("nan"))
     unburied = score >= thresholds.min_score_unburied and buried <= thresholds.max_buried  # False for nan
     broken = passes_as_broken(evidence, thresholds)
     if not score >= thresholds.min_score and not unburied and not broken:
@@ -248,9 +248,9 @@ def plane_reasons(evidence, thresholds, hand_given=False):
                 message = (f"{what}: mirror score {score:.3f} < {thresholds.min_score_unburied}, and its mirror image lies buried inside the solid for "
                            f"{buried:.1%} of the surface (a score from {thresholds.min_score_broken} passes with at most {thresholds.max_buried_broken:.1%})")
             else:
-                message = (f"{what}: mirror score {score:.3f} < {thresholds.min_score_unburied}, and of its mirror image that does not land beyond a break "
-                           f"only {agreement:.0%} lies on the surface (a score from {thresholds.min_score_broken} passes with at least "
-                           f"{thresholds.min_break_agreement:.0%} and at most {thresholds.max_buried_broken:.1%} buried)")
+                message = (f"{what}: mirror score {score:.3f} < {thresholds.min_score_unburied}, and of its mirror image that lands neither beyond a "
+                           f"break nor out in the air only {agreement:.0%} lies on the surface (a score from {thresholds.min_score_broken} passes with at "
+                           f"least {thresholds.min_checked_agreement:.0%} and at most {thresholds.max_buried_broken:.1%} buried)")
             limit = thresholds.min_score_unburied
         elif np.isnan(buried):
             message = f"{what}: mirror score {score:.3f} < {thresholds.min_score} (the surface is not closed: whether its mirror image runs through the solid is not known)"
@@ -270,12 +270,12 @@ def passes_as_broken(evidence, thresholds):
     """Whether the breaks explain what a plane's mirror image misses: the break band's conditions.
 
     The score reaches ``min_score_broken``, at most ``max_buried_broken``
-    is buried, and the break agreement reaches ``min_break_agreement``.
+    is buried, and the checked agreement reaches ``min_checked_agreement``.
     ``evidence`` as for :func:`plane_reasons`; False when the buried share
     or the break agreement was not measured.
     """
     return bool(evidence["score"] >= thresholds.min_score_broken and evidence.get("buried_share", float("nan")) <= thresholds.max_buried_broken
-                and evidence.get("break_agreement", float("nan")) >= thresholds.min_break_agreement)
+                and evidence.get("checked_agreement", float("nan")) >= thresholds.min_checked_agreement)
 
 
 def rival_reasons(best_score, rival, thresholds, best_agreement=float("nan")):

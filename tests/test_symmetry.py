@@ -403,7 +403,7 @@ def test_forty_percent_of_one_side_of_suzanne_gone(mesh_path, reference_planes):
     "bad",
     [{"score": "votes"}, {"weights": "uniform"}, {"pair_candidates": -1}, {"rescore": -2}, {"revolution_share": 1.5},
      {"ignore_caps": "yes"}, {"cap_max_share": -0.1}, {"multistart": -1}, {"multistart_offsets": -1}, {"score_weighting": "soft"},
-     {"polish_iterations": -1}, {"refine_scale_start": 0.0}, {"screen_stride": 0}, {"narrow_scale_start": -0.01}],
+     {"polish_iterations": -1}, {"refine_scale_start": 0.0}, {"screen_stride": 0}, {"narrow_scale_start": -0.01}, {"break_air_distance": 0.0}],
 )
 def test_bad_ablation_raises_value_error_naming_the_field(bad):
     with pytest.raises(ValueError, match=f"Ablation: {next(iter(bad))}"):
@@ -782,6 +782,44 @@ def test_what_is_missing_does_not_bury_the_mirror_image_a_wrong_plane_does():
     assert math.isnan(open_part["buried_share"])
 
 
+def _figure_with_an_arm_broken_off():
+    """A box body whose left arm runs out from the shoulder and down beside it; the right arm broke off
+    at the shoulder, leaving a stub whose end is the break.  Symmetric about x = 0; faces ~0.05 long."""
+    import manifold3d
+
+    def box(extents, center):
+        return manifold3d.Manifold.cube(extents, center=True).translate(center)
+
+    solid = box((1.0, 0.6, 1.6), (0, 0, 0)) + box((0.5, 0.25, 0.25), (-0.75, 0, 0.6)) + box((0.25, 0.25, 1.4), (-0.875, 0, -0.1))
+    solid += box((0.1, 0.25, 0.25), (0.55, 0, 0.6))
+    out = solid.to_mesh()
+    m = trimesh.Trimesh(np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=False).subdivide_to_size(0.05)
+    V, F = np.asarray(m.vertices, float), np.asarray(m.faces, np.int64)
+    break_face = (np.abs(V[F].mean(axis=1)[:, 0] - 0.6) < 1e-5) & (m.face_normals[:, 0] > 0.99)
+    return V, F, break_face
+
+
+def test_a_lost_arms_mirror_image_floating_in_the_air_does_not_contradict_the_true_plane():
+    # the intact arm's mirror image hangs where the lost arm was, beside the body: the body's side is
+    # nearer to most of it than the break at the shoulder, so counted as contradicting, the true plane
+    # would fall under the rule's 0.85; in the air it is neither (docs/algorithm.md §5)
+    from chrepair.symmetry import planes_evidence
+    from chrepair.verdict import Thresholds
+
+    V, F, break_face = _figure_with_an_arm_broken_off()
+    assert 0 < break_face.sum() < 200
+    planes = [([1.0, 0.0, 0.0], 0.0), ([math.cos(math.radians(15)), 0.0, math.sin(math.radians(15))], 0.0)]
+    true, turned = planes_evidence(V, F, planes, breaks=break_face)
+    true_counted, _ = planes_evidence(V, F, planes, params=DetectorParams(ablation=Ablation(break_air_distance=math.inf)), breaks=break_face)
+    limit = Thresholds().min_checked_agreement
+    assert true["checked_agreement"] > 0.9 > limit > true["break_agreement"]   # measured 0.94 and 0.81
+    # without the air left out, the checked agreement is the break agreement
+    assert true_counted["checked_agreement"] == true_counted["break_agreement"] == true["break_agreement"]
+    # a wrong plane's mirror image runs through the body and beside it: it stays far under the limit
+    assert turned["checked_agreement"] < 0.6 and turned["break_agreement"] < 0.6   # 0.45 and 0.39
+    assert true["buried_share"] < 0.005 < turned["buried_share"]
+
+
 def test_the_breaks_explain_what_the_true_planes_mirror_image_misses_not_a_wrong_planes():
     # the same broken ellipsoid: the true plane's unmatched mirror image lands just beyond the cut's cap,
     # so of what the breaks do not explain, nearly all matches; a plane turned 30 deg runs past real surface
@@ -795,8 +833,8 @@ def test_the_breaks_explain_what_the_true_planes_mirror_image_misses_not_a_wrong
     assert 0.0 < cap.mean() < 0.2
     turned = [math.cos(math.radians(30)), math.sin(math.radians(30)), 0.0]
     true, wrong, shifted = planes_evidence(Vc, Fc, [([1.0, 0.0, 0.0], 0.0), (turned, 0.0), ([1.0, 0.0, 0.0], -0.15)], breaks=cap)
-    assert true["score"] < 0.65 and true["break_agreement"] > 0.95   # the score is capped by the loss, the agreement is not (0.58, 0.998)
-    assert wrong["break_agreement"] < 0.7   # measured 0.42
+    assert true["score"] < 0.65 and true["break_agreement"] > 0.95 and true["checked_agreement"] > 0.95   # capped by the loss, the agreements are not (0.58, 0.998)
+    assert wrong["break_agreement"] < 0.7 and wrong["checked_agreement"] < 0.7   # measured 0.42 and 0.44
     # a plane moved toward the break sends most of its mirror image beyond it too, but maps little of the
     # surface onto itself: the ratio alone cannot tell, the score's floor under the rule does (0.25)
     from chrepair.verdict import Thresholds

@@ -134,12 +134,12 @@ def test_the_rules_on_their_own():
     assert [r.rule for r in not_closed] == ["weak-mirror-agreement"] and "not closed" in not_closed[0].message
     assert plane_reasons({"score": 0.9, "inlier_fraction": 0.6, "buried_share": 0.5}, th) == []   # the score alone suffices
     # from min_score_broken, a plane passes when besides that the breaks explain what its mirror image misses
-    broken = {"score": 0.55, "inlier_fraction": 0.35, "buried_share": 0.0, "break_agreement": 0.9}
+    broken = {"score": 0.55, "inlier_fraction": 0.35, "buried_share": 0.0, "break_agreement": 0.7, "checked_agreement": 0.9}
     assert plane_reasons(broken, th) == []
-    assert [r.limit for r in plane_reasons(broken | {"break_agreement": 0.8}, th)] == [th.min_score_unburied]
+    assert [r.limit for r in plane_reasons(broken | {"checked_agreement": 0.8}, th)] == [th.min_score_unburied]
     assert [r.limit for r in plane_reasons(broken | {"buried_share": 0.02}, th)] == [th.min_score_unburied]
     assert [r.limit for r in plane_reasons(broken | {"score": 0.45}, th)] == [th.min_score_broken]
-    unknown = plane_reasons(broken | {"break_agreement": float("nan")}, th)
+    unknown = plane_reasons(broken | {"checked_agreement": float("nan")}, th)
     assert [r.limit for r in unknown] == [th.min_score_unburied] and "not known" in unknown[0].message
     # a rival is none when the breaks explain the best plane's mirror image by min_break_agreement_gap more
     rival = {"score": 0.79, "angle": 76.0, "break_agreement": 0.80}
@@ -151,7 +151,7 @@ def test_the_rules_on_their_own():
     assert [r.limit for r in plane_reasons(broken | {"buried_share": 0.008}, th)] == [th.min_score_unburied]
     # the alignment of a plane the breaks explain passes under min_fitness when the part of its mirror
     # image not beyond a break lies on the surface; any other plane's alignment needs min_fitness
-    assert passes_as_broken(broken, th) and not passes_as_broken(broken | {"break_agreement": 0.8}, th)
+    assert passes_as_broken(broken, th) and not passes_as_broken(broken | {"checked_agreement": 0.8}, th)
     assert alignment_reasons({"fitness": 0.17, "accepted": True, "break_fitness": th.min_break_fitness}, th, explained=True) == []
     assert [r.rule for r in alignment_reasons({"fitness": 0.17, "accepted": True, "break_fitness": 0.9}, th)] == ["alignment-maps-too-little"]
     low = alignment_reasons({"fitness": 0.17, "accepted": True, "break_fitness": 0.3}, th, explained=True)

@@ -64,8 +64,8 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
     breaks : (m,) bool, optional
         Faces where the object ends because it was damaged (caps, fracture
         faces, bridges over holes: what the repair may replace).  With them,
-        each plane gets its ``break_agreement``
-        (:meth:`.registration.MirrorRegistration.break_agreement`), and of
+        each plane gets its ``break_agreement`` and ``checked_agreement``
+        (:meth:`.registration.MirrorRegistration.break_agreements`), and of
         the best plane and its rival, scoring within
         :data:`BREAK_TIE_SCORE` of each other, the one whose unmatched mirror
         image the breaks explain better by :data:`BREAK_TIE_MARGIN` is chosen
@@ -168,15 +168,15 @@ def _break_tie(found, scorer, surface, break_surface, rule, stats):
     wrong one's runs past real surface.
     """
     for f in found:
-        f["break_agreement"] = scorer.break_agreement(f["n"], f["d"], surface, break_surface)
+        f["break_agreement"], f["checked_agreement"] = scorer.break_agreements(f["n"], f["d"], surface, break_surface)
     best, rival = found[0], found[0].get("rival_plane")
     if rival is None:
         return found
-    rival_agreement = scorer.break_agreement(rival["n"], rival["d"], surface, break_surface)
+    rival_agreement, rival_checked = scorer.break_agreements(rival["n"], rival["d"], surface, break_surface)
     best["rival"] = dict(best["rival"], break_agreement=rival_agreement)
     if rule != "best" or rival["score"] < best["score"] - BREAK_TIE_SCORE or rival_agreement < best["break_agreement"] + BREAK_TIE_MARGIN:
         return found
-    chosen = dict(rival, break_agreement=rival_agreement, buried=scorer.buried(rival["n"], rival["d"], surface))
+    chosen = dict(rival, break_agreement=rival_agreement, checked_agreement=rival_checked, buried=scorer.buried(rival["n"], rival["d"], surface))
     chosen["rival"] = {"score": float(best["score"]), "angle": float(best["rival"]["angle"]), "break_agreement": best["break_agreement"],
                        "set_aside_by_breaks": True}
     stats["break_tie"] = {"score": float(best["score"]), "break_agreement": best["break_agreement"],
@@ -213,9 +213,9 @@ def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented
     dict
         ``score`` (the selection's mirror score), ``inlier_fraction`` (share
         of the surface mapped onto the surface within 1 % of the diagonal),
-        ``mirror_error``, ``buried_share`` and ``break_agreement``, as in
-        :class:`SymmetryPlane`; all 0 (error inf, buried share and break
-        agreement nan) for a flat or degenerate mesh.
+        ``mirror_error``, ``buried_share``, ``break_agreement`` and
+        ``checked_agreement``, as in :class:`SymmetryPlane`; all 0 (error
+        inf, buried share and agreements nan) for a flat or degenerate mesh.
 
     Example
     -------
@@ -256,7 +256,8 @@ def planes_evidence(V, F, planes, params=None, source="<array>", invented=None, 
     try:
         center, scale, Vn, Fn = _normalized(V, F)
     except NoSymmetry:
-        return [{"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf"), "buried_share": float("nan"), "break_agreement": float("nan")}
+        return [{"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf"), "buried_share": float("nan"), "break_agreement": float("nan"),
+                 "checked_agreement": float("nan")}
                 for _ in unit]
     scorer = build_scorer(Vn, Fn, features.hull_points(Vn), params, {}, (center, scale), invented)
     surface = _solid(Vn, Fn)
@@ -266,8 +267,9 @@ def planes_evidence(V, F, planes, params=None, source="<array>", invented=None, 
         n, d = to_normalized_frame(normal, offset, center, scale)
         error, overlap = scorer.registration.mirror_error(n, d)
         buried = scorer.buried(n, d, surface) if surface is not None else float("nan")
-        agreement = scorer.break_agreement(n, d, surface, break_surface) if break_surface is not None else float("nan")
-        out.append({"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error, "buried_share": buried, "break_agreement": agreement})
+        agreement, checked = scorer.break_agreements(n, d, surface, break_surface) if break_surface is not None else (float("nan"), float("nan"))
+        out.append({"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error, "buried_share": buried, "break_agreement": agreement,
+                    "checked_agreement": checked})
     return out
 
 
@@ -391,6 +393,7 @@ def _reported_planes(found, cand, samples, V, Vn, center, scale, params):
                 inlier_fraction=f["overlap"],
                 buried_share=f.get("buried", float("nan")),
                 break_agreement=f.get("break_agreement", float("nan")),
+                checked_agreement=f.get("checked_agreement", float("nan")),
                 merged=int(f["merged"]),
                 score=f["score"] if rescore else float("nan"),
                 source=source,

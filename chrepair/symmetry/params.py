@@ -92,6 +92,12 @@ class Ablation:
     score_inlier_distance : float
         A sample is matched when its reflection lands within this distance
         of a sample with agreeing normal; also the biweight's scale.
+    break_air_distance : float
+        In the break agreement, an unmatched reflection farther than this
+        outside the solid is in the air, neither matched nor contradicted:
+        where a limb or a large piece was lost, the intact side's mirror
+        image floats where nothing is left to compare it with.  ``inf``:
+        it contradicts the plane unless a break is as near as any surface.
     revolution : bool
         With ``rescore``: when most of the surface is a surface of
         revolution, only the other samples (handles, spouts) are scored,
@@ -153,6 +159,7 @@ class Ablation:
     score_power: float = 0.5
     score_weighting: str = "tukey"
     score_inlier_distance: float = 0.015
+    break_air_distance: float = 0.075
     revolution: bool = True
     revolution_share: float = 0.4
     ignore_caps: str = "mixed"
@@ -170,7 +177,7 @@ class Ablation:
         _one_of(self, "ignore_caps", CAP_MODES)
         _one_of(self, "score", SCORES)
         _one_of(self, "score_weighting", SCORE_WEIGHTINGS)
-        for name in ("score_inlier_distance", "refine_scale_start", "mirror_radius", "screen_radius"):
+        for name in ("score_inlier_distance", "refine_scale_start", "mirror_radius", "screen_radius", "break_air_distance"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"Ablation: {name} must be positive, got {getattr(self, name)!r}")
         if self.narrow_scale_start < 0:

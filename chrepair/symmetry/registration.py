@@ -224,18 +224,24 @@ class MirrorRegistration:
         inlier, _, signed = self._unmatched(n, d, surface, inlier_distance, rows)
         return float(np.count_nonzero(signed < -depth) / len(inlier))
 
-    def break_agreement(self, n, d, surface, breaks, depth=BURIED_DEPTH, inlier_distance=OVERLAP_DISTANCE, rows=None):
-        """Share of the reflected samples that match, among those that either match or are contradicted.
+    def break_agreements(self, n, d, surface, breaks, depth=BURIED_DEPTH, inlier_distance=OVERLAP_DISTANCE, rows=None, air=np.inf):
+        """Of the reflected samples that either match or are contradicted, the share that matches, with and without the air.
 
         A reflected sample that matches no sample is *explained* when it
         lands outside the solid (or less than ``depth`` inside) and a break
         is as near it as any surface (within ``inlier_distance``): there the
         object ends because it was damaged, and a true symmetry's mirror
         image of the lost part lands just beyond it.  Every other unmatched
-        reflection (beside real surface, or buried in the solid) contradicts
-        the plane.  Where a large part is missing the score falls with the
-        overlap; this ratio does not, while a wrong plane's mirror image
-        still runs past real surface.
+        reflection (beside real surface, buried in the solid, or out in the
+        air) contradicts the plane in the first ratio, the *break
+        agreement*: which of two planes the breaks explain better.  The
+        second, the *checked agreement*, leaves out the reflections farther
+        than ``air`` outside the solid: nothing is there to check them
+        against, and where a limb or an ear was lost, the intact side's
+        mirror image floats there, nearer the real surface beside it than
+        the break it was attached to.  Where a large part is missing the
+        score falls with the overlap; these ratios do not, while a wrong
+        plane's mirror image still runs past real surface.
 
         Parameters
         ----------
@@ -248,15 +254,17 @@ class MirrorRegistration:
         breaks : object
             The same queries on the surface's break faces alone (caps,
             fracture faces, bridges over holes).
-        depth, inlier_distance : float
-            In the samples' units.
+        depth, inlier_distance, air : float
+            In the samples' units (the detector's ``air`` is
+            ``Ablation.break_air_distance``; by default nothing is in the air
+            and the two ratios are equal).
         rows : (r,) int, optional
             The samples reflected (default all), matched against all samples.
 
         Returns
         -------
-        float
-            ``matched / (matched + contradicted)``; 1.0 when nothing is either.
+        agreement, checked : float
+            ``matched / (matched + contradicted)`` each; 1.0 when nothing is either.
 
         Example
         -------
@@ -271,19 +279,20 @@ class MirrorRegistration:
         >>> walls = np.flatnonzero(~cap[face])
         >>> round(reg.overlap(np.array([1.0, 0, 0]), 0.0, inlier_distance=0.05), 2)   # the far end has no mirror image
         0.42
-        >>> round(reg.break_agreement(np.array([1.0, 0, 0]), 0.0, surface, breaks, inlier_distance=0.05, rows=walls), 2)
-        0.99
-        >>> round(reg.break_agreement(np.array([0.8, 0.6, 0]), 0.0, surface, breaks, inlier_distance=0.05, rows=walls), 2)   # a wrong plane
-        0.51
+        >>> [round(a, 2) for a in reg.break_agreements(np.array([1.0, 0, 0]), 0.0, surface, breaks, inlier_distance=0.05, rows=walls, air=0.075)]
+        [0.99, 0.99]
+        >>> [round(a, 2) for a in reg.break_agreements(np.array([0.8, 0.6, 0]), 0.0, surface, breaks, inlier_distance=0.05, rows=walls, air=0.075)]
+        [0.51, 0.68]
         """
         inlier, loose, signed = self._unmatched(n, d, surface, inlier_distance, rows)
+        matched = int(np.count_nonzero(inlier))
         if len(loose) == 0:
-            return 1.0
+            return 1.0, 1.0
         _, _, to_break = breaks.closest(loose, signed=False)
         explained = (signed >= -depth) & (to_break <= np.abs(signed) + inlier_distance)
-        matched = int(np.count_nonzero(inlier))
         contradicted = len(loose) - int(np.count_nonzero(explained))
-        return float(matched / (matched + contradicted)) if matched + contradicted else 1.0
+        checked = contradicted - int(np.count_nonzero(~explained & (signed > air)))
+        return tuple(float(matched / (matched + c)) if matched + c else 1.0 for c in (contradicted, checked))
 
     def _tukey(self, P, N, n, d, c):
         """Points ``P`` (normals ``N``) reflected: point-to-plane residuals to their nearest samples, Tukey weights at scale ``c``, matched normals.

@@ -51,7 +51,14 @@ class SymmetryPlane:
         is contradicted, the share that matches; a reflection that lands
         just beyond a break (outside the solid, a cap or fracture face as
         near as any surface) is neither: the missing part explains it (nan
-        without the breaks or a closed mesh).
+        without the breaks or a closed mesh).  Which of two planes the
+        breaks explain better (the break tie, the rival rule).
+    checked_agreement : float
+        The same share with the reflections that land farther than
+        ``Ablation.break_air_distance`` outside the solid left out as well:
+        nothing is there to check them against (the mirror image of a lost
+        limb floats there).  Whether the data contradict the plane (the
+        verdict's break rule).
     merged : int
         Number of voted candidates merged into this plane.
     score : float
@@ -77,6 +84,7 @@ class SymmetryPlane:
     inlier_fraction: float = float("nan")
     buried_share: float = float("nan")
     break_agreement: float = float("nan")
+    checked_agreement: float = float("nan")
     merged: int = 1
     score: float = float("nan")
     source: str = "keypoints"

@@ -56,9 +56,10 @@ class Scorer:
         """:meth:`MirrorRegistration.buried_share` of the samples the score reflects, matched as the score matches."""
         return self.registration.buried_share(n, d, surface, inlier_distance=self.ablation.score_inlier_distance, rows=self.rows)
 
-    def break_agreement(self, n, d, surface, breaks):
-        """:meth:`MirrorRegistration.break_agreement` of the samples the score reflects, matched as the score matches."""
-        return self.registration.break_agreement(n, d, surface, breaks, inlier_distance=self.ablation.score_inlier_distance, rows=self.rows)
+    def break_agreements(self, n, d, surface, breaks):
+        """:meth:`MirrorRegistration.break_agreements` (break agreement, checked agreement) of the samples the score reflects, matched as the score matches."""
+        return self.registration.break_agreements(n, d, surface, breaks, inlier_distance=self.ablation.score_inlier_distance, rows=self.rows,
+                                                  air=self.ablation.break_air_distance)
 
 
 def build_scorer(Vn, Fn, extreme, params, stats, frame, invented=None):
