@@ -43,10 +43,12 @@ def refill(V, F, mask, rings):
     The filling runs on the faces within :data:`REFILL_PATCH_RINGS` rings of
     the removed ones, cut out of the mesh with the rims of its holes selected,
     so that only those holes are closed; the rest of the mesh is put back
-    around the result unchanged.  The removed faces' rims and everything
-    beyond them keep their vertices, so the result is the mesh without the
-    removed faces (in their order) and the new faces after them, as MeshLab
-    gives it on the whole mesh.
+    around the result unchanged.  The result is the mesh's remaining faces
+    in their order, then the new faces, with the vertices likewise: the
+    arrays MeshLab's filling gives on the whole mesh, at a cost that does
+    not grow with it (``docs/repair.md``, "Crossings cut out and filled").
+    Should MeshLab reorder the patch, the process fails with that reason
+    rather than put back a wrong mesh.
     """
     ms = _selected(V, F, mask, rings)
     cut = np.asarray(ms.current_mesh().face_selection_array(), bool)

@@ -93,11 +93,12 @@ class Ablation:
         A sample is matched when its reflection lands within this distance
         of a sample with agreeing normal; also the biweight's scale.
     break_air_distance : float
-        In the break agreement, an unmatched reflection farther than this
+        In the checked agreement (``SymmetryPlane.checked_agreement``, which
+        the verdict weighs), an unmatched reflection farther than this
         outside the solid is in the air, neither matched nor contradicted:
         where a limb or a large piece was lost, the intact side's mirror
-        image floats where nothing is left to compare it with.  ``inf``:
-        it contradicts the plane unless a break is as near as any surface.
+        image floats where nothing is left to compare it with.  The break
+        agreement counts it as contradicting.  ``inf``: the two are equal.
     revolution : bool
         With ``rescore``: when most of the surface is a surface of
         revolution, only the other samples (handles, spouts) are scored,
