@@ -204,6 +204,25 @@ def test_the_rules_on_their_own():
     assert [r.rule for r in rival_reasons(0.80, {"score": 0.79, "angle": 76.0}, th)] == ["ambiguous-plane"]
 
 
+def test_a_broken_half_whose_lost_limbs_mirror_image_floats_in_the_air_is_repaired(mesh_path, reference_planes, tmp_path):
+    # the armadillo without 40 % of one side: the intact arm's and leg's mirror images hang in the air
+    # where the lost ones were, nearer the body than the cut; the break agreement counts them against
+    # the right plane, the checked agreement does not (docs/repair.md §7, "The mirror image in the air")
+    from chrepair.planes import plane_errors
+
+    V, F = load_mesh(mesh_path("armadillo.obj"))
+    ref = reference_planes["armadillo.obj"]
+    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, ref, 40))
+    src = tmp_path / "armadillo-broken.ply"
+    trimesh.Trimesh(*cases["broken-half-15"], process=False).export(src)
+    report = repair([src], tmp_path / "out")
+    plane, th = report.planes[0], Thresholds()
+    assert plane_errors(plane["normal"], plane["offset"], ref["normal"], ref["offset"], V)[0] < 5.0   # measured 3.3
+    assert plane["score"] < th.min_score_unburied and plane["buried_share"] <= th.max_buried_broken
+    assert plane["break_agreement"] < th.min_checked_agreement < plane["checked_agreement"]   # 0.833 and 0.960
+    assert report.verdict["verdict"] == "repaired" and report.verdict["reasons"] == [] and report.verdict["printable"]
+
+
 def test_a_body_of_revolution_broken_on_one_side_is_mirrored_across_the_plane_the_breaks_explain(mesh_path, reference_planes, tmp_path):
     # the teapot without its spout side: planes through its axis 76 deg apart score 0.802 and 0.787, the
     # wrong one first.  The right plane's unmatched mirror image lands beyond the break (99 % of the rest
