@@ -50,12 +50,17 @@ def refill(V, F, mask, rings):
     Should MeshLab reorder the patch, the process fails with that reason
     rather than put back a wrong mesh.
     """
+    V, F = np.asarray(V, np.float64), np.asarray(F, np.int64)
     ms = _selected(V, F, mask, rings)
     cut = np.asarray(ms.current_mesh().face_selection_array(), bool)
+    kept_faces = F[~cut]
+    referenced = np.unique(kept_faces)
+    if not len(referenced):
+        return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
     for _ in range(REFILL_PATCH_RINGS):
         ms.apply_selection_dilatation()
     near = np.asarray(ms.current_mesh().face_selection_array(), bool)
-    F = np.asarray(F, np.int64)
+    rim_side = near & ~cut  # the patch's faces that stay
     used = np.unique(F[near])
     local = np.full(len(V), -1, np.int64)
     local[used] = np.arange(len(used))
@@ -67,32 +72,24 @@ def refill(V, F, mask, rings):
     import pymeshlab
 
     patch = pymeshlab.MeshSet()
-    patch.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(V, np.float64)[used], face_matrix=local[F[near]].astype(np.int32), f_scalar_array=kind))
+    patch.add_mesh(pymeshlab.Mesh(vertex_matrix=V[used], face_matrix=local[F[near]].astype(np.int32), f_scalar_array=kind))
     patch.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
     patch.meshing_remove_selected_faces()
     patch.compute_selection_by_scalar_per_face(minq=1.5, maxq=2.5)
-    kept = ~near | ~cut
-    kept_faces = F[kept]
-    referenced = np.unique(kept_faces)
-    if not len(referenced):
-        return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
     # the refinement's edge length is MeshLab's default, 3 % of the diagonal of the whole mesh left
-    lo, hi = np.asarray(V, np.float64)[referenced].min(axis=0), np.asarray(V, np.float64)[referenced].max(axis=0)
+    diagonal = float(np.linalg.norm(V[referenced].max(axis=0) - V[referenced].min(axis=0)))
     patch.meshing_close_holes(maxholesize=100000, selected=True, selfintersection=False, refinehole=True,
-                              refineholeedgelen=pymeshlab.PureValue(0.03 * float(np.linalg.norm(hi - lo))))
+                              refineholeedgelen=pymeshlab.PureValue(0.03 * diagonal))
     Vp, Fp = _arrays(patch)
     # the patch keeps its vertices in order: those of the faces not removed come first, then the new ones
-    old_count = int(np.count_nonzero(near & ~cut))
-    patch_old = used[np.unique(local[F[near & ~cut]])] if old_count else np.zeros(0, np.int64)
-    if not np.array_equal(Vp[: len(patch_old)], np.asarray(V, np.float64)[patch_old]) or not np.array_equal(
-            patch_old[Fp[:old_count]] if old_count else Fp[:0], F[near & ~cut]):
+    old_count = int(np.count_nonzero(rim_side))
+    patch_old = used[np.unique(local[F[rim_side]])]
+    if not np.array_equal(Vp[: len(patch_old)], V[patch_old]) or not np.array_equal(patch_old[Fp[:old_count]], F[rim_side]):
         raise RuntimeError("MeshLab's hole filling reordered the patch's vertices or faces")
     index = np.full(len(V), -1, np.int64)
     index[referenced] = np.arange(len(referenced))
     to_full = np.concatenate([index[patch_old], len(referenced) + np.arange(len(Vp) - len(patch_old))])
-    V_out = np.vstack([np.asarray(V, np.float64)[referenced], Vp[len(patch_old):]])
-    F_out = np.vstack([index[kept_faces], to_full[Fp[old_count:]]])
-    return V_out, F_out
+    return np.vstack([V[referenced], Vp[len(patch_old):]]), np.vstack([index[kept_faces], to_full[Fp[old_count:]]])
 
 
 def remesh(V, F, mask, rings, target_length, max_distance, iterations):
