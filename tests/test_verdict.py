@@ -204,18 +204,24 @@ def test_the_rules_on_their_own():
     assert [r.rule for r in rival_reasons(0.80, {"score": 0.79, "angle": 76.0}, th)] == ["ambiguous-plane"]
 
 
+def _repaired_broken_half(mesh_path, reference_planes, tmp_path, name):
+    """The shared mesh ``name`` with 40 % cut off one side (``broken-half-15``), repaired with the default
+    rules: the complete mesh's vertices, its reference plane and the report."""
+    V, F = load_mesh(mesh_path(name))
+    ref = reference_planes[name]
+    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, ref, 40))
+    src = tmp_path / f"{name.split('.')[0]}-broken.ply"
+    trimesh.Trimesh(*cases["broken-half-15"], process=False).export(src)
+    return V, ref, repair([src], tmp_path / "out")
+
+
 def test_a_broken_half_whose_lost_limbs_mirror_image_floats_in_the_air_is_repaired(mesh_path, reference_planes, tmp_path):
     # the armadillo without 40 % of one side: the intact arm's and leg's mirror images hang in the air
     # where the lost ones were, nearer the body than the cut; the break agreement counts them against
     # the right plane, the checked agreement does not (docs/repair.md §7, "The mirror image in the air")
     from chrepair.planes import plane_errors
 
-    V, F = load_mesh(mesh_path("armadillo.obj"))
-    ref = reference_planes["armadillo.obj"]
-    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, ref, 40))
-    src = tmp_path / "armadillo-broken.ply"
-    trimesh.Trimesh(*cases["broken-half-15"], process=False).export(src)
-    report = repair([src], tmp_path / "out")
+    V, ref, report = _repaired_broken_half(mesh_path, reference_planes, tmp_path, "armadillo.obj")
     plane, th = report.planes[0], Thresholds()
     assert plane_errors(plane["normal"], plane["offset"], ref["normal"], ref["offset"], V)[0] < 5.0   # measured 3.3
     assert plane["score"] < th.min_score_unburied and plane["buried_share"] <= th.max_buried_broken
@@ -229,12 +235,7 @@ def test_a_body_of_revolution_broken_on_one_side_is_mirrored_across_the_plane_th
     # matches); the wrong one's runs past the body (77 %): the breaks decide, and the report says so
     from chrepair.planes import plane_errors
 
-    V, F = load_mesh(mesh_path("teapot.obj"))
-    ref = reference_planes["teapot.obj"]
-    cases = dict((kind, (Vc, Fc)) for kind, Vc, Fc in damage.damage_cases(V, F, ref, 40))
-    src = tmp_path / "teapot-broken.ply"
-    trimesh.Trimesh(*cases["broken-half-15"], process=False).export(src)
-    report = repair([src], tmp_path / "out")
+    V, ref, report = _repaired_broken_half(mesh_path, reference_planes, tmp_path, "teapot.obj")
     assert report.verdict["verdict"] == "repaired" and report.verdict["reasons"] == [] and report.verdict["printable"]
     plane = report.planes[0]
     assert plane_errors(plane["normal"], plane["offset"], ref["normal"], ref["offset"], V)[0] < 1.0
