@@ -23,7 +23,9 @@ samples of the complete mesh:
   result reproduces within 1 %; also the raw share of all removed surface and
   the restorable share;
 - fidelity: share of the kept surface within 1 % of the result, and strictly
-  within 0.25 %;
+  within 0.25 %; *exact*: within 10⁻⁵ of the diagonal, where the result is the
+  input's own surface (a smoothing surface such as Poisson's passes the 0.25 %
+  test on coarse meshes, not this one);
 - Chamfer (mean of the two mean distances) and Hausdorff distance between the
   result and the complete mesh, over the diagonal; time;
 - invented: the share of the result's surface that was added and lies more
@@ -53,6 +55,8 @@ from chrepair.repair import RepairOptions, RepairRefused, repair
 from . import common
 
 BILATERAL = ["cow.obj", "spot.obj", "homer.obj", "cheburashka.obj"]
+#: a kept sample this close (bbox diagonals) to the result lies on the input's own surface (float32 rounding moves it ~1e-7)
+EXACT_DISTANCE = 1e-5
 
 
 def _remove_cap(V, F, normal, offset, tol):
@@ -96,6 +100,7 @@ def evaluate(result, V, F, removed_mask, P, n_ref, d_ref, kept_tree, diag, input
         "raw_recovery": float((rec_d <= 0.01 * diag).mean()) if removed.any() else float("nan"),
         "fidelity": float((d_gt_to_res[kept] <= 0.01 * diag).mean()),
         "strict_fidelity": float((d_gt_to_res[kept] < 0.0025 * diag).mean()),
+        "exact": float((d_gt_to_res[kept] < EXACT_DISTANCE * diag).mean()),
         "chamfer": float(0.5 * (d_gt_to_res.mean() + d_res_to_gt.mean()) / diag),
         "hausdorff": float(max(d_gt_to_res.max(), d_res_to_gt.max()) / diag),
     }
@@ -310,7 +315,7 @@ def run_complete(args):
                 plane = f" plane {facts['angle']:.2f}deg {facts['offset']:.4f} valid {facts['valid']} merge {facts['merge']}" if facts else ""
                 print(
                     f"  {name:16s} {case:10s} {method:9s} recovery {row['recovery']:.1%} (raw {row['raw_recovery']:.1%}, restorable {row['restorable']:.1%}) "
-                    f"fidelity {row['fidelity']:.1%} strict {row['strict_fidelity']:.1%} invented {row['invented']:.2%} (p99 {row['invented_p99']:.4f}; "
+                    f"fidelity {row['fidelity']:.1%} strict {row['strict_fidelity']:.1%} exact {row['exact']:.1%} invented {row['invented']:.2%} (p99 {row['invented_p99']:.4f}; "
                     f"mirror floor {floor:.2%}, p99 {floor_p99:.4f}) "
                     f"chamfer {row['chamfer']:.4f} hausdorff {row['hausdorff']:.3f}{plane} {elapsed:5.1f}s",
                     flush=True,
@@ -325,16 +330,21 @@ def run_complete(args):
 
 def print_cases(rows):
     """One line per chrepair case: the verdict, the issue's completion metrics and the plane's errors."""
-    print("\n| mesh | case | verdict | recovery | fidelity | strict fidelity | invented | invented p99 | mirror floor | floor p99 | plane angle (deg) | offset (diag) | valid |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("\n| mesh | case | verdict | recovery | fidelity | strict fidelity | exact | invented | invented p99 | mirror floor | floor p99 | plane angle (deg) | offset (diag) | valid |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         if r["method"] != "chrepair":
             continue
         if "recovery" not in r:
-            print(f"| {r['mesh']} | {r['case']} | {r['verdict']} | | | | | | {_floor(r)} | {r.get('angle', float('nan')):.2f} | {r.get('offset', float('nan')):.4f} | |")
+            print(f"| {r['mesh']} | {r['case']} | {r['verdict']} | | | | | | | {_floor(r)} | {r.get('angle', float('nan')):.2f} | {r.get('offset', float('nan')):.4f} | |")
             continue
-        print(f"| {r['mesh']} | {r['case']} | {r['verdict']} | {r['recovery']:.1%} | {r['fidelity']:.1%} | {r['strict_fidelity']:.1%} | {r['invented']:.2%} "
+        print(f"| {r['mesh']} | {r['case']} | {r['verdict']} | {r['recovery']:.1%} | {r['fidelity']:.1%} | {r['strict_fidelity']:.1%} | {_exact(r)} | {r['invented']:.2%} "
               f"| {r['invented_p99']:.4f} | {_floor(r)} | {r['angle']:.2f} | {r['offset']:.4f} | {'yes' if r['valid'] else 'no'} |")
+
+
+def _exact(row):
+    """The share kept exactly (rows written before it was measured have none)."""
+    return f"{row['exact']:.1%}" if "exact" in row else ""
 
 
 def _floor(row):
@@ -347,8 +357,8 @@ def _floor(row):
 def print_table(rows):
     print_cases(rows)
     rows = [r for r in rows if "recovery" in r]
-    print("\n| case | method | n | recovery | raw recovery | restorable | fidelity | strict fidelity | invented | invented p99 | Chamfer | Hausdorff | time (s) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("\n| case | method | n | recovery | raw recovery | restorable | fidelity | strict fidelity | exact | invented | invented p99 | Chamfer | Hausdorff | time (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     cases = sorted({r["case"] for r in rows}, key=lambda c: (c.startswith("fragments"), c))
     for case in cases:
         for method in ("chrepair", "poisson", "pymeshfix", "whole-union"):
@@ -359,7 +369,7 @@ def print_table(rows):
             mean = lambda k: float(np.nanmean([r[k] for r in rs]))  # noqa: E731
             print(
                 f"| {case} | {method} | {len(rs)} | {mean('recovery'):.1%} | {mean('raw_recovery'):.1%} | {mean('restorable'):.1%} "
-                f"| {mean('fidelity'):.1%} | {mean('strict_fidelity'):.1%} | {mean('invented'):.2%} | {max(r['invented_p99'] for r in rs):.4f} "
+                f"| {mean('fidelity'):.1%} | {mean('strict_fidelity'):.1%} | {mean('exact') if all('exact' in r for r in rs) else float('nan'):.1%} | {mean('invented'):.2%} | {max(r['invented_p99'] for r in rs):.4f} "
                 f"| {med('chamfer'):.4f} | {med('hausdorff'):.3f} | {med('time'):.1f} |"
             )
     print("(recovery, fidelity, invented: means over meshes; invented p99: the largest; Chamfer, Hausdorff (diagonals) and time: medians)")

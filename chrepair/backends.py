@@ -262,6 +262,54 @@ def manifold_union(parts):
     return manifold3d.Manifold.batch_boolean(list(parts), manifold3d.OpType.Add)
 
 
+def replaced_in_balls(V, F, V2, F2, centres, radii, overlap, source="<array>"):
+    """The solid ``(V, F)`` with the balls ``centres, radii`` cut out and filled from the solid ``(V2, F2)``.
+
+    The filling reaches ``overlap`` beyond each ball, so that the two solids
+    overlap there rather than meet on the sphere (a boolean of solids that
+    share a surface exactly can pinch along it).
+
+    Parameters
+    ----------
+    V, F : (n, 3) float, (m, 3) int
+        Closed and 2-manifold; it may cross itself inside the balls.
+    V2, F2 : (k, 3) float, (l, 3) int
+        Closed, 2-manifold, crossing itself nowhere.
+    centres : (b, 3) float
+    radii : (b,) float
+    overlap : float
+
+    Returns
+    -------
+    V, F : arrays
+        manifold3d's result.
+
+    Raises
+    ------
+    MeshError
+        When manifold3d rejects an input or returns an invalid or empty solid.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box, ball = trimesh.creation.box(), trimesh.creation.icosphere(3, radius=0.6)
+    >>> V, F = replaced_in_balls(box.vertices, box.faces, ball.vertices, ball.faces, [[0.5, 0.5, 0.5]], [0.3], 0.05)
+    >>> bool(float(_mesh.signed_volume(V, F)) < 1.0)  # the box's corner replaced by the ball's surface there
+    True
+    """
+    import manifold3d
+
+    solid, filling = to_manifold(V, F, source), to_manifold(V2, F2, source)
+    centres, radii = np.asarray(centres, float).reshape(-1, 3), np.asarray(radii, float).ravel()
+    segments = 48  # the sphere's facets are far smaller than the balls' margin around what they replace
+    holes = manifold_union([manifold3d.Manifold.sphere(float(r), segments).translate(tuple(c)) for c, r in zip(centres, radii)])
+    reach = manifold_union([manifold3d.Manifold.sphere(float(r + overlap), segments).translate(tuple(c)) for c, r in zip(centres, radii)])
+    result = manifold_union([solid - holes, filling ^ reach])
+    if result.status() != manifold3d.Error.NoError or result.is_empty():
+        raise MeshError(source, f"replacing {len(radii)} balls: manifold3d returned {result.status().name}{' (empty)' if result.is_empty() else ''}")
+    return from_manifold(result)
+
+
 def drop_sliver_shells(manifold, relative=1e-5):
     """Remove shells whose volume is a negligible share of the whole.
 

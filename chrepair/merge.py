@@ -328,7 +328,16 @@ def _pinched_rim_vertices(F, n):
     return np.bincount(_mesh.open_half_edges(F)[:, 0], minlength=n) > 1
 
 
-def holes_closed(V, F, source="<array>"):
+def _near_rims(V, F, loops):
+    """``(m,) bool``: the faces whose corners all lie within :data:`RIM_RINGS` rings of a rim in ``loops``."""
+    rim = np.zeros(len(V), bool)
+    rim[np.concatenate(loops)] = True
+    near = rim.copy()
+    near[_mesh.ring_adjacency(F, len(V), RIM_RINGS)[np.flatnonzero(rim)].indices] = True
+    return near[F].all(axis=1)
+
+
+def holes_closed(V, F, source="<array>", folds=False):
     """One open mesh closed by capping its holes, every face of it kept exactly, or None with the reason it cannot be.
 
     Screened Poisson at the merge's depth smooths a detailed scan
@@ -342,7 +351,7 @@ def holes_closed(V, F, source="<array>"):
     rim and the hole capped again (up to :data:`RIM_TRIM_ROUNDS` times), as
     a MeshLab user trims a scan's ragged border before filling its holes;
     a crossing farther from every rim (:data:`RIM_RINGS`) is the mesh's own,
-    and it is not capped.  Where two holes touch at a vertex (or one rim
+    and it is not capped (with ``folds`` it is, for :func:`folds_patched`).  Where two holes touch at a vertex (or one rim
     touches itself), the faces at that vertex are trimmed the same way.
 
     Parameters
@@ -352,6 +361,10 @@ def holes_closed(V, F, source="<array>"):
         Coherently wound; open.
     source : str
         Named in the reason.
+    folds : bool
+        Cap the holes without testing for crossings (nor trimming the rims
+        for them): the caller unites the shells and patches what still
+        crosses, the scan's own folds.
 
     Returns
     -------
@@ -361,7 +374,8 @@ def holes_closed(V, F, source="<array>"):
     info : dict
         ``holes_filled`` (the holes, their open edges, the faces added and
         the input's faces trimmed off the rims), or ``exact_reason`` when it
-        cannot stand for the input.
+        cannot stand for the input, with ``crosses_itself`` (the crossing
+        faces) when only crossings away from the rims stood in the way.
 
     Example
     -------
@@ -395,23 +409,24 @@ def holes_closed(V, F, source="<array>"):
         Fc = np.r_[kept, added]
         if not is_watertight_manifold(V, Fc) or (trim and _mesh.part_count(Fc, len(V)) != parts):
             return None, {"exact_reason": f"{source}: capping its {holes} holes did not close it into a 2-manifold{' of as many parts' if trim else ''}"}
+        if folds:
+            # capped as it is: what the caps cross is the union's to clear (other shells through them) or
+            # the patches' (their own rims; a trim there split the teapot and the ogre's cuts in parts)
+            break
         # a mesh that crosses itself is no solid to print or unite (Poisson's surface crosses nowhere);
-        # shells passing through each other are not united here: a scan's many overlapping shells (the
-        # ogre's 44) took 6 s to unite and still crossed
+        # shells passing through each other are not united here (:func:`folds_patched` does, given Poisson's surface)
         crossing = _backends.self_intersecting_mask(*_mesh.weld(V, Fc))
         if not crossing.any():
             break
-        rim = np.zeros(len(V), bool)
-        rim[np.concatenate(loops)] = True
-        near = rim.copy()
-        near[_mesh.ring_adjacency(kept, len(V), RIM_RINGS)[np.flatnonzero(rim)].indices] = True
-        near_faces = near[kept].all(axis=1)
+        near_faces = _near_rims(V, kept, loops)
         own = crossing[: len(kept)]
         if trim == RIM_TRIM_ROUNDS or (own & ~near_faces).any():
-            return None, {"exact_reason": f"{source}: closed by capping its {holes} holes, it has {int(crossing.sum())} self-intersecting faces"}
+            far = {"crosses_itself": int(crossing.sum())} if not trim and (own & ~near_faces).any() else {}
+            return None, {"exact_reason": f"{source}: closed by capping its {holes} holes, it has {int(crossing.sum())} self-intersecting faces", **far}
+        caps_crossing = crossing[len(kept):]
         # what the caps cross, and the faces at the corners of caps that cross each other, go
         at_crossing_caps = np.zeros(len(V), bool)
-        at_crossing_caps[added[crossing[len(kept):]].ravel()] = True
+        at_crossing_caps[added[caps_crossing].ravel()] = True
         drop = own | (near_faces & at_crossing_caps[kept].any(axis=1))
         kept = kept[~drop]
     filled = np.r_[np.zeros(len(kept), bool), np.ones(len(added), bool)]
@@ -522,6 +537,133 @@ def united_shells(V, F, source="<array>"):
     if after >= crossing:
         return V, F, {}
     return Vu, Fu, {"shells_united": count, "parts_after": len(union.decompose()), "shell_crossings": [crossing, after]}
+
+
+#: the margin (bbox diagonals) beyond a fold's crossing faces that its patch of Poisson's surface covers
+FOLD_MARGIN = 0.005
+#: the patch reaches this far (bbox diagonals) past the ball cut out around a fold, so that the scan
+#: and the patch overlap rather than meet on the sphere (where they would pinch)
+FOLD_OVERLAP = 0.002
+#: the balls around the folds may hold at most this share of the surface: a crossing wider than that is
+#: no fold of a scan but parts through each other, which Poisson's surface would reshape
+FOLD_MAX_SHARE = 0.05
+#: Poisson's surface of a fold is made from the input's points within this many times its patch's
+#: radius: far enough that the surface within the patch is the points', not the cloud's edge
+FOLD_CLOUD = 2.5
+
+
+def folds_patched(V, F, P, N, depth, source="<array>", crossing=None, caps=None):
+    """A closed mesh that crosses itself in a few folds, each fold and a margin around it replaced by Poisson's surface.
+
+    A scan's thin parts can fold through themselves (the two sheets of a
+    thin part, facing away from each other, passing through each other):
+    the ogre's capped and united scan crosses itself at 627 faces in 32
+    places.  No printer or boolean takes that, and Poisson's
+    surface of the whole scan, which crosses nowhere, smooths all of it.
+    Here Poisson's surface (of the input's points near the folds only, at the
+    cell size of ``depth`` over the whole input) is used only within a ball
+    around each fold (its crossing faces, and :data:`FOLD_MARGIN` beyond
+    them); everywhere else the scan is kept exactly.  A MeshLab user would
+    cut the folds out and bridge the holes by hand.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+        Closed, 2-manifold, wound outwards, its shells united (:func:`united_shells`).
+    P, N : (k, 3) float
+        Oriented samples of the input surface.
+    depth : int
+        Poisson's octree depth for the bounding box of ``P``.
+    source : str
+        Named in the reason.
+    crossing : (m,) bool, optional
+        The faces of the welded mesh that cross others, when known.
+    caps : (m,) bool, optional
+        The faces that cap holes (flat, and as long as the hole is wide):
+        where a cap crosses the scan, the crossing lies on the scan's face
+        as well, so the ball is drawn around that face; around a cap only
+        where caps cross each other.
+
+    Returns
+    -------
+    (V, F) or None
+        The mesh welded, its folds replaced; None when it cannot be.
+    info : dict
+        ``folds_patched`` (the folds, their crossing faces, the share of the
+        surface the balls held, the faces crossing after, which the
+        replica's seam cleaning takes) when a fold was replaced;
+        ``exact_reason`` when None.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box = trimesh.creation.box()
+    >>> (V, F), info = folds_patched(box.vertices, box.faces, box.vertices, box.vertex_normals, 7)
+    >>> len(F), info  # nothing crosses: nothing to patch
+    (12, {})
+    """
+    V, F = _mesh.weld(V, F)
+    crossing = _backends.self_intersecting_mask(V, F) if crossing is None else np.asarray(crossing, bool)
+    if not crossing.any():
+        return (V, F), {}
+    diag = _mesh.bbox_diagonal(V)
+    in_balls = crossing
+    if caps is not None and (crossing & caps).any():
+        crossing_caps = np.flatnonzero(crossing & np.asarray(caps, bool))
+        in_balls = crossing & ~np.asarray(caps, bool)
+        in_balls[crossing_caps[_backends.self_intersecting_mask(V, F[crossing_caps])]] = True
+        if not in_balls.any():
+            in_balls = crossing
+    folded = F[in_balls]
+    fold = np.unique(_mesh.component_labels(folded, len(V))[folded[:, 0]], return_inverse=True)[1].ravel()
+    centres = np.array([V[folded[fold == k]].reshape(-1, 3).mean(axis=0) for k in range(fold.max() + 1)])
+    radii = np.array([np.linalg.norm(V[folded[fold == k]].reshape(-1, 3) - c, axis=1).max() for k, c in enumerate(centres)]) + FOLD_MARGIN * diag
+
+    def within(X, scale=1.0, reach=0.0):
+        inside = np.zeros(len(X), bool)
+        for c, r in zip(centres, radii):
+            inside |= np.einsum("ij,ij->i", X - c, X - c) < (scale * r + reach) ** 2
+        return inside
+
+    area = _mesh.face_normals_and_areas(V, F)[1]
+    share = float(area[within(V[F].mean(axis=1))].sum() / area.sum())
+    where = f"it crosses itself at {int(crossing.sum())} faces in {len(radii)} places"
+    if share > FOLD_MAX_SHARE:
+        return None, {"exact_reason": f"{source}: {where}, in balls holding {share:.1%} of its surface: more than folds to patch"}
+    near = within(P, FOLD_CLOUD, FOLD_OVERLAP * diag)
+    # the cloud's box is smaller than the input's: the depth that gives the same cell size
+    extent = np.ptp(P, axis=0).max() / max(np.ptp(P[near], axis=0).max(), 1e-12)
+    local_depth = max(int(depth) - int(np.floor(np.log2(extent))), 4)
+    try:
+        Vp, Fp, _ = _poisson_surface(P[near], N[near], local_depth)
+        if not is_watertight_manifold(Vp, Fp):
+            Vp, Fp = _backends.meshlab_repair_manifold(Vp, Fp)
+        Vp, Fp = _backends.replaced_in_balls(V, F, Vp, Fp, centres, radii, FOLD_OVERLAP * diag, source)
+    except (MeshError, MergeError) as exc:
+        return None, {"exact_reason": f"{source}: {where}; patched: {exc}"}
+    # a part wholly within the patches is Poisson's, not the scan's: a lens it made of a fold's
+    # contradicting samples (a sheet pushed through another, its normals facing the wrong way)
+    part = _mesh.component_labels(Fp, len(Vp))
+    in_patch = np.bincount(part, ~within(Vp, reach=FOLD_OVERLAP * diag), minlength=part.max() + 1) == 0
+    lenses = int(in_patch[np.unique(part[Fp[:, 0]])].sum())
+    if lenses:
+        used, Fp = np.unique(Fp[~in_patch[part[Fp[:, 0]]]], return_inverse=True)
+        Vp, Fp = Vp[used], Fp.reshape(-1, 3)
+    Vp, Fp = _mesh.weld(Vp, Fp)
+    open_edges, non_manifold, reversed_faces = _mesh.EdgeTable(Fp).counts()
+    if open_edges or non_manifold or reversed_faces or _mesh.part_count(Fp, len(Vp)) > _mesh.part_count(F, len(V)):
+        return None, {"exact_reason": f"{source}: {where}; patched, welded by position, it has {open_edges} open and {non_manifold} non-manifold edges, "
+                                      f"{reversed_faces} reversed faces, {_mesh.part_count(Fp, len(Vp))} parts"}
+    # the rest of the surface is the mesh's own, which crossed nowhere: the test is on the balls' faces
+    # and those beside them (a patch can cross only what lies within its reach)
+    beside = within(Vp[Fp].mean(axis=1), reach=2 * FOLD_OVERLAP * diag)
+    left = int(_backends.self_intersecting_mask(Vp, Fp[beside]).sum()) if beside.any() else 0
+    if left >= crossing.sum():
+        return None, {"exact_reason": f"{source}: {where}; patched, it crosses itself at {left} faces"}
+    info = {"folds": int(len(radii)), "crossing_faces": int(crossing.sum()), "share": share, "crossing_after": left,
+            "depth": local_depth, "points": int(near.sum()), "lenses_dropped": lenses}
+    return (Vp, Fp), {"folds_patched": info}
 
 
 def fragments_holes_closed(fragments):
@@ -706,6 +848,21 @@ def _as_dense_as_default(V, F, depth):
     return Vd, Fd, record | {"faces": int(len(Fd))}
 
 
+def _poisson_surface(P, N, depth):
+    """Screened Poisson's surface of the oriented points, cleaned and wound outwards, and whether its winding was turned."""
+    ms = _backends.to_pymeshlab(P, None, N)
+    # one thread: with two, the reconstruction differs in its last bits from run
+    # to run (and was not faster on two cores)
+    ms.generate_surface_reconstruction_screened_poisson(depth=int(depth), preclean=True, threads=1)
+    V, F = _backends.from_pymeshlab(ms)
+    if len(F) == 0:
+        raise MergeError("Poisson reconstruction produced an empty surface")
+    V, F = _mesh.clean(V, F, "<poisson>")
+    if _mesh.signed_volume(V, F) < 0:
+        return V, _mesh.flip_winding(F), True  # the normals were inward
+    return V, F, False
+
+
 def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=0.03, points=200000, exact=True):
     """Merge fragments into one watertight, 2-manifold mesh.
 
@@ -728,7 +885,9 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
         When every fragment is a closed mesh, or one whose holes can be
         capped (:func:`fragments_holes_closed`), and they join without gaps,
         use their union (:func:`exact_union`) instead of Poisson's surface;
-        one open mesh, its holes filled (:func:`holes_closed`).
+        one open mesh, its holes filled (:func:`holes_closed`), and where it
+        crosses itself, its shells united and its folds patched
+        (:func:`folds_patched`).
 
     Returns
     -------
@@ -759,7 +918,33 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
             info = {"exact": True, **shells, **turned}  # its surface kept: as it is, or its crossing shells united
             return MergeResult(V, F, P, True, info, (V, F), on_break)
         if exact:
-            closed, fill_info = holes_closed(frag.V, frag.F, Path(frag.name).name)
+            name = Path(frag.name).name
+            closed, fill_info = holes_closed(frag.V, frag.F, name)
+            crosses = closed is None and fill_info.get("crosses_itself")
+            if crosses:
+                closed, fill_info = holes_closed(frag.V, frag.F, name, folds=True)
+            if closed is not None and crosses:
+                # shells through each other are united; what still crosses is the scan's folds
+                V, F, filled = closed
+                Vu, Fu, shells = united_shells(V, F, name)
+                fill_info.update(shells)
+                Vu, Fu = _mesh.weld(Vu, Fu)
+                crossing = _backends.self_intersecting_mask(Vu, Fu)
+                capped = dataclasses.replace(frag, V=V, F=F)
+                closed = None
+                if not crossing.any():  # its shells passed through each other; united, they cross nowhere
+                    closed = Vu, Fu, faces_on_caps(Vu, Fu, [capped], [filled])
+                else:
+                    # the scan's own folds: each replaced by Poisson's surface of the points around it
+                    P, N, on_break, surfaces = _oriented_points(fragments, [None], points)
+                    folds_depth = int(depth) if depth is not None else poisson_depth(fragments)
+                    on_caps = faces_on_caps(Vu, Fu, [capped], [filled])
+                    patched, patch_info = folds_patched(Vu, Fu, P, N, folds_depth, name, crossing, on_caps)
+                    if patched is not None:
+                        Vp, Fp = patched
+                        info = {"exact": True, "components": int(_mesh.part_count(Fp, len(Vp))), **fill_info, **patch_info, **turned}
+                        return MergeResult(Vp, Fp, P, False, info, surfaces[0], on_break, faces_on_caps(Vp, Fp, [capped], [filled]))
+                    fill_info = patch_info
             if closed is not None:
                 V, F, filled = closed
                 P, _, on_break, surfaces = _oriented_points(fragments, [None], points)
@@ -773,18 +958,7 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
     masks = fracture_faces(fragments, 0.005 * diag) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)
     dropped = sum(int(m.sum()) for m in masks if m is not None)
     P, N, on_break, surfaces = _oriented_points(fragments, masks, points)
-    ms = _backends.to_pymeshlab(P, None, N)
-    # one thread: with two, the reconstruction differs in its last bits from run
-    # to run (and was not faster on two cores)
-    ms.generate_surface_reconstruction_screened_poisson(depth=int(depth), preclean=True, threads=1)
-    V, F = _backends.from_pymeshlab(ms)
-    if len(F) == 0:
-        raise MergeError("Poisson reconstruction produced an empty surface")
-    V, F = _mesh.clean(V, F, "<poisson>")
-    flipped = False
-    if _mesh.signed_volume(V, F) < 0:
-        F = _mesh.flip_winding(F)  # the normals were inward
-        flipped = True
+    V, F, flipped = _poisson_surface(P, N, depth)
     # spurious blobs: components far from every input point
     labels = _mesh.component_labels(F, len(V))
     tree = cKDTree(P)

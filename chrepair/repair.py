@@ -592,6 +592,13 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
             f"united into {run.report.merge['parts_after']} solid part(s) ({after} cross), what lay inside another shell removed, "
             "the surface outside them kept"
         )
+    folds = run.report.merge.get("folds_patched")
+    if folds:
+        run.report.warnings.append(
+            f"the scan crosses itself in {folds['folds']} place(s) ({folds['crossing_faces']} faces: folds of its surface through itself): "
+            f"a ball around each, holding {folds['share']:.1%} of its surface, was replaced by screened Poisson's surface of the scan's points there "
+            f"(depth {folds['depth']}); everywhere else the scan's surface is kept as it is"
+        )
     twins = run.report.union.get("mirror_twins", 0)
     if twins:
         run.report.warnings.append(

@@ -31,6 +31,23 @@ def mesh_path():
 
     return get
 
+@pytest.fixture(scope="session")
+def folded_slab():
+    """A 2 x 2 x 0.2 slab whose top (z = 0.1) is pushed down to z = -0.12 within 0.08 of its centre,
+    through the bottom (z = -0.1): a fold, as a scan's thin part (a lip) crosses itself; with a
+    scanner's hole in the top far from it (centre (0.7, 0), radius 0.1).  ``(V, F)``."""
+    import numpy as np
+    import trimesh
+
+    from chrepair import mesh as M
+
+    box = trimesh.creation.box([2.0, 2.0, 0.2])
+    V, F = M.weld(*trimesh.remesh.subdivide_to_size(box.vertices, box.faces, 0.04))
+    V = V.copy()
+    V[np.isclose(V[:, 2], 0.1) & (np.hypot(V[:, 0], V[:, 1]) < 0.08), 2] = -0.12
+    C = V[F].mean(axis=1)
+    return V, F[~((np.hypot(C[:, 0] - 0.7, C[:, 1]) < 0.1) & np.isclose(C[:, 2], 0.1))]
+
 
 @pytest.fixture(scope="session")
 def sample_run(tmp_path_factory):

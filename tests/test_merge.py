@@ -234,18 +234,84 @@ def test_filled_faces_are_not_data_however_near_the_data():
         replaceable_faces(merged.V, merged.F, merged.real_points, merged.on_break, tau, merged.filled[:-1])
 
 
-def test_an_open_mesh_that_crosses_itself_is_merged_by_poisson_and_says_why():
+def test_an_open_mesh_whose_shells_pass_through_each_other_is_capped_and_united_without_poisson():
     from chrepair import backends
-    from chrepair.merge import merge
+    from chrepair import mesh as M
+    from chrepair.merge import holes_closed, merge
 
     V, F = _sphere_with_hole()
     bead = trimesh.creation.icosphere(2, radius=0.2)  # through the sphere's wall
     V2, F2 = np.r_[V, bead.vertices + [1.0, 0.0, 0.0]], np.r_[F, bead.faces + len(V)]
     merged = merge([Fragment("beaded", V2, F2)], depth=6, points=20000)
-    assert "self-intersecting faces" in merged.info["exact_reason"] and merged.info["depth"] == 6
+    assert merged.info["exact"] and merged.info["shells_united"] == 2 and merged.info["parts_after"] == 1
+    assert "depth" not in merged.info and "folds_patched" not in merged.info  # no Poisson surface was made
+    # the capped sphere and the bead, united: the volume of their union, crossing nowhere
+    (Vc, Fc, _), _ = holes_closed(V, F)
+    union = backends.manifold_union([backends.to_manifold(Vc, Fc), backends.to_manifold(bead.vertices + [1.0, 0.0, 0.0], bead.faces)])
+    assert abs(M.signed_volume(merged.V, merged.F) - union.volume()) < 1e-9
+    assert not backends.self_intersecting_mask(*M.weld(merged.V, merged.F)).any()
+    # the cap, and only the cap, is marked as added: it spans the hole's jagged rim (z = 0.59-0.62)
+    C = merged.V[merged.F].mean(axis=1)
+    assert merged.filled.any() and (np.abs(C[merged.filled, 2] - 0.6) < 0.03).all()
+    assert merged.filled.sum() == len(Fc) - len(F)
+
+
+def test_an_open_mesh_that_crosses_itself_broadly_is_merged_by_poisson_and_says_why():
+    from chrepair import backends
+    from chrepair.merge import merge
+
+    V, F = _sphere_with_hole()
+    V = V.copy()
+    V[V[:, 0] > 0.5, 0] -= 1.4  # a third of the sphere pushed through the rest: no fold to patch
+    merged = merge([Fragment("dented", V, F)], depth=6, points=20000)
+    assert "more than folds to patch" in merged.info["exact_reason"] and merged.info["depth"] == 6
     assert merged.filled is None
-    assert merged.info["input_surface_moved"]["share"] > 0.01  # where the bead passes through the wall
+    assert merged.info["input_surface_moved"]["share"] > 0.01  # where the dent passed through the wall
     backends.to_manifold(merged.V, merged.F)
+
+
+def test_a_fold_through_a_thin_slab_is_replaced_by_poissons_surface_and_the_rest_is_kept_exactly(folded_slab):
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.merge import FOLD_OVERLAP, merge
+
+    V, F = folded_slab
+    assert backends.self_intersecting_mask(V, F).any()
+    merged = merge([Fragment("slab", V, F)], points=40000)
+    folds = merged.info["folds_patched"]
+    assert merged.info["exact"] and folds["folds"] >= 1 and folds["crossing_after"] == 0 and folds["share"] < 0.05
+    Vw, Fw = M.weld(merged.V, merged.F)
+    assert M.EdgeTable(Fw).counts() == (0, 0, 0) and M.part_count(Fw, len(Vw)) == 1
+    assert not backends.self_intersecting_mask(Vw, Fw).any()
+    # the fold poked out of the bottom by 0.02; what is left of it stands out by a third of that
+    assert -0.1 - 0.007 < merged.V[:, 2].min() and merged.V[:, 2].max() < 0.1 + 0.007
+    # nothing added beyond the slab but those bumps, and the fold's dent (a cylinder of 0.0044) not filled up or out
+    assert 0.8 - 0.01 < M.signed_volume(merged.V, merged.F) < 0.8
+    # every vertex of the slab away from the fold is kept bit for bit
+    used = np.unique(F)
+    away = used[np.hypot(V[used, 0], V[used, 1]) > 0.2 + 2 * FOLD_OVERLAP * M.bbox_diagonal(V)]
+    kept = {tuple(v) for v in merged.V}
+    assert len(away) > 0.9 * len(used) and all(tuple(v) in kept for v in V[away])
+    # only the scanner's hole is marked as added: the fold's patch stands for scanned surface
+    C = merged.V[merged.F].mean(axis=1)
+    assert merged.filled.any() and (np.hypot(C[merged.filled, 0] - 0.7, C[merged.filled, 1]) < 0.11).all()
+
+
+def test_the_ogre_scan_is_kept_exactly_where_it_does_not_fold(mesh_path):
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.io import load_mesh
+    from chrepair.merge import merge
+
+    # capped, the ogre's 44 shells cross each other at 8763 faces; united, its own folds at 627
+    V, F = load_mesh(mesh_path("ogre.obj"))
+    merged = merge([Fragment("ogre.obj", V, F)])
+    assert merged.info["exact"] and merged.info["shells_united"] == 44 and merged.info["folds_patched"]["folds"] > 0
+    backends.to_manifold(merged.V, merged.F)
+    P, _, _ = M.sample_surface(V, F, 20000, seed=3)
+    d = backends.closest_on_surface(merged.V, merged.F, P, signed=False)[2] / M.bbox_diagonal(V)
+    # Poisson's surface of it (the test below) keeps 7.5 % within 1e-5 of the diagonal and 95.8 % within 0.25 %
+    assert (d < 1e-5).mean() > 0.90 and (d < 0.0025).mean() > 0.97
 
 
 def test_an_open_mesh_with_a_non_manifold_edge_is_merged_by_poisson_and_says_why():
@@ -350,9 +416,9 @@ def test_a_scan_finer_than_the_default_octree_is_merged_at_the_finer_depth_and_k
     from chrepair.io import load_mesh
     from chrepair.merge import DEFAULT_DEPTH, FINE_DEPTH, SMOOTHED_DISTANCE, merge
 
-    # the ogre crosses itself once its holes are capped, so Poisson's surface stands for it
+    # Poisson's surface of the ogre (a repair keeps its own surface, patched where it folds: the test above)
     V, F = load_mesh(mesh_path("ogre.obj"))
-    fine = merge([Fragment("ogre.obj", V, F)])
+    fine = merge([Fragment("ogre.obj", V, F)], exact=False)
     assert fine.info["depth"] == FINE_DEPTH and fine.info["depth_chosen"] == "from the input's spacing"
     # decimated to the default depth's density (a quarter), still a closed 2-manifold crossing itself nowhere
     decimated = fine.info["decimated"]

@@ -499,6 +499,20 @@ def test_a_broken_half_whose_shells_cross_is_printable(mesh_path, tmp_path, refe
     assert any("closed shells pass through each other" in w for w in report.warnings)
 
 
+def test_a_scan_that_folds_through_itself_is_repaired_from_its_own_surface_and_says_where_it_was_patched(folded_slab, tmp_path):
+    V, F = folded_slab
+    src = tmp_path / "slab.ply"
+    trimesh.Trimesh(V, F, process=False).export(src)
+    # a square slab has planes at 45° as good as each other: the plane is given (the hole at x = 0.7 has its mirror at x = -0.7)
+    report = repair([src], tmp_path / "out", RepairOptions(plane=(1.0, 0.0, 0.0, 0.0)))
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"] and report.check["self_intersecting_faces"] == 0
+    folds = report.merge["folds_patched"]
+    assert report.merge["exact"] and folds["folds"] >= 1
+    warning, = [w for w in report.warnings if "crosses itself in" in w]
+    assert f"{folds['share']:.1%} of its surface" in warning and "Poisson" in warning
+    assert not any("remade by screened Poisson" in w for w in report.warnings)  # the rest of the scan is its own
+
+
 def test_an_input_far_from_the_origin_is_repaired_relative_to_a_point_near_it(sample_run, tmp_path):
     # a scan in survey coordinates: the sample 4.5e5 units from the origin, written exactly (float64 text);
     # in float32, or in volumes summed from the origin, its shape would be rounded away
@@ -565,11 +579,12 @@ def test_poissons_smoothing_of_a_mesh_input_is_warned_about_and_a_kept_surface_i
 
     sphere = trimesh.creation.icosphere(4)
     V, F = sphere.vertices, sphere.faces[sphere.triangles_center[:, 2] < 0.6]
-    bead = trimesh.creation.icosphere(2, radius=0.2)  # through the wall: the mesh cannot be kept as it is
-    beaded = merge([Fragment("beaded", np.r_[V, bead.vertices + [1.0, 0, 0]], np.r_[F, bead.faces + len(V)])], depth=6, points=20000)
-    (warning,) = _smoothing_warnings(beaded, 2000.0)
-    share = beaded.info["input_surface_moved"]["share"]
-    assert f"{share:.1%} of it lies farther than 5 mm" in warning and "self-intersecting faces" in warning
+    dented = V.copy()
+    dented[dented[:, 0] > 0.5, 0] -= 1.4  # a third pushed through the rest: the mesh cannot be kept as it is
+    remade = merge([Fragment("dented", dented, F)], depth=6, points=20000)
+    (warning,) = _smoothing_warnings(remade, 2000.0)
+    share = remade.info["input_surface_moved"]["share"]
+    assert f"{share:.1%} of it lies farther than 5 mm" in warning and "more than folds to patch" in warning
     assert _smoothing_warnings(merge([Fragment("open", V, F)], depth=6, points=20000), 2000.0) == []  # its holes filled, kept
     P = trimesh.sample.sample_surface_even(sphere, 5000, seed=1)[0]
     cloud = merge([Fragment("cloud", P, None, P)], depth=6, points=20000)  # outward normals
