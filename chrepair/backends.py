@@ -262,6 +262,13 @@ def manifold_union(parts):
     return manifold3d.Manifold.batch_boolean(list(parts), manifold3d.OpType.Add)
 
 
+def meshlab_errors():
+    """The exception types MeshLab's filters raise in this process (pymeshlab's own), for a caller that falls back on them with the reason."""
+    import pymeshlab
+
+    return (pymeshlab.PyMeshLabException,)
+
+
 def replaced_in_balls(V, F, V2, F2, centres, radii, overlap, source="<array>"):
     """The solid ``(V, F)`` with the balls ``centres, radii`` cut out and filled from the solid ``(V2, F2)``.
 

@@ -550,6 +550,8 @@ FOLD_MAX_SHARE = 0.05
 #: Poisson's surface of a fold is made from the input's points within this many times its patch's
 #: radius: far enough that the surface within the patch is the points', not the cloud's edge
 FOLD_CLOUD = 2.5
+#: fewer of the input's points than this around the folds give no surface to patch them from
+FOLD_MIN_POINTS = 100
 
 
 def folds_patched(V, F, P, N, depth, source="<array>", crossing=None, caps=None):
@@ -632,6 +634,8 @@ def folds_patched(V, F, P, N, depth, source="<array>", crossing=None, caps=None)
     if share > FOLD_MAX_SHARE:
         return None, {"exact_reason": f"{source}: {where}, in balls holding {share:.1%} of its surface: more than folds to patch"}
     near = within(P, FOLD_CLOUD, FOLD_OVERLAP * diag)
+    if near.sum() < FOLD_MIN_POINTS:
+        return None, {"exact_reason": f"{source}: {where}, with {int(near.sum())} of the input's points around them: too few to patch them from"}
     # the cloud's box is smaller than the input's: the depth that gives the same cell size
     extent = np.ptp(P, axis=0).max() / max(np.ptp(P[near], axis=0).max(), 1e-12)
     local_depth = max(int(depth) - int(np.floor(np.log2(extent))), 4)
@@ -640,7 +644,7 @@ def folds_patched(V, F, P, N, depth, source="<array>", crossing=None, caps=None)
         if not is_watertight_manifold(Vp, Fp):
             Vp, Fp = _backends.meshlab_repair_manifold(Vp, Fp)
         Vp, Fp = _backends.replaced_in_balls(V, F, Vp, Fp, centres, radii, FOLD_OVERLAP * diag, source)
-    except (MeshError, MergeError) as exc:
+    except (MeshError, MergeError, *_backends.meshlab_errors()) as exc:
         return None, {"exact_reason": f"{source}: {where}; patched: {exc}"}
     # a part wholly within the patches is Poisson's, not the scan's: a lens it made of a fold's
     # contradicting samples (a sheet pushed through another, its normals facing the wrong way)

@@ -297,6 +297,17 @@ def test_a_fold_through_a_thin_slab_is_replaced_by_poissons_surface_and_the_rest
     assert merged.filled.any() and (np.hypot(C[merged.filled, 0] - 0.7, C[merged.filled, 1]) < 0.11).all()
 
 
+def test_folds_with_no_input_points_around_them_are_not_patched_and_say_why(folded_slab):
+    from chrepair import mesh as M
+    from chrepair.merge import folds_patched, holes_closed, united_shells
+
+    (V, F, _), _ = holes_closed(*folded_slab, folds=True)
+    V, F, _ = united_shells(V, F)
+    far = np.array([[5.0, 5.0, 5.0], [5.1, 5.0, 5.0], [5.0, 5.1, 5.0]])  # a cloud nowhere near the fold
+    patched, info = folds_patched(*M.weld(V, F), far, np.tile([0.0, 0.0, 1.0], (3, 1)), 7, "slab")
+    assert patched is None and "with 0 of the input's points around them: too few" in info["exact_reason"]
+
+
 def test_the_ogre_scan_is_kept_exactly_where_it_does_not_fold(mesh_path):
     from chrepair import backends
     from chrepair import mesh as M
