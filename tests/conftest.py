@@ -31,6 +31,7 @@ def mesh_path():
 
     return get
 
+
 @pytest.fixture(scope="session")
 def folded_slab():
     """A 2 x 2 x 0.2 slab whose top (z = 0.1) is pushed down to z = -0.12 within 0.08 of its centre,

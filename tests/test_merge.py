@@ -321,7 +321,7 @@ def test_the_ogre_scan_is_kept_exactly_where_it_does_not_fold(mesh_path):
     backends.to_manifold(merged.V, merged.F)
     P, _, _ = M.sample_surface(V, F, 20000, seed=3)
     d = backends.closest_on_surface(merged.V, merged.F, P, signed=False)[2] / M.bbox_diagonal(V)
-    # Poisson's surface of it (the test below) keeps 7.5 % within 1e-5 of the diagonal and 95.8 % within 0.25 %
+    # Poisson's surface of it (the test below) keeps 7 % within 1e-5 of the diagonal and 96 % within 0.25 %
     assert (d < 1e-5).mean() > 0.90 and (d < 0.0025).mean() > 0.97
 
 
