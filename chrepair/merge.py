@@ -351,8 +351,9 @@ def holes_closed(V, F, source="<array>", folds=False):
     rim and the hole capped again (up to :data:`RIM_TRIM_ROUNDS` times), as
     a MeshLab user trims a scan's ragged border before filling its holes;
     a crossing farther from every rim (:data:`RIM_RINGS`) is the mesh's own,
-    and it is not capped (with ``folds`` it is, for :func:`folds_patched`).  Where two holes touch at a vertex (or one rim
-    touches itself), the faces at that vertex are trimmed the same way.
+    and it is not capped (with ``folds`` it is, for :func:`folds_patched`).
+    Where two holes touch at a vertex (or one rim touches itself), the
+    faces at that vertex are trimmed the same way.
 
     Parameters
     ----------
@@ -362,9 +363,10 @@ def holes_closed(V, F, source="<array>", folds=False):
     source : str
         Named in the reason.
     folds : bool
-        Cap the holes without testing for crossings (nor trimming the rims
-        for them): the caller unites the shells and patches what still
-        crosses, the scan's own folds.
+        When the capped mesh crosses itself away from its rims before any
+        rim was trimmed, return it as it is, with ``crosses_itself``: the
+        caller unites the shells and patches what still crosses, the scan's
+        own folds.
 
     Returns
     -------
@@ -373,9 +375,9 @@ def holes_closed(V, F, source="<array>", folds=False):
         order, less those trimmed off a rim), and which of its faces the caps added.
     info : dict
         ``holes_filled`` (the holes, their open edges, the faces added and
-        the input's faces trimmed off the rims), or ``exact_reason`` when it
-        cannot stand for the input, with ``crosses_itself`` (the crossing
-        faces) when only crossings away from the rims stood in the way.
+        the input's faces trimmed off the rims), and with ``folds``
+        ``crosses_itself`` (the crossing faces) when it is returned crossing;
+        or ``exact_reason`` when it cannot stand for the input.
 
     Example
     -------
@@ -390,7 +392,7 @@ def holes_closed(V, F, source="<array>", folds=False):
     if non_manifold or reversed_faces:
         return None, {"exact_reason": f"{source}: {non_manifold} non-manifold edges, {reversed_faces} edges wound both ways: its holes cannot be capped as they are"}
     F = np.asarray(F, np.int64)
-    holes = None
+    holes, crosses_itself = None, 0
     parts = _mesh.part_count(F, len(V))
     kept = F
     for trim in range(RIM_TRIM_ROUNDS + 1):
@@ -409,10 +411,6 @@ def holes_closed(V, F, source="<array>", folds=False):
         Fc = np.r_[kept, added]
         if not is_watertight_manifold(V, Fc) or (trim and _mesh.part_count(Fc, len(V)) != parts):
             return None, {"exact_reason": f"{source}: capping its {holes} holes did not close it into a 2-manifold{' of as many parts' if trim else ''}"}
-        if folds:
-            # capped as it is: what the caps cross is the union's to clear (other shells through them) or
-            # the patches' (their own rims; a trim there split the teapot and the ogre's cuts in parts)
-            break
         # a mesh that crosses itself is no solid to print or unite (Poisson's surface crosses nowhere);
         # shells passing through each other are not united here (:func:`folds_patched` does, given Poisson's surface)
         crossing = _backends.self_intersecting_mask(*_mesh.weld(V, Fc))
@@ -420,9 +418,14 @@ def holes_closed(V, F, source="<array>", folds=False):
             break
         near_faces = _near_rims(V, kept, loops)
         own = crossing[: len(kept)]
-        if trim == RIM_TRIM_ROUNDS or (own & ~near_faces).any():
-            far = {"crosses_itself": int(crossing.sum())} if not trim and (own & ~near_faces).any() else {}
-            return None, {"exact_reason": f"{source}: closed by capping its {holes} holes, it has {int(crossing.sum())} self-intersecting faces", **far}
+        far = (own & ~near_faces).any()
+        if folds and far and not trim:
+            # capped as it is: what the caps cross is the union's to clear (other shells through them) or
+            # the patches' (their own rims; a trim there split the teapot and the ogre's cuts in parts)
+            crosses_itself = int(crossing.sum())
+            break
+        if trim == RIM_TRIM_ROUNDS or far:
+            return None, {"exact_reason": f"{source}: closed by capping its {holes} holes, it has {int(crossing.sum())} self-intersecting faces"}
         caps_crossing = crossing[len(kept):]
         # what the caps cross, and the faces at the corners of caps that cross each other, go
         at_crossing_caps = np.zeros(len(V), bool)
@@ -431,6 +434,8 @@ def holes_closed(V, F, source="<array>", folds=False):
         kept = kept[~drop]
     filled = np.r_[np.zeros(len(kept), bool), np.ones(len(added), bool)]
     info = {"holes_filled": {"holes": holes, "open_edges": int(open_edges), "faces_added": int(len(added)), "faces_trimmed": int(len(F) - len(kept))}}
+    if crosses_itself:
+        info["crosses_itself"] = crosses_itself
     V = np.asarray(V, float)
     if len(kept) < len(F):  # the trimmed faces' own corners are left out
         used, Fc = np.unique(Fc, return_inverse=True)
@@ -923,11 +928,8 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
             return MergeResult(V, F, P, True, info, (V, F), on_break)
         if exact:
             name = Path(frag.name).name
-            closed, fill_info = holes_closed(frag.V, frag.F, name)
-            crosses = closed is None and fill_info.get("crosses_itself")
-            if crosses:
-                closed, fill_info = holes_closed(frag.V, frag.F, name, folds=True)
-            if closed is not None and crosses:
+            closed, fill_info = holes_closed(frag.V, frag.F, name, folds=True)
+            if closed is not None and fill_info.pop("crosses_itself", 0):
                 # shells through each other are united; what still crosses is the scan's folds
                 V, F, filled = closed
                 Vu, Fu, shells = united_shells(V, F, name)
