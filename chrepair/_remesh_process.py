@@ -92,13 +92,44 @@ def refill(V, F, mask, rings):
     return np.vstack([V[referenced], Vp[len(patch_old):]]), np.vstack([index[kept_faces], to_full[Fp[old_count:]]])
 
 
+#: rings of faces kept around the selection when the remeshing is given only the selection's
+#: neighbourhood: the remeshing changes selected faces only, and reads the surface within its
+#: ``max_distance`` of them (far less than a ring of faces), so a patch with this margin remeshes
+#: as the whole mesh does, at a cost that does not grow with the mesh
+REMESH_PATCH_RINGS = 3
+
+
 def remesh(V, F, mask, rings, target_length, max_distance, iterations):
+    """The faces ``mask`` and ``rings`` rings around them remeshed (MeshLab's isotropic explicit remeshing).
+
+    The remeshing runs on the selection and :data:`REMESH_PATCH_RINGS` rings
+    of faces around it, cut out of the mesh; the rest of the mesh is put back
+    around the result unchanged: its faces first, in their order, then the
+    patch's.  The patch's outer rim is not remeshed, so its vertices keep
+    their positions and the caller's weld by position joins the two.
+    """
     import pymeshlab
 
+    V, F = np.asarray(V, np.float64), np.asarray(F, np.int64)
     ms = _selected(V, F, mask, rings)
-    ms.meshing_isotropic_explicit_remeshing(iterations=iterations, selectedonly=True, targetlen=pymeshlab.PureValue(float(target_length)),
-                                           featuredeg=60.0, maxsurfdist=pymeshlab.PureValue(float(max_distance)))
-    return _arrays(ms)
+    selected = np.asarray(ms.current_mesh().face_selection_array(), bool)
+    for _ in range(REMESH_PATCH_RINGS):
+        ms.apply_selection_dilatation()
+    near = np.asarray(ms.current_mesh().face_selection_array(), bool)
+    used = np.unique(F[near])
+    local = np.full(len(V), -1, np.int64)
+    local[used] = np.arange(len(used))
+    patch = pymeshlab.MeshSet()
+    patch.add_mesh(pymeshlab.Mesh(vertex_matrix=V[used], face_matrix=local[F[near]].astype(np.int32), f_scalar_array=selected[near].astype(np.float64)))
+    patch.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
+    patch.meshing_isotropic_explicit_remeshing(iterations=iterations, selectedonly=True, targetlen=pymeshlab.PureValue(float(target_length)),
+                                               featuredeg=60.0, maxsurfdist=pymeshlab.PureValue(float(max_distance)))
+    Vp, Fp = _arrays(patch)
+    rest = F[~near]
+    kept = np.unique(rest)
+    index = np.full(len(V), -1, np.int64)
+    index[kept] = np.arange(len(kept))
+    return np.vstack([V[kept], Vp]), np.vstack([index[rest], len(kept) + Fp])
 
 
 def main():

@@ -361,7 +361,10 @@ def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
     the 7th digit of the volume), as if it ordered elements by their memory
     address; in a fresh process (:mod:`chrepair._remesh_process`) it gives
     the same result every time.  The process costs about a third of a
-    second; only replicas whose seams cross themselves need it.
+    second; only replicas whose seams cross themselves need it.  It is
+    given the selection and a few rings of faces around it, not the whole
+    mesh (on the whole mesh the filter's cost grew with it: 5.3 s for one
+    round on the ogre's 105k-face replica), and puts the rest back unchanged.
 
     Parameters
     ----------

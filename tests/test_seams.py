@@ -135,3 +135,34 @@ def test_a_step_meshlab_fails_on_is_counted_with_its_reason_and_not_kept():
     assert report.meshlab_failed > 0 and "meshing_close_holes" in report.meshlab_reason
     assert report.crossing_after == report.crossing_before > 0 and report.refill_steps == 0
     assert len(F) == len(m.faces)  # nothing of it kept
+
+
+def test_the_remeshing_given_only_the_selections_neighbourhood_remeshes_as_on_the_whole_mesh(mesh_path):
+    # a fast path equal to the brute-force one: MeshLab's remeshing of a few faces of the cow, run on
+    # the faces around them (chrepair._remesh_process.REMESH_PATCH_RINGS), against the same filter on
+    # the whole mesh in this process
+    import pymeshlab
+
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
+    diag = M.bbox_diagonal(V)
+    C = V[F].mean(axis=1)
+    mask = np.linalg.norm(C - C[100], axis=1) < 0.03 * diag
+    edges = M.edges_unique(F)
+    target = 0.5 * float(np.median(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1)))
+    V2, F2 = backends.remesh_faces(V, F, mask, 3, target, 1e-4 * diag)
+    ms = pymeshlab.MeshSet()
+    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=V, face_matrix=F.astype(np.int32), f_scalar_array=mask.astype(np.float64)))
+    ms.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
+    for _ in range(3):
+        ms.apply_selection_dilatation()
+    ms.meshing_isotropic_explicit_remeshing(iterations=5, selectedonly=True, targetlen=pymeshlab.PureValue(target), featuredeg=60.0,
+                                            maxsurfdist=pymeshlab.PureValue(1e-4 * diag))
+    Vr, Fr = M.weld(ms.current_mesh().vertex_matrix(), ms.current_mesh().face_matrix())
+    V2, F2 = M.weld(V2, F2)
+    assert len(F2) == len(Fr) > len(F) and M.EdgeTable(F2).counts() == (0, 0, 0)
+    assert V2.shape == Vr.shape and np.abs(V2 - Vr).max() < 1e-12 * diag
+    assert {tuple(sorted(f)) for f in F2.tolist()} == {tuple(sorted(f)) for f in Fr.tolist()}
+    # the faces beyond the patch are the mesh's own
+    far = np.linalg.norm(C - C[100], axis=1) > 0.2 * diag
+    kept = {tuple(sorted(map(tuple, V[f]))) for f in F[far]}
+    assert kept <= {tuple(sorted(map(tuple, V2[f]))) for f in F2}
