@@ -14,16 +14,31 @@ import sys
 import numpy as np
 
 
-def _selected(V, F, mask, rings):
+def _with_selection(V, F, scalar):
+    """A MeshSet of ``(V, F)`` with a per-face scalar, the faces whose scalar is 1 selected."""
     import pymeshlab
 
     # the selection goes in as face quality: pymeshlab has no setter for it
     ms = pymeshlab.MeshSet()
-    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(V, np.float64), face_matrix=np.asarray(F, np.int32), f_scalar_array=np.asarray(mask, np.float64)))
+    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(V, np.float64), face_matrix=np.asarray(F, np.int32), f_scalar_array=np.asarray(scalar, np.float64)))
     ms.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
+    return ms
+
+
+def _selected(V, F, mask, rings):
+    ms = _with_selection(V, F, mask)
     for _ in range(rings):
         ms.apply_selection_dilatation()
     return ms
+
+
+def _patch(V, F, near, scalar):
+    """The faces ``near`` cut out as a MeshSet of their own (:func:`_with_selection` of ``scalar[near]``);
+    its vertices are those the faces use, in their order in ``V``."""
+    used = np.unique(F[near])
+    local = np.full(len(V), -1, np.int64)
+    local[used] = np.arange(len(used))
+    return _with_selection(V[used], local[F[near]], scalar[near])
 
 
 def _arrays(ms):
@@ -61,19 +76,14 @@ def refill(V, F, mask, rings):
         ms.apply_selection_dilatation()
     near = np.asarray(ms.current_mesh().face_selection_array(), bool)
     rim_side = near & ~cut  # the patch's faces that stay
-    used = np.unique(F[near])
-    local = np.full(len(V), -1, np.int64)
-    local[used] = np.arange(len(used))
     # the faces beside the removed ones (sharing a vertex) are selected: the holes closed are those
     # whose rim has a selected face, which leaves the patch's outer rim open
     touches = np.zeros(len(V), bool)
     touches[F[cut].ravel()] = True
-    kind = np.where(cut, 1.0, np.where(touches[F].any(axis=1), 2.0, 0.0))[near]
+    kind = np.where(cut, 1.0, np.where(touches[F].any(axis=1), 2.0, 0.0))
     import pymeshlab
 
-    patch = pymeshlab.MeshSet()
-    patch.add_mesh(pymeshlab.Mesh(vertex_matrix=V[used], face_matrix=local[F[near]].astype(np.int32), f_scalar_array=kind))
-    patch.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
+    patch = _patch(V, F, near, kind)
     patch.meshing_remove_selected_faces()
     patch.compute_selection_by_scalar_per_face(minq=1.5, maxq=2.5)
     # the refinement's edge length is MeshLab's default, 3 % of the diagonal of the whole mesh left
@@ -83,7 +93,7 @@ def refill(V, F, mask, rings):
     Vp, Fp = _arrays(patch)
     # the patch keeps its vertices in order: those of the faces not removed come first, then the new ones
     old_count = int(np.count_nonzero(rim_side))
-    patch_old = used[np.unique(local[F[rim_side]])]
+    patch_old = np.unique(F[rim_side])  # in the patch's order (:func:`_patch` keeps the order in V)
     if not np.array_equal(Vp[: len(patch_old)], V[patch_old]) or not np.array_equal(patch_old[Fp[:old_count]], F[rim_side]):
         raise RuntimeError("MeshLab's hole filling reordered the patch's vertices or faces")
     index = np.full(len(V), -1, np.int64)
@@ -116,12 +126,7 @@ def remesh(V, F, mask, rings, target_length, max_distance, iterations):
     for _ in range(REMESH_PATCH_RINGS):
         ms.apply_selection_dilatation()
     near = np.asarray(ms.current_mesh().face_selection_array(), bool)
-    used = np.unique(F[near])
-    local = np.full(len(V), -1, np.int64)
-    local[used] = np.arange(len(used))
-    patch = pymeshlab.MeshSet()
-    patch.add_mesh(pymeshlab.Mesh(vertex_matrix=V[used], face_matrix=local[F[near]].astype(np.int32), f_scalar_array=selected[near].astype(np.float64)))
-    patch.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
+    patch = _patch(V, F, near, selected)
     patch.meshing_isotropic_explicit_remeshing(iterations=iterations, selectedonly=True, targetlen=pymeshlab.PureValue(float(target_length)),
                                                featuredeg=60.0, maxsurfdist=pymeshlab.PureValue(float(max_distance)))
     Vp, Fp = _arrays(patch)
