@@ -337,7 +337,7 @@ def _near_rims(V, F, loops):
     return near[F].all(axis=1)
 
 
-def holes_closed(V, F, source="<array>", folds=False):
+def holes_closed(V, F, source="<array>", folds=False, own_crossings=False):
     """One open mesh closed by capping its holes, every face of it kept exactly, or None with the reason it cannot be.
 
     Screened Poisson at the merge's depth smooths a detailed scan
@@ -352,8 +352,12 @@ def holes_closed(V, F, source="<array>", folds=False):
     a MeshLab user trims a scan's ragged border before filling its holes;
     a crossing farther from every rim (:data:`RIM_RINGS`) is the mesh's own,
     and it is not capped (with ``folds`` it is, for :func:`folds_patched`).
-    Where two holes touch at a vertex (or one rim touches itself), the
-    faces at that vertex are trimmed the same way.
+    Where two holes touch at a vertex (or one rim touches itself), each rim
+    runs through it from one fan of faces to the other
+    (:func:`chrepair.mesh.boundary_loops` with ``through_pinches``), so the
+    caps make the vertex a manifold one; where they cannot (more than two
+    fans there), the faces at that vertex are trimmed as a crossing rim's
+    are.
 
     Parameters
     ----------
@@ -367,6 +371,12 @@ def holes_closed(V, F, source="<array>", folds=False):
         rim was trimmed, return it as it is, with ``crosses_itself``: the
         caller unites the shells and patches what still crosses, the scan's
         own folds.
+    own_crossings : bool
+        The faces that cross each other in the open mesh already are left
+        crossing: only what the caps add is tested.  A fragment of a set is
+        capped so (:func:`fragments_holes_closed`): a closed fragment that
+        crosses itself is united as it is, and the union is refused when it
+        crosses itself more than its fragments (:func:`exact_union`).
 
     Returns
     -------
@@ -394,14 +404,23 @@ def holes_closed(V, F, source="<array>", folds=False):
     F = np.asarray(F, np.int64)
     holes, crosses_itself = None, 0
     parts = _mesh.part_count(F, len(V))
-    kept = F
+    kept, kept_index = F, np.arange(len(F))
+    tested = []
+
+    def crossed_before(index):
+        """Which faces ``index`` of the open mesh cross another already: its own crossings (tested once)."""
+        if not tested:
+            tested.append(_backends.self_intersecting_mask(*_mesh.weld(V, F)))
+        return tested[0][index]
+
     for trim in range(RIM_TRIM_ROUNDS + 1):
-        loops = _mesh.boundary_loops(kept)
+        loops = _mesh.boundary_loops(kept, through_pinches=True)
         if loops is None:
             pinched = _pinched_rim_vertices(kept, len(V))
             if trim == RIM_TRIM_ROUNDS or not pinched.any():
                 return None, {"exact_reason": f"{source}: two holes touch at a vertex{' once its rims were trimmed' if trim else ''}: their rims are no separate loops to cap"}
-            kept = kept[~pinched[kept].any(axis=1)]  # the faces at a vertex where two rims meet go: one rim runs past it
+            at_pinch = pinched[kept].any(axis=1)  # the faces at a vertex where two rims meet go: one rim runs past it
+            kept, kept_index = kept[~at_pinch], kept_index[~at_pinch]
             continue
         holes = len(loops) if holes is None else holes
         caps = [_loop_cap(V, loop) for loop in loops]
@@ -414,6 +433,8 @@ def holes_closed(V, F, source="<array>", folds=False):
         # a mesh that crosses itself is no solid to print or unite (Poisson's surface crosses nowhere);
         # shells passing through each other are not united here (:func:`folds_patched` does, given Poisson's surface)
         crossing = _backends.self_intersecting_mask(*_mesh.weld(V, Fc))
+        if own_crossings and crossing.any():
+            crossing[: len(kept)] &= ~crossed_before(kept_index)
         if not crossing.any():
             break
         near_faces = _near_rims(V, kept, loops)
@@ -431,7 +452,7 @@ def holes_closed(V, F, source="<array>", folds=False):
         at_crossing_caps = np.zeros(len(V), bool)
         at_crossing_caps[added[caps_crossing].ravel()] = True
         drop = own | (near_faces & at_crossing_caps[kept].any(axis=1))
-        kept = kept[~drop]
+        kept, kept_index = kept[~drop], kept_index[~drop]
     filled = np.r_[np.zeros(len(kept), bool), np.ones(len(added), bool)]
     info = {"holes_filled": {"holes": holes, "open_edges": int(open_edges), "faces_added": int(len(added)), "faces_trimmed": int(len(F) - len(kept))}}
     if crosses_itself:
@@ -716,7 +737,7 @@ def fragments_holes_closed(fragments):
             caps.append(np.zeros(len(f.F) if f.is_mesh else 0, bool))
             continue
         name = Path(f.name).name
-        closed, info = holes_closed(f.V, f.F, name)
+        closed, info = holes_closed(f.V, f.F, name, own_crossings=True)
         if closed is None:
             return None, [], {"exact_reason": info["exact_reason"]}
         V, F, filled = closed

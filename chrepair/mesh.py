@@ -325,32 +325,49 @@ def open_half_edges(F):
     return table.half[(table.count == 1)[table.edge]]
 
 
-def boundary_loops(F):
+def boundary_loops(F, through_pinches=False):
     """The holes' rims of a mesh: each a loop of vertices in the order its faces run its open edges.
 
     Parameters
     ----------
     F : (m, 3) int
         Oriented faces (no non-manifold edges).
+    through_pinches : bool
+        Where two holes touch at a vertex (or one rim touches itself), the
+        vertex starts two open edges.  By default there is then no loop.
+        With ``through_pinches``, a rim arriving there leaves by the open
+        edge of the *other* fan of faces around the vertex
+        (:func:`_pinch_successors`): capping each loop then joins the two
+        fans into one disc and the vertex is a manifold one.  A loop may pass
+        such a vertex twice (one rim touching itself).  A vertex where more
+        than two fans meet gives None still.
 
     Returns
     -------
     list of (k,) int, or None
         One array per loop, ``[v0, v1, ...]`` with each ``(v_i, v_i+1)`` a
         half-edge of a face; None when a vertex starts two open edges (two
-        holes touching at a vertex: no single loop through it).
+        holes touching at a vertex: no single loop through it) and
+        ``through_pinches`` is not given or cannot pair them.
 
     Example
     -------
     >>> loops = boundary_loops(np.array([[0, 1, 2], [0, 2, 3]]))  # a quad of two triangles
     >>> [loop.tolist() for loop in loops]
     [[0, 1, 2, 3]]
+    >>> fan = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 5, 6], [0, 6, 7], [0, 7, 8]])  # two fans touching at 0
+    >>> boundary_loops(fan) is None, [loop.tolist() for loop in boundary_loops(fan, through_pinches=True)]
+    (True, [[0, 1, 2, 3, 4, 0, 5, 6, 7, 8]])
     """
-    half = open_half_edges(F)
+    table = EdgeTable(F)
+    is_open = (table.count == 1)[table.edge]
+    half, face = table.half[is_open], table.face[is_open]
     if len(half) == 0:
         return []
     if len(np.unique(half[:, 0])) < len(half):
-        return None
+        if not through_pinches:
+            return None
+        return _loops_through_pinches(np.asarray(F), half, face)
     following = dict(zip(half[:, 0].tolist(), half[:, 1].tolist()))
     loops, seen = [], set()
     for first in sorted(following):
@@ -365,6 +382,69 @@ def boundary_loops(F):
                 return None
         if v != first:
             return None
+        loops.append(np.array(loop))
+    return loops
+
+
+def _fans(F, v):
+    """``{face: fan}`` of the faces around vertex ``v``: two faces are of one fan when a chain of faces
+    sharing edges at ``v`` joins them."""
+    around = np.flatnonzero((F == v).any(axis=1))
+    parent = {int(f): int(f) for f in around}
+
+    def root(f):
+        while parent[f] != f:
+            parent[f] = parent[parent[f]]
+            f = parent[f]
+        return f
+
+    by_neighbour = {}
+    for f in around.tolist():
+        for x in F[f].tolist():
+            if x != v:
+                by_neighbour.setdefault(x, []).append(f)
+    for faces in by_neighbour.values():
+        for f in faces[1:]:
+            parent[root(f)] = root(faces[0])
+    return {f: root(f) for f in parent}
+
+
+def _loops_through_pinches(F, half, face):
+    """:func:`boundary_loops` where some vertex starts two open edges: each open half-edge ``half[i]`` (of face
+    ``face[i]``) followed by the open half-edge leaving its end, at a pinch the one of the other fan."""
+    leaving = {}
+    for i, a in enumerate(half[:, 0].tolist()):
+        leaving.setdefault(a, []).append(i)
+    successor = np.full(len(half), -1, np.int64)
+    for i, b in enumerate(half[:, 1].tolist()):
+        out = leaving.get(b)
+        if out is None:  # an open edge leads to a vertex no open edge leaves: not a loop
+            return None
+        if len(out) == 1:
+            successor[i] = out[0]
+    for v, out in leaving.items():
+        if len(out) == 1:
+            continue
+        fans = _fans(F, v)
+        arriving = np.flatnonzero(half[:, 1] == v)
+        if len(out) != 2 or len(arriving) != 2 or len(set(fans.values())) != 2:
+            return None
+        for i in arriving.tolist():
+            other = [o for o in out if fans[int(face[o])] != fans[int(face[i])]]
+            if len(other) != 1:
+                return None
+            successor[i] = other[0]
+    if len(np.unique(successor)) < len(successor):
+        return None
+    loops, seen = [], np.zeros(len(half), bool)
+    for first in np.lexsort((half[:, 1], half[:, 0])).tolist():
+        if seen[first]:
+            continue
+        loop, i = [], first
+        while not seen[i]:
+            seen[i] = True
+            loop.append(int(half[i, 0]))
+            i = int(successor[i])
         loops.append(np.array(loop))
     return loops
 

@@ -421,6 +421,98 @@ def test_a_jagged_rim_whose_cap_crosses_it_is_trimmed_and_capped_again(mesh_path
     assert key(Vc, Fc[~filled]) <= key(Vp, Fh)
 
 
+def _vertex_is_manifold(F, v):
+    """Whether the faces around vertex ``v`` form one fan (one disc about it)."""
+    from chrepair import mesh as M
+
+    return len(set(M._fans(np.asarray(F), v).values())) == 1
+
+
+def test_two_holes_touching_at_a_vertex_are_capped_through_it_and_the_sphere_comes_back_face_for_face():
+    # a ground truth: two faces of one vertex's fan deleted, not neighbours, leave two triangular holes that touch at
+    # that vertex; capping each rim through it gives back the two faces, where trimming the rims lost the vertex's fan
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.merge import holes_closed
+
+    sphere = trimesh.creation.icosphere(subdivisions=3)
+    V, F = sphere.vertices, sphere.faces
+    v = int(np.flatnonzero(np.bincount(F.ravel()) == 6)[0])
+    fan = np.flatnonzero((F == v).any(axis=1))
+    # the fan's faces in order about v: each shares an edge at v with the next
+    order = [int(fan[0])]
+    while len(order) < len(fan):
+        last = set(F[order[-1]].tolist())
+        order.append(next(int(f) for f in fan if f not in order and len(last & set(F[f].tolist())) == 2 and (len(order) < 2 or f != order[-2])))
+    deleted = [order[0], order[3]]  # opposite sides of the fan
+    Fh = np.delete(F, deleted, axis=0)
+    assert M.boundary_loops(Fh) is None
+    loops = M.boundary_loops(Fh, through_pinches=True)
+    assert sorted(len(loop) for loop in loops) == [3, 3] and all(v in loop for loop in loops)
+    assert not _vertex_is_manifold(Fh, v)
+    (Vc, Fc, filled), info = holes_closed(V, Fh)
+    assert info["holes_filled"] == {"holes": 2, "open_edges": 6, "faces_added": 2, "faces_trimmed": 0}
+    assert len(Vc) == len(V) and _vertex_is_manifold(Fc, v)
+    rotations = lambda G: {tuple(np.roll(f, -int(np.argmin(f))).tolist()) for f in G}  # a face as wound, from its lowest corner
+    assert rotations(Fc[filled]) == rotations(F[deleted]) and rotations(Fc) == rotations(F)
+    backends.to_manifold(Vc, Fc)
+
+
+def test_a_fragment_that_crosses_itself_away_from_its_hole_is_capped_with_its_own_crossings_only_when_asked():
+    # two balls through each other in one mesh, a hole far from where they cross: the cap crosses nothing, the balls'
+    # crossing is the mesh's own; a single scan is not closed so (its folds are the merge's to patch), a fragment is
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.merge import holes_closed
+
+    a, b = trimesh.creation.icosphere(subdivisions=2), trimesh.creation.icosphere(subdivisions=2).apply_translation([1.2, 0, 0])
+    V, F = M.concatenate([(a.vertices, a.faces), (b.vertices, b.faces)])
+    crossing = backends.self_intersecting_mask(V, F)
+    assert crossing.sum() > 10
+    far_side = int(np.argmin(V[F].mean(axis=1)[:, 0]))  # the face at -x on the first ball, far from the second
+    Fh = np.delete(F, far_side, axis=0)
+    closed, info = holes_closed(V, Fh, "two-balls.ply")
+    assert closed is None and info["exact_reason"] == f"two-balls.ply: closed by capping its 1 holes, it has {int(crossing.sum())} self-intersecting faces"
+    (Vc, Fc, filled), info = holes_closed(V, Fh, "two-balls.ply", own_crossings=True)
+    assert info["holes_filled"] == {"holes": 1, "open_edges": 3, "faces_added": 1, "faces_trimmed": 0}
+    assert M.EdgeTable(Fc).counts() == (0, 0, 0)
+    # the crossings are the closed mesh's own, none added: the cap is the deleted face
+    assert np.array_equal(backends.self_intersecting_mask(Vc, Fc)[~filled], np.delete(crossing, far_side))
+    assert not backends.self_intersecting_mask(Vc, Fc)[filled].any()
+
+
+def test_a_cow_piece_whose_scanner_holes_touch_and_whose_own_surface_crosses_itself_is_capped_exactly(mesh_path, reference_planes, tmp_path):
+    # the cow's second piece of the completion benchmark's holed fragment set: its two holes' rims touch at vertices
+    # and the cow's own surface crosses itself in it (82 faces); trimming the rims cut a horn-sized part off
+    # (169 faces), so the set was merged by Poisson and kept 2 % of its surface exactly
+    from chrepair import backends, damage
+    from chrepair import mesh as M
+    from chrepair.io import load_mesh
+    from chrepair.merge import fragments_holes_closed, holes_closed
+
+    V, F = load_mesh(mesh_path("cow.obj"))
+    ref = reference_planes["cow.obj"]
+    pieces, _ = damage.fragment_case(V, F, np.asarray(ref["normal"]), ref["offset"])
+    Vp, Fp = pieces[1]
+    Fh = damage.scan_holes(Vp, Fp, count=2, radius=0.015 * M.bbox_diagonal(V) / M.bbox_diagonal(Vp), keep=damage.break_surface(V, F, Vp, Fp), seed=1)
+    path = tmp_path / "piece-1.ply"  # written and read back as the benchmark's piece (float32, welded)
+    trimesh.Trimesh(Vp, Fh, process=False).export(path)
+    Vp, Fh = load_mesh(path)
+    assert M.boundary_loops(Fh) is None
+    own = backends.self_intersecting_mask(*M.weld(Vp, Fh))
+    assert own.sum() == 82
+    capped, caps, info = fragments_holes_closed([Fragment("piece-1.ply", Vp, Fh)])
+    assert info["holes_filled"]["piece-1.ply"]["faces_trimmed"] == 0, info
+    (Vc, Fc), filled = (capped[0].V, capped[0].F), caps[0]
+    assert M.EdgeTable(Fc).counts() == (0, 0, 0) and M.part_count(Fc, len(Vc)) == M.part_count(Fh, len(Vp)) == 1
+    crossing = backends.self_intersecting_mask(*M.weld(Vc, Fc))
+    assert not crossing[filled].any() and crossing[~filled].sum() == 82
+    key = lambda Vx, Fx: {tuple(sorted(map(tuple, Vx[f]))) for f in Fx}
+    assert key(Vc, Fc[~filled]) == key(Vp, Fh)  # every face of the scan kept, bit for bit
+    # a single scan is not capped so: its crossings are its folds, for the merge to patch
+    assert holes_closed(Vp, Fh, "piece-1.ply")[0] is None
+
+
 def test_a_scan_finer_than_the_default_octree_is_merged_at_the_finer_depth_and_keeps_more_of_its_surface(mesh_path):
     from chrepair import backends
     from chrepair import mesh as M
