@@ -179,7 +179,7 @@ def run_case(group, name, kind, meshes, ref, hand_plane, work):
         row["merge"] = "as-is" if report.merge.get("skipped") else "exact" if report.merge.get("exact") else "poisson"
     if report.planes:
         p = report.planes[0]
-        row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"], buried=p.get("buried_share"),
+        row.update(score=p["score"], overlap=p["inlier_fraction"], mirror_error=p["mirror_error"], buried=p.get("buried_share"), deep_buried=p.get("deep_buried_share"),
                    break_agreement=p.get("break_agreement"), checked_agreement=p.get("checked_agreement"))
         if ref is not None:
             row["angle"], row["offset"] = plane_errors(p["normal"], p["offset"], ref["normal"], ref["offset"], V)
@@ -215,6 +215,7 @@ def decide(row, th):
     if "score" in row:
         # rows recorded before the detector measured the buried share or the checked agreement have none (nan): those rules do not pass
         evidence = {"score": row["score"], "inlier_fraction": row["overlap"], "buried_share": _measured(row.get("buried")),
+                    "deep_buried_share": _measured(row.get("deep_buried")),
                     "break_agreement": _measured(row.get("break_agreement")), "checked_agreement": _measured(row.get("checked_agreement"))}
         found = plane_reasons(evidence, th, hand_given=row["group"] == "hand-plane")
         reasons += sorted({r.rule for r in found})
@@ -272,12 +273,12 @@ def print_tables(rows, th, sweep):
             for o in (0.15, 0.25, 0.35):
                 for fit in (0.1, 0.2, 0.3):
                     print(f"| {s} | {o} | {fit} | " + " | ".join(_sweep_counts(rows, Thresholds(min_score=s, min_overlap=o, min_fitness=fit))[:5]) + " |")
-        print("\nSweep of the buried mirror image's rule (min_score, min_overlap, min_fitness at their defaults)")
-        print("| min_score_unburied | max_buried | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted | nothing to restore accepted wrongly |")
+        print("\nSweep of the deeply buried mirror image's rule (min_score, min_overlap, min_fitness at their defaults)")
+        print("| min_score_unburied | max_deep_buried | symmetric refused | fragment sets refused | wrong accepted | not-symmetric accepted | hand planes accepted | nothing to restore accepted wrongly |")
         print("|---|---|---|---|---|---|---|---|")
         for low in (0.5, 0.55, 0.58, 0.6, 0.62, 0.67):
-            for most in (0.005, 0.01, 0.015, 0.02, 0.03):
-                print(f"| {low} | {most} | " + " | ".join(_sweep_counts(rows, Thresholds(min_score_unburied=low, max_buried=most))) + " |")
+            for most in (0.0, 0.001, 0.002, 0.004, 0.008, 0.015):
+                print(f"| {low} | {most} | " + " | ".join(_sweep_counts(rows, Thresholds(min_score_unburied=low, max_deep_buried=most))) + " |")
         print("\nSweep of the break rule (the other limits at their defaults)")
         print("| min_score_broken | max_buried_broken | min_checked_agreement | symmetric refused | fragment sets refused "
               "| wrong accepted | not-symmetric accepted | hand planes accepted | nothing to restore accepted wrongly |")

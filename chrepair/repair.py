@@ -301,7 +301,8 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
         timings["detect"] = time.perf_counter() - t0
         p = SymmetryPlane((n / length).tolist(), d / length, float("nan"), float("nan"), [], (n / length).tolist(),
                           d / length, mirror_error=evidence["mirror_error"], inlier_fraction=evidence["inlier_fraction"],
-                          buried_share=evidence["buried_share"], break_agreement=evidence["break_agreement"],
+                          buried_share=evidence["buried_share"], deep_buried_share=evidence["deep_buried_share"],
+                          break_agreement=evidence["break_agreement"],
                           checked_agreement=evidence["checked_agreement"], score=evidence["score"], source="given")
         return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None, None
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
@@ -324,8 +325,8 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
 
 def _evidence(plane):
     """What :func:`chrepair.verdict.plane_reasons` weighs, of a :class:`SymmetryPlane`."""
-    return {"score": plane.score, "inlier_fraction": plane.inlier_fraction, "buried_share": plane.buried_share, "break_agreement": plane.break_agreement,
-            "checked_agreement": plane.checked_agreement}
+    return {"score": plane.score, "inlier_fraction": plane.inlier_fraction, "buried_share": plane.buried_share,
+            "deep_buried_share": plane.deep_buried_share, "break_agreement": plane.break_agreement, "checked_agreement": plane.checked_agreement}
 
 
 def repair(inputs, outdir, options=None, progress=None):
@@ -420,7 +421,8 @@ def repair(inputs, outdir, options=None, progress=None):
             f"{rv['break_agreement']:.0%} lies on the surface, against {planes[0].break_agreement:.0%} for the chosen plane")
     passed_below = planes and planes[0].score < th.min_score and not any(r.rule in ("weak-mirror-agreement", "plane-contradicted") for r in reasons)
     if passed_below:  # the score alone would have refused it: say what the replica then is
-        why = (f"its mirror image runs through the solid for only {planes[0].buried_share:.1%} of the surface (at most {th.max_buried:.0%})"
+        why = (f"its mirror image runs deeper than 3 % of the diagonal into the solid for only {planes[0].deep_buried_share:.1%} of the surface "
+               f"(at most {th.max_deep_buried:.1%})"
                if planes[0].score >= th.min_score_unburied else
                f"of its mirror image that lands neither beyond a break nor out in the air, {planes[0].checked_agreement:.0%} lies on the surface "
                f"(at least {th.min_checked_agreement:.0%}) and only {planes[0].buried_share:.1%} runs through the solid")

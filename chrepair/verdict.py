@@ -52,12 +52,14 @@ class Thresholds:
         The best plane's mirror score must exceed that of any refined plane
         more than 20° from it (the detector's ``stats["rival"]``) by this much.
     min_score_unburied : float
-        A plane scoring from this up to ``min_score`` passes when its mirror
-        image is buried in the solid for at most ``max_buried`` of the
-        scored samples (``buried_share``): an approximate symmetry, or a
-        large part missing, lowers the score; what is missing does not bury
-        the mirror image in material that is there.
-    max_buried : float
+        A plane scoring from this up to ``min_score`` passes when at most
+        ``max_deep_buried`` of the scored samples' mirror image lies deeper
+        than 3 % of the diagonal inside the solid (``deep_buried_share``): an
+        approximate symmetry, or a large part missing, lowers the score;
+        what is missing does not bury the mirror image deep in material that
+        is there, and an approximate symmetry's mirror image dips under the
+        surface only by the object's asymmetry.
+    max_deep_buried : float
         See ``min_score_unburied``.
     min_score_broken : float
         A plane scoring from this up to ``min_score_unburied`` passes when
@@ -88,7 +90,7 @@ class Thresholds:
     min_part_share: float = 0.2
     min_rival_gap: float = 0.05
     min_score_unburied: float = 0.6
-    max_buried: float = 0.01
+    max_deep_buried: float = 0.002
     min_score_broken: float = 0.5
     max_buried_broken: float = 0.005
     min_checked_agreement: float = 0.85
@@ -209,8 +211,8 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     Parameters
     ----------
     evidence : dict
-        ``score``, ``inlier_fraction``, and ``buried_share`` and
-        ``checked_agreement`` (nan or absent: not measured) of the plane,
+        ``score``, ``inlier_fraction``, and ``buried_share``,
+        ``deep_buried_share`` and ``checked_agreement`` (nan or absent: not measured) of the plane,
         measured as the detector measures its planes
         (:func:`chrepair.symmetry.plane_evidence`).
     hand_given : bool
@@ -219,11 +221,11 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     Example
     -------
     >>> th = Thresholds()
-    >>> plane_reasons({"score": 0.64, "inlier_fraction": 0.6, "buried_share": 0.004}, th)   # lower score, nothing buried
+    >>> plane_reasons({"score": 0.64, "inlier_fraction": 0.6, "buried_share": 0.013, "deep_buried_share": 0.0}, th)   # lower score, buried shallow only
     []
-    >>> [r.message for r in plane_reasons({"score": 0.64, "inlier_fraction": 0.6, "buried_share": 0.03}, th)]   # doctest: +NORMALIZE_WHITESPACE
-    ["the best plane's mirror agreement is too weak to trust: mirror score 0.640 < 0.67, and its mirror image lies buried inside the
-      solid for 3.0% of the surface (a score from 0.6 passes with at most 1.0%)"]
+    >>> [r.message for r in plane_reasons({"score": 0.64, "inlier_fraction": 0.6, "buried_share": 0.03, "deep_buried_share": 0.01}, th)]   # doctest: +NORMALIZE_WHITESPACE
+    ["the best plane's mirror agreement is too weak to trust: mirror score 0.640 < 0.67, and its mirror image lies buried deeper than
+      3 % of the diagonal inside the solid for 1.0% of the surface (a score from 0.6 passes with at most 0.2%)"]
     >>> plane_reasons({"score": 0.55, "inlier_fraction": 0.35, "buried_share": 0.0, "checked_agreement": 0.95}, th)   # a large part missing
     []
     >>> [r.message for r in plane_reasons({"score": 0.55, "inlier_fraction": 0.5, "buried_share": 0.0, "checked_agreement": 0.6}, th)]   # doctest: +NORMALIZE_WHITESPACE
@@ -234,8 +236,9 @@ def plane_reasons(evidence, thresholds, hand_given=False):
     what = "the plane given by hand is contradicted by the data" if hand_given else "the best plane's mirror agreement is too weak to trust"
     reasons = []
     score, buried = evidence["score"], evidence.get("buried_share", float("nan"))
+    deep = evidence.get("deep_buried_share", float("nan"))
     agreement = evidence.get("checked_agreement", float("nan"))
-    unburied = score >= thresholds.min_score_unburied and buried <= thresholds.max_buried  # False for nan
+    unburied = score >= thresholds.min_score_unburied and deep <= thresholds.max_deep_buried  # False for nan
     broken = passes_as_broken(evidence, thresholds)
     if not score >= thresholds.min_score and not unburied and not broken:
         if not score >= thresholds.min_score_broken:
@@ -252,12 +255,13 @@ def plane_reasons(evidence, thresholds, hand_given=False):
                            f"break nor out in the air only {agreement:.0%} lies on the surface (a score from {thresholds.min_score_broken} passes with at "
                            f"least {thresholds.min_checked_agreement:.0%} and at most {thresholds.max_buried_broken:.1%} buried)")
             limit = thresholds.min_score_unburied
-        elif np.isnan(buried):
+        elif np.isnan(deep):
             message = f"{what}: mirror score {score:.3f} < {thresholds.min_score} (the surface is not closed: whether its mirror image runs through the solid is not known)"
             limit = thresholds.min_score
         else:
-            message = (f"{what}: mirror score {score:.3f} < {thresholds.min_score}, and its mirror image lies buried inside the solid for "
-                       f"{buried:.1%} of the surface (a score from {thresholds.min_score_unburied} passes with at most {thresholds.max_buried:.1%})")
+            message = (f"{what}: mirror score {score:.3f} < {thresholds.min_score}, and its mirror image lies buried deeper than 3 % of the diagonal "
+                       f"inside the solid for {deep:.1%} of the surface (a score from {thresholds.min_score_unburied} passes with at most "
+                       f"{thresholds.max_deep_buried:.1%})")
             limit = thresholds.min_score
         reasons.append(Reason(rule, message, score, limit))
     if not evidence["inlier_fraction"] >= thresholds.min_overlap:

@@ -113,7 +113,7 @@ def test_nothing_is_invented_on_a_complete_mesh(mesh_path, name):
     report = repair([mesh_path(name)], None)
     if name == "armadillo.obj":
         plane = report.planes[0]
-        assert Thresholds().min_score_unburied < plane["score"] < Thresholds().min_score and plane["buried_share"] < Thresholds().max_buried
+        assert Thresholds().min_score_unburied < plane["score"] < Thresholds().min_score and plane["deep_buried_share"] < Thresholds().max_deep_buried
         assert any("only approximately symmetric" in w for w in report.warnings)
     assert report.verdict == {"verdict": "repaired", "reasons": [], "forced": False, "printable": True}
     assert report.regions == [[]] and report.areas["added"] == 0.0
@@ -126,11 +126,12 @@ def test_the_rules_on_their_own():
     assert plane_reasons({"score": 0.9, "inlier_fraction": 0.6}, th) == []
     assert [r.rule for r in plane_reasons({"score": 0.1, "inlier_fraction": 0.6}, th)] == ["weak-mirror-agreement"]
     assert [r.rule for r in plane_reasons({"score": 0.9, "inlier_fraction": 0.01}, th, hand_given=True)] == ["plane-contradicted"]
-    # under min_score, a plane needs its mirror image unburied in the solid, and a score from min_score_unburied
-    assert plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": 0.0}, th) == []
-    assert [r.limit for r in plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": 0.02}, th)] == [th.min_score]
-    assert [r.limit for r in plane_reasons({"score": 0.55, "inlier_fraction": 0.6, "buried_share": 0.0}, th)] == [th.min_score_unburied]
-    not_closed = plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": float("nan")}, th)
+    # under min_score, a plane needs its mirror image not buried deep in the solid, and a score from min_score_unburied
+    assert plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": 0.0, "deep_buried_share": 0.0}, th) == []
+    assert plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": 0.02, "deep_buried_share": 0.001}, th) == []   # shallow
+    assert [r.limit for r in plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": 0.02, "deep_buried_share": 0.008}, th)] == [th.min_score]
+    assert [r.limit for r in plane_reasons({"score": 0.55, "inlier_fraction": 0.6, "buried_share": 0.0, "deep_buried_share": 0.0}, th)] == [th.min_score_unburied]
+    not_closed = plane_reasons({"score": 0.62, "inlier_fraction": 0.6, "buried_share": float("nan"), "deep_buried_share": float("nan")}, th)
     assert [r.rule for r in not_closed] == ["weak-mirror-agreement"] and "not closed" in not_closed[0].message
     assert plane_reasons({"score": 0.9, "inlier_fraction": 0.6, "buried_share": 0.5}, th) == []   # the score alone suffices
     # from min_score_broken, a plane passes when besides that the breaks explain what its mirror image misses
@@ -229,6 +230,30 @@ def test_a_broken_half_whose_lost_limbs_mirror_image_floats_in_the_air_is_repair
     assert report.verdict["verdict"] == "repaired" and report.verdict["reasons"] == [] and report.verdict["printable"]
 
 
+def test_an_approximate_symmetrys_mirror_image_that_dips_under_the_surface_only_shallowly_is_repaired(mesh_path, reference_planes, tmp_path):
+    # rocker-arm's first fragment set of the refusal benchmark: the part is only approximately symmetric,
+    # its plane scores 0.655 (under min_score) and 1.3 % of its mirror image lies more than 2 % of the
+    # diagonal inside the solid (over the 1 % the band's rule allowed until 2026-12-24), but none of it
+    # more than 3 %: the asymmetry dips under the surface, it does not run through it (non-symmetric
+    # objects in the band: 0.8-6.8 % that deep; docs/repair.md §7)
+    from chrepair.planes import plane_errors
+
+    V, F = load_mesh(mesh_path("rocker-arm.obj"))
+    ref = reference_planes["rocker-arm.obj"]
+    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=0)
+    folder = tmp_path / "rocker-arm-fragments"
+    folder.mkdir()
+    for k, (Vp, Fp) in enumerate(kept):
+        trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
+    report = repair([folder], tmp_path / "out")
+    plane, th = report.planes[0], Thresholds()
+    assert plane_errors(plane["normal"], plane["offset"], ref["normal"], ref["offset"], V)[0] < 2.0   # measured 0.9
+    assert th.min_score_unburied < plane["score"] < th.min_score
+    assert plane["buried_share"] > 0.01 and plane["deep_buried_share"] <= th.max_deep_buried
+    assert report.verdict["verdict"] == "repaired" and report.verdict["reasons"] == [] and report.verdict["printable"]
+    assert any("runs deeper than 3 % of the diagonal into the solid for only" in w for w in report.warnings)
+
+
 def test_a_body_of_revolution_broken_on_one_side_is_mirrored_across_the_plane_the_breaks_explain(mesh_path, reference_planes, tmp_path):
     # the teapot without its spout side: planes through its axis 76 deg apart score 0.802 and 0.787, the
     # wrong one first.  The right plane's unmatched mirror image lands beyond the break (99 % of the rest
@@ -258,8 +283,8 @@ def test_what_is_left_of_a_cut_non_symmetric_object_is_refused_though_it_maps_on
     report = _refused([src], tmp_path / "out")
     (reason,) = report["verdict"]["reasons"]
     assert reason["rule"] == "weak-mirror-agreement" and 0.6 < reason["value"] < Thresholds().min_score
-    # nor is its score in the band where an unburied mirror image would pass: 9.7 % of it runs through the solid
-    assert report["planes"][0]["buried_share"] > 3 * Thresholds().max_buried and "buried inside the solid" in reason["message"]
+    # nor is its score in the band where an unburied mirror image would pass: 6.8 % of it runs more than 3 % of the diagonal into the solid
+    assert report["planes"][0]["deep_buried_share"] > 10 * Thresholds().max_deep_buried and "buried deeper than 3 % of the diagonal" in reason["message"]
 
 
 def test_a_mesh_without_symmetry_is_refused_for_weak_mirror_agreement(mesh_path, tmp_path):

@@ -123,7 +123,7 @@ def detect_symmetry(V, F, rule="best", params=None, source="<array>", invented=N
             t0 = time.perf_counter()
             surface = _solid(Vn, Fn)
             for f in found:
-                f["buried"] = scorer.buried(f["n"], f["d"], surface) if surface is not None else float("nan")
+                f["buried"], f["deep_buried"] = scorer.buried(f["n"], f["d"], surface) if surface is not None else (float("nan"), float("nan"))
             timings["buried"] = time.perf_counter() - t0
             t0 = time.perf_counter()
             break_surface = _break_surface(Vn, Fn, breaks) if surface is not None else None
@@ -176,7 +176,8 @@ def _break_tie(found, scorer, surface, break_surface, rule, stats):
     best["rival"] = dict(best["rival"], break_agreement=rival_agreement)
     if rule != "best" or rival["score"] < best["score"] - BREAK_TIE_SCORE or rival_agreement < best["break_agreement"] + BREAK_TIE_MARGIN:
         return found
-    chosen = dict(rival, break_agreement=rival_agreement, checked_agreement=rival_checked, buried=scorer.buried(rival["n"], rival["d"], surface))
+    buried, deep_buried = scorer.buried(rival["n"], rival["d"], surface)
+    chosen = dict(rival, break_agreement=rival_agreement, checked_agreement=rival_checked, buried=buried, deep_buried=deep_buried)
     chosen["rival"] = {"score": float(best["score"]), "angle": float(best["rival"]["angle"]), "break_agreement": best["break_agreement"],
                        "set_aside_by_breaks": True}
     stats["break_tie"] = {"score": float(best["score"]), "break_agreement": best["break_agreement"],
@@ -213,9 +214,10 @@ def plane_evidence(V, F, normal, offset, params=None, source="<array>", invented
     dict
         ``score`` (the selection's mirror score), ``inlier_fraction`` (share
         of the surface mapped onto the surface within 1 % of the diagonal),
-        ``mirror_error``, ``buried_share``, ``break_agreement`` and
-        ``checked_agreement``, as in :class:`SymmetryPlane`; all 0 (error
-        inf, buried share and agreements nan) for a flat or degenerate mesh.
+        ``mirror_error``, ``buried_share``, ``deep_buried_share``,
+        ``break_agreement`` and ``checked_agreement``, as in
+        :class:`SymmetryPlane`; all 0 (error inf, buried shares and
+        agreements nan) for a flat or degenerate mesh.
 
     Example
     -------
@@ -256,8 +258,8 @@ def planes_evidence(V, F, planes, params=None, source="<array>", invented=None, 
     try:
         center, scale, Vn, Fn = _normalized(V, F)
     except NoSymmetry:
-        return [{"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf"), "buried_share": float("nan"), "break_agreement": float("nan"),
-                 "checked_agreement": float("nan")}
+        return [{"score": 0.0, "inlier_fraction": 0.0, "mirror_error": float("inf"), "buried_share": float("nan"), "deep_buried_share": float("nan"),
+                 "break_agreement": float("nan"), "checked_agreement": float("nan")}
                 for _ in unit]
     scorer = build_scorer(Vn, Fn, features.hull_points(Vn), params, {}, (center, scale), invented)
     surface = _solid(Vn, Fn)
@@ -266,10 +268,10 @@ def planes_evidence(V, F, planes, params=None, source="<array>", invented=None, 
     for normal, offset in unit:
         n, d = to_normalized_frame(normal, offset, center, scale)
         error, overlap = scorer.registration.mirror_error(n, d)
-        buried = scorer.buried(n, d, surface) if surface is not None else float("nan")
+        buried, deep_buried = scorer.buried(n, d, surface) if surface is not None else (float("nan"), float("nan"))
         agreement, checked = scorer.break_agreements(n, d, surface, break_surface) if break_surface is not None else (float("nan"), float("nan"))
-        out.append({"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error, "buried_share": buried, "break_agreement": agreement,
-                    "checked_agreement": checked})
+        out.append({"score": float(scorer(n, d)), "inlier_fraction": overlap, "mirror_error": error, "buried_share": buried,
+                    "deep_buried_share": deep_buried, "break_agreement": agreement, "checked_agreement": checked})
     return out
 
 
@@ -392,6 +394,7 @@ def _reported_planes(found, cand, samples, V, Vn, center, scale, params):
                 mirror_error=f["error"],
                 inlier_fraction=f["overlap"],
                 buried_share=f.get("buried", float("nan")),
+                deep_buried_share=f.get("deep_buried", float("nan")),
                 break_agreement=f.get("break_agreement", float("nan")),
                 checked_agreement=f.get("checked_agreement", float("nan")),
                 merged=int(f["merged"]),

@@ -31,6 +31,9 @@ HULL_MARGIN = 0.01
 #: A reflected sample with no match lying deeper than this inside the solid
 #: (diagonals) is buried: the mirror image runs through material that is there.
 BURIED_DEPTH = 0.02
+#: Deeper than this (diagonals), a reflection with no match is deeply buried: an approximate
+#: symmetry's mirror image dips under the surface by its asymmetry; a wrong plane's runs through.
+DEEP_BURIED_DEPTH = 0.03
 
 
 class MirrorRegistration:
@@ -221,8 +224,24 @@ class MirrorRegistration:
         >>> bool(reg.buried_share(np.array([1.0, 0, 0]), -0.3, surface) > 0.05)   # a plane off the middle buries the far end's walls
         True
         """
+        return self.buried_shares(n, d, surface, (depth,), inlier_distance, rows)[0]
+
+    def buried_shares(self, n, d, surface, depths=(BURIED_DEPTH, DEEP_BURIED_DEPTH), inlier_distance=OVERLAP_DISTANCE, rows=None):
+        """:meth:`buried_share` at each of ``depths``, from one query: a tuple of floats.
+
+        Example
+        -------
+        >>> import trimesh
+        >>> from chrepair.backends import SurfaceQueries
+        >>> box = trimesh.creation.box(extents=(1.0, 0.6, 0.4)).subdivide().subdivide()
+        >>> P, face = trimesh.sample.sample_surface_even(box, 3000, seed=0)
+        >>> reg = MirrorRegistration(P, box.face_normals[face])
+        >>> shallow, deep = reg.buried_shares(np.array([1.0, 0, 0]), -0.3, SurfaceQueries(box.vertices, box.faces), (0.02, 0.1))
+        >>> bool(shallow > deep > 0.0)   # the end wall at x = 0.5 reflected to x = 0.1: up to 0.2 inside, a third of it more than 0.1
+        True
+        """
         inlier, _, signed = self._unmatched(n, d, surface, inlier_distance, rows)
-        return float(np.count_nonzero(signed < -depth) / len(inlier))
+        return tuple(float(np.count_nonzero(signed < -depth) / len(inlier)) for depth in depths)
 
     def break_agreements(self, n, d, surface, breaks, depth=BURIED_DEPTH, inlier_distance=OVERLAP_DISTANCE, rows=None, air=np.inf):
         """Of the reflected samples that either match or are contradicted, the share that matches, with and without the air.

@@ -46,6 +46,11 @@ class SymmetryPlane:
         lies more than 2 % of the diagonal inside the solid: mirror image
         running through material that is there, which missing surface does
         not explain (nan when the detected mesh is not closed).
+    deep_buried_share : float
+        The same share with the reflections more than 3 % of the diagonal
+        inside: an approximate symmetry's mirror image dips under the
+        surface by the object's asymmetry, a wrong plane's runs through the
+        solid (the verdict's band rule).
     break_agreement : float
         Of the scored samples whose reflection either matches a sample or
         is contradicted, the share that matches; a reflection that lands
@@ -83,6 +88,7 @@ class SymmetryPlane:
     mirror_error: float = float("nan")
     inlier_fraction: float = float("nan")
     buried_share: float = float("nan")
+    deep_buried_share: float = float("nan")
     break_agreement: float = float("nan")
     checked_agreement: float = float("nan")
     merged: int = 1

@@ -53,8 +53,9 @@ class Scorer:
         return self.registration.score(n, d, ab.score, ab.score_inlier_distance, ab.score_power, ab.score_weighting, rows=self.rows)
 
     def buried(self, n, d, surface):
-        """:meth:`MirrorRegistration.buried_share` of the samples the score reflects, matched as the score matches."""
-        return self.registration.buried_share(n, d, surface, inlier_distance=self.ablation.score_inlier_distance, rows=self.rows)
+        """``(buried share, deep buried share)``: :meth:`MirrorRegistration.buried_shares` of the samples the score
+        reflects, matched as the score matches."""
+        return self.registration.buried_shares(n, d, surface, inlier_distance=self.ablation.score_inlier_distance, rows=self.rows)
 
     def break_agreements(self, n, d, surface, breaks):
         """:meth:`MirrorRegistration.break_agreements` (break agreement, checked agreement) of the samples the score reflects, matched as the score matches."""
