@@ -255,15 +255,15 @@ def print_tables(rows, th, sweep):
     for group, s in summary(rows, th).items():
         print(f"| {group} | {s['cases']} | {s['refused']} | {s['accepted']} | {s['accepted_wrong']} |")
     print("\nPer case")
-    print("| group | mesh | case | score | buried | break agreement | checked agreement | overlap | lead over rival | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| group | mesh | case | score | buried | buried deep | break agreement | checked agreement | overlap | lead over rival | fitness | angle | added share | mirrored share | forced reasons | verdict (defaults) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         f = lambda k, fmt: format(r[k], fmt) if isinstance(r.get(k), float) else "-"  # noqa: E731
         verdict = ",".join(decide(r, th)) or "repaired"
         lead = format(r["score"] - r["rival_score"], ".3f") if "rival_score" in r else "-"
         if r.get("set_aside_by_breaks"):
             lead += " (set aside by the breaks)"
-        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('buried', '.3f')} | {f('break_agreement', '.3f')} | {f('checked_agreement', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
+        print(f"| {r['group']} | {r['mesh']} | {r['kind']} | {f('score', '.3f')} | {f('buried', '.3f')} | {f('deep_buried', '.4f')} | {f('break_agreement', '.3f')} | {f('checked_agreement', '.3f')} | {f('overlap', '.3f')} | {lead} | {f('fitness', '.3f')} | {f('angle', '.1f')} "
               f"| {f('added_share', '.3f')} | {f('mirrored_share', '.3f')} | {','.join(r.get('forced_reasons', [])) or r.get('error', '')} | {verdict} |")
     if sweep:
         print("\nSweep: symmetric and fragment sets refused / wrong accepted, not-symmetric (cut and fragments) accepted, hand planes accepted")
