@@ -47,7 +47,8 @@ def _detect(args):
     else:
         for k, p in enumerate(result.planes):
             n = p.normal
-            buried = "buried -- (open mesh)" if math.isnan(p.buried_share) else f"buried {p.buried_share:.1%}"
+            buried = ("buried -- (open mesh)" if math.isnan(p.buried_share)
+                      else f"buried {p.buried_share:.1%} (deeper than 3 %: {p.deep_buried_share:.2%})")
             print(
                 f"plane {k}: normal ({n[0]: .6f}, {n[1]: .6f}, {n[2]: .6f})  offset {p.offset: .6g}  "
                 f"weight {p.weight:.1f}  score {p.score:.3f}  mirror error {p.mirror_error:.4f}  overlap {p.inlier_fraction:.0%}  {buried}"

@@ -25,7 +25,7 @@ def test_detect_prints_and_writes_json(mesh_path, reference_planes, tmp_path):
     assert abs(abs(np.dot(p["normal"], n_ref)) - 1) < 1e-4
     assert isinstance(p["offset"], float) and p["weight"] > 0
     # spot is closed and symmetric: its mirror image runs through none of it, and the line says so with the score
-    assert p["buried_share"] == 0.0 and f"score {p['score']:.3f}" in proc.stdout and "buried 0.0%" in proc.stdout
+    assert p["buried_share"] == p["deep_buried_share"] == 0.0 and f"score {p['score']:.3f}" in proc.stdout and "buried 0.0% (deeper than 3 %: 0.00%)" in proc.stdout
 
 
 def test_detect_all_sorted_by_weight(mesh_path, tmp_path, capsys):
