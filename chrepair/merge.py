@@ -356,8 +356,8 @@ def holes_closed(V, F, source="<array>", folds=False, own_crossings=False):
     runs through it from one fan of faces to the other
     (:func:`chrepair.mesh.boundary_loops` with ``through_pinches``), so the
     caps make the vertex a manifold one; where they cannot (more than two
-    fans there), the faces at that vertex are trimmed as a crossing rim's
-    are.
+    fans there, or the caps so made close no 2-manifold), the faces at
+    that vertex are trimmed as a crossing rim's are.
 
     Parameters
     ----------
@@ -429,6 +429,11 @@ def holes_closed(V, F, source="<array>", folds=False, own_crossings=False):
         added = np.concatenate(caps) if caps else np.zeros((0, 3), np.int64)
         Fc = np.r_[kept, added]
         if not is_watertight_manifold(V, Fc) or (trim and _mesh.part_count(Fc, len(V)) != parts):
+            pinched = _pinched_rim_vertices(kept, len(V))
+            if pinched.any() and trim < RIM_TRIM_ROUNDS:  # capped through its pinches it is no 2-manifold: trimmed there instead
+                at_pinch = pinched[kept].any(axis=1)
+                kept, kept_index = kept[~at_pinch], kept_index[~at_pinch]
+                continue
             return None, {"exact_reason": f"{source}: capping its {holes} holes did not close it into a 2-manifold{' of as many parts' if trim else ''}"}
         # a mesh that crosses itself is no solid to print or unite (Poisson's surface crosses nowhere);
         # shells passing through each other are not united here (:func:`folds_patched` does, given Poisson's surface)

@@ -458,6 +458,48 @@ def test_two_holes_touching_at_a_vertex_are_capped_through_it_and_the_sphere_com
     backends.to_manifold(Vc, Fc)
 
 
+def test_a_hole_whose_rim_touches_itself_at_a_vertex_is_capped_through_it():
+    # two faces of one vertex's fan deleted, and a strip of faces joining them away from the vertex: one hole,
+    # its rim running through the vertex twice; capped as one loop, the vertex joins the two fans left about it
+    from collections import deque
+
+    from chrepair import backends
+    from chrepair import mesh as M
+    from chrepair.merge import holes_closed
+
+    sphere = trimesh.creation.icosphere(subdivisions=3)
+    V, F = sphere.vertices, sphere.faces
+    v = int(np.flatnonzero(np.bincount(F.ravel()) == 6)[0])
+    fan = np.flatnonzero((F == v).any(axis=1))
+    order = [int(fan[0])]
+    while len(order) < len(fan):
+        last = set(F[order[-1]].tolist())
+        order.append(next(int(f) for f in fan if f not in order and len(last & set(F[f].tolist())) == 2 and (len(order) < 2 or f != order[-2])))
+    neighbours = {}
+    for a, b in M.EdgeTable(F).face_pairs_and_edges()[0]:
+        neighbours.setdefault(int(a), []).append(int(b))
+        neighbours.setdefault(int(b), []).append(int(a))
+    start, end = (next(f for f in neighbours[order[k]] if f not in fan) for k in (0, 3))
+    previous, queue = {start: None}, deque([start])
+    while end not in previous:  # the shortest strip of faces from one to the other that keeps off the vertex
+        f = queue.popleft()
+        for g in neighbours[f]:
+            if g not in previous and g not in fan:
+                previous[g] = f
+                queue.append(g)
+    strip, f = [], end
+    while f is not None:
+        strip.append(f)
+        f = previous[f]
+    Fh = np.delete(F, [order[0], order[3], *strip], axis=0)
+    (loop,) = M.boundary_loops(Fh, through_pinches=True)
+    assert np.count_nonzero(loop == v) == 2 and M.boundary_loops(Fh) is None
+    (Vc, Fc, filled), info = holes_closed(V, Fh)
+    assert info["holes_filled"]["holes"] == 1 and info["holes_filled"]["faces_trimmed"] == 0
+    assert M.EdgeTable(Fc).counts() == (0, 0, 0) and M.part_count(Fc, len(Vc)) == 1 and _vertex_is_manifold(Fc, v)
+    assert not backends.self_intersecting_mask(Vc, Fc).any()
+    assert M.signed_volume(Vc, Fc) == pytest.approx(M.signed_volume(V, F), rel=0.02)   # the caps lie near the sphere
+
 def test_a_fragment_that_crosses_itself_away_from_its_hole_is_capped_with_its_own_crossings_only_when_asked():
     # two balls through each other in one mesh, a hole far from where they cross: the cap crosses nothing, the balls'
     # crossing is the mesh's own; a single scan is not closed so (its folds are the merge's to patch), a fragment is
