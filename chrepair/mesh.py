@@ -337,7 +337,7 @@ def boundary_loops(F, through_pinches=False):
         vertex starts two open edges.  By default there is then no loop.
         With ``through_pinches``, a rim arriving there leaves by the open
         edge of the *other* fan of faces around the vertex
-        (:func:`_pinch_successors`): capping each loop then joins the two
+        (:func:`_fans`): capping each loop then joins the two
         fans into one disc and the vertex is a manifold one.  A loop may pass
         such a vertex twice (one rim touching itself).  A vertex where more
         than two fans meet gives None still.
@@ -364,26 +364,9 @@ def boundary_loops(F, through_pinches=False):
     half, face = table.half[is_open], table.face[is_open]
     if len(half) == 0:
         return []
-    if len(np.unique(half[:, 0])) < len(half):
-        if not through_pinches:
-            return None
-        return _loops_through_pinches(np.asarray(F), half, face)
-    following = dict(zip(half[:, 0].tolist(), half[:, 1].tolist()))
-    loops, seen = [], set()
-    for first in sorted(following):
-        if first in seen:
-            continue
-        loop, v = [], first
-        while v not in seen:
-            seen.add(v)
-            loop.append(v)
-            v = following.get(v)
-            if v is None:  # an open edge leads to a vertex no open edge leaves: not a loop
-                return None
-        if v != first:
-            return None
-        loops.append(np.array(loop))
-    return loops
+    if len(np.unique(half[:, 0])) < len(half) and not through_pinches:
+        return None
+    return _walked_loops(np.asarray(F), half, face)
 
 
 def _fans(F, v):
@@ -409,9 +392,9 @@ def _fans(F, v):
     return {f: root(f) for f in parent}
 
 
-def _loops_through_pinches(F, half, face):
-    """:func:`boundary_loops` where some vertex starts two open edges: each open half-edge ``half[i]`` (of face
-    ``face[i]``) followed by the open half-edge leaving its end, at a pinch the one of the other fan."""
+def _walked_loops(F, half, face):
+    """:func:`boundary_loops` of the open half-edges ``half`` (of faces ``face``): each followed by the open half-edge
+    leaving its end, where two leave (a pinch) the one of the other fan; each loop starts at its lowest vertex."""
     leaving = {}
     for i, a in enumerate(half[:, 0].tolist()):
         leaving.setdefault(a, []).append(i)
