@@ -1,9 +1,10 @@
 """The ``chrepair`` command line.
 
-Exit codes: 0 success (``repair``: repaired and the replica printable); 2 bad
-input (unreadable or invalid mesh, bad arguments); 3 no symmetry found or the
-repair refused (``detect`` still prints and writes the result with its
-reason; ``repair`` writes only ``report.json``, with the reasons, and no
+Exit codes: 0 success (``repair``: repaired and the replica printable;
+``detect``: the planes pass the repair's plane rules); 2 bad input
+(unreadable or invalid mesh, bad arguments); 3 no symmetry found or the
+repair refused (``detect`` still prints and writes the planes with the
+reasons; ``repair`` writes only ``report.json``, with the reasons, and no
 replica; see :mod:`chrepair.verdict`); 4 the repair failed (Poisson, union),
 its replica is not printable, or ``check`` found the mesh not printable
 (``batch``/``run``: an object failed); 130 a batch interrupted (Ctrl-C,
@@ -26,36 +27,50 @@ EXIT_INTERRUPTED = 130
 
 def _detect(args):
     from .errors import MeshError
-    from .io import load_mesh, write_text_atomic
-    from .symmetry import Ablation, DetectorParams, detect_symmetry, start_helper
+    from .io import write_text_atomic
+    from .merge import MergeError
+    from .repair import RepairError, RepairOptions, detect_planes
+    from .symmetry import Ablation, DetectorParams, start_helper
+    from .verdict import TRUSTED
 
+    name = ", ".join(map(str, args.inputs))
     try:
-        start_helper()  # its start-up runs while the mesh is read
-        V, F = load_mesh(args.mesh)
+        if args.plane is None:
+            start_helper()  # its start-up runs while the inputs are read
+        options = RepairOptions(planes="all" if args.all else "best", plane=args.plane, depth=args.depth)
         params = DetectorParams(proxy_vertices=args.proxy_vertices, ablation=Ablation(weights=args.weights))
-        result = detect_symmetry(V, F, rule="all" if args.all else "best", params=params, source=args.mesh)
+        found = detect_planes(args.inputs, options, params)
     except (MeshError, ValueError) as exc:
         print(f"chrepair detect: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    out = result.to_dict()
-    out["mesh"] = str(args.mesh)
+    except (RepairError, MergeError) as exc:
+        print(f"chrepair detect: failed: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    out = found.to_dict()
     text = json.dumps(out, indent=1)
     if args.json:
         write_text_atomic(args.json, text + "\n")
-    if not result.planes:
-        print(f"{args.mesh}: no symmetry found: {result.reason}")
+    for k, p in enumerate(found.planes):
+        n = p["normal"]
+        buried = ("buried -- (open mesh)" if p["buried_share"] is None or math.isnan(p["buried_share"])
+                  else f"buried {p['buried_share']:.1%} (deeper than 3 %: {p['deep_buried_share']:.2%})")
+        weight = "given by hand" if p["source"] == "given" else f"weight {p['weight']:.1f}"
+        print(
+            f"plane {k}: normal ({n[0]: .6f}, {n[1]: .6f}, {n[2]: .6f})  offset {p['offset']: .6g}  "
+            f"{weight}  score {p['score']:.3f}  mirror error {p['mirror_error']:.4f}  overlap {p['inlier_fraction']:.0%}  {buried}"
+        )
+    if found.verdict == TRUSTED:
+        print(f"{name}: trusted: the repair would mirror about {'these planes' if len(found.planes) > 1 else 'this plane'} "
+              "(its alignment and union are checked by chrepair repair)")
     else:
-        for k, p in enumerate(result.planes):
-            n = p.normal
-            buried = ("buried -- (open mesh)" if math.isnan(p.buried_share)
-                      else f"buried {p.buried_share:.1%} (deeper than 3 %: {p.deep_buried_share:.2%})")
-            print(
-                f"plane {k}: normal ({n[0]: .6f}, {n[1]: .6f}, {n[2]: .6f})  offset {p.offset: .6g}  "
-                f"weight {p.weight:.1f}  score {p.score:.3f}  mirror error {p.mirror_error:.4f}  overlap {p.inlier_fraction:.0%}  {buried}"
-            )
+        print(f"{name}: refused: the repair would make no replica:")
+        for reason in found.reasons:
+            print(f"  {reason['rule']}: {reason['message']}")
+    for warning in found.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
     if args.verbose:
         print(text)
-    return EXIT_OK if result.planes else EXIT_NO_SYMMETRY
+    return EXIT_OK if found.verdict == TRUSTED else EXIT_NO_SYMMETRY
 
 
 def _plane_arg(text):
@@ -321,9 +336,11 @@ def build_parser():
     parser.add_argument("--version", action="version", version=f"chrepair {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     messages = _messages_parent()
-    p = sub.add_parser("detect", help="detect approximate reflective symmetry planes of a mesh")
-    p.add_argument("mesh", help="PLY, OBJ, STL, OFF or GLB mesh")
-    p.add_argument("--all", action="store_true", help="report every plane with weight >= 0.8 x max (default: the best)")
+    p = sub.add_parser("detect", help="the symmetry planes a repair would mirror about, and whether its rules trust them")
+    p.add_argument("inputs", nargs="+", help="one mesh, fragment meshes, folders of fragments, or PLY point clouds with normals (merged as repair merges them)")
+    p.add_argument("--all", action="store_true", help="report every plane with weight >= 0.8 x max, judged as repair --planes all (default: the best)")
+    p.add_argument("--plane", type=_plane_arg, help="measure this plane nx,ny,nz,d on the data instead of detecting one")
+    p.add_argument("--depth", type=int, help="Poisson octree depth where the inputs are merged by Poisson (as repair)")
     p.add_argument("--json", metavar="OUT", help="write the result as JSON to OUT")
     p.add_argument("--weights", choices=["mirror", "paper"], default="mirror", help="vote weights (see docs/algorithm.md)")
     p.add_argument("--proxy-vertices", type=int, default=4000, help="size of the spectral/voting proxy (default 4000)")

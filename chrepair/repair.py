@@ -28,7 +28,7 @@ from .merge import SMOOTHED_DISTANCE, merge
 from .planes import axial_plane_facing, reflection_matrix
 from .symmetry import DetectorParams, SymmetryPlane, detect_symmetry, plane_evidence, planes_evidence, start_helper, stop_helper
 from .union import UnionError, compose_replica, replaceable_faces
-from .verdict import (REFUSED, REPAIRED, Reason, Thresholds, Verdict, added_parts, alignment_reasons, passes_as_broken, plane_reasons, print_reasons, rival_reasons,
+from .verdict import (REFUSED, REPAIRED, TRUSTED, Reason, Thresholds, Verdict, added_parts, alignment_reasons, passes_as_broken, plane_reasons, print_reasons, rival_reasons,
                       separate_objects)
 
 UNITS_TO_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
@@ -275,7 +275,7 @@ def _smoothing_warnings(merged, diag_mm):
             f"up to {moved['max'] * diag_mm:.3g} mm: the scan's detail there is smoothed"]
 
 
-def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0), breaks=None):
+def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0), breaks=None, params=None):
     """The planes to mirror across, the refusal reasons their evidence gives, the best plane's rival, and the
     axis of revolution the detector found (``{"direction", "point"}``, or None).
 
@@ -307,7 +307,7 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
         return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None, None
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
     t0 = time.perf_counter()
-    result = detect_symmetry(V, F, rule=rule, params=DetectorParams(), invented=invented, breaks=breaks)
+    result = detect_symmetry(V, F, rule=rule, params=params or DetectorParams(), invented=invented, breaks=breaks)
     timings["detect"] = time.perf_counter() - t0
     if not result.planes:
         return [], [Reason("no-symmetry", f"no symmetry found: {result.reason}")], None, None
@@ -327,6 +327,95 @@ def _evidence(plane):
     """What :func:`chrepair.verdict.plane_reasons` weighs, of a :class:`SymmetryPlane`."""
     return {"score": plane.score, "inlier_fraction": plane.inlier_fraction, "buried_share": plane.buried_share,
             "deep_buried_share": plane.deep_buried_share, "break_agreement": plane.break_agreement, "checked_agreement": plane.checked_agreement}
+
+
+@dataclasses.dataclass
+class _Detected:
+    """The detection half of a repair: the inputs as merged, the faces left out of the detection, the planes and the reasons against them."""
+
+    fragments: list
+    merged: object
+    invented: np.ndarray
+    replaceable: np.ndarray
+    not_data: object
+    planes: list
+    reasons: list
+
+
+def _detection(run, inputs, options, params=None):
+    """Load, merge and detect as a repair does, recording into ``run.report``; the plane rules' and the separate-objects rule's reasons are returned, not judged."""
+    scale = options.scale_to_mm()
+    t0 = time.perf_counter()
+    fragments = load_inputs(inputs)
+    _check_memory(fragments)
+    origin = local_origin(fragments)
+    if origin.any():  # float32 far from the origin would round the shape away: work (and write) relative to a point near it
+        run.input_warnings += _origin_warnings(fragments, origin)
+        fragments = shifted(fragments, origin)
+        run.report.input_origin = origin.tolist()
+    if options.plane is None:
+        start_helper()  # the detection's second process starts up while the inputs are merged
+    run.done("load", t0)
+    run.report.inputs = [f.name for f in fragments]
+
+    t0 = time.perf_counter()
+    merged = merge(fragments, depth=options.depth, force=options.force_merge, drop_fracture=options.drop_fracture)
+    O_V, O_F = merged.V, merged.F
+    run.done("merge", t0)
+    run.report.merge = {k: v for k, v in merged.info.items()} | {"skipped": merged.skipped}
+    diag = _mesh.bbox_diagonal(O_V)
+    run.input_warnings += [f"{count} faces of {Path(name).name} were wound against their neighbours and were turned "
+                           "(as MeshLab's \"Re-Orient all faces coherently\") before the repair"
+                           for name, count in merged.info.get("faces_reoriented", {}).items()]
+    run.input_warnings += _smoothing_warnings(merged, _mesh.bbox_diagonal(np.concatenate([f.V for f in fragments])) * scale)
+    run.input_warnings += [f"the normals of {Path(name).name} point opposite ways between neighbouring points ({share:.0%} of the pairs): "
+                           "their signs were made consistent (as MeshLab's or CloudCompare's normal orientation) before the repair"
+                           for name, share in merged.info.get("normals_reoriented", {}).items()]
+
+    # Poisson's bridges and the caps over an open mesh's holes are not data, and the uncovered break faces of a set of
+    # fragments are not the object's surface: the detector leaves them out.  (One mesh's cut caps
+    # it finds and sets aside itself; the merge's break test would also take a low-poly mesh's own
+    # flat faces: suzanne's are 57 % of its surface.)
+    invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag, merged.filled)
+    not_data = None if merged.skipped else replaceable if len(fragments) > 1 else invented
+    _, face_areas = _mesh.face_normals_and_areas(O_V, O_F)
+    run.report.merge["left_out_of_detection"] = 0.0 if not_data is None else float(face_areas[not_data].sum() / face_areas.sum())
+    planes, reasons, run.report.rival, axis = _choose_planes(O_V, O_F, options, run.timings, not_data, origin, replaceable, params)
+    if axis is not None and any(r.rule == "ambiguous-plane" for r in reasons):
+        run.report.revolution, reasons = _revolution_hint(O_V, O_F, replaceable, axis, origin, reasons, (planes[0].normal, planes[0].offset))
+    stop_helper()  # a repair detects once: the idle helper's memory goes back before the union and the check
+    run.notify("detect")
+    run.report.planes = [p.to_dict() for p in planes]
+    # several objects in one input are refused unless each is mirrored onto itself by the planes
+    separate = separate_objects(O_V, O_F, options.thresholds, [(p.normal, p.offset) for p in planes], options.tau * diag)
+    if separate and len(fragments) > 1:  # pieces of one object given unaligned look the same
+        separate = [dataclasses.replace(r, message=r.message + "; if they are fragments of one object, align them in one frame first "
+                                        "(e.g. CloudCompare's or MeshLab's point-pair alignment)") for r in separate]
+    return _Detected(fragments, merged, invented, replaceable, not_data, planes, separate + reasons)
+
+
+def _plane_warnings(planes, reasons, rival, th):
+    """Warnings about a plane that passed: a rival set aside by the breaks, a score under ``min_score`` that passed by another rule."""
+    warnings = []
+    if rival and rival.get("set_aside_by_breaks"):
+        rv = rival
+        warnings.append(
+            f"a plane {rv['angle']:.0f}° from the chosen one scores as well or better (mirror score {rv['score']:.3f} against {planes[0].score:.3f}); "
+            f"it was set aside because the breaks explain what its mirror image misses far less: of its mirror image that does not land beyond a break, "
+            f"{rv['break_agreement']:.0%} lies on the surface, against {planes[0].break_agreement:.0%} for the chosen plane")
+    passed_below = planes and planes[0].score < th.min_score and not any(r.rule in ("weak-mirror-agreement", "plane-contradicted") for r in reasons)
+    if passed_below:  # the score alone would have refused it: say what the replica then is
+        why = (f"its mirror image runs deeper than 3 % of the diagonal into the solid for only {planes[0].deep_buried_share:.1%} of the surface "
+               f"(at most {th.max_deep_buried:.1%})"
+               if planes[0].score >= th.min_score_unburied else
+               f"of its mirror image that lands neither beyond a break nor out in the air, {planes[0].checked_agreement:.0%} lies on the surface "
+               f"(at least {th.min_checked_agreement:.0%}) and only {planes[0].buried_share:.1%} runs through the solid")
+        warnings.append(
+            f"the plane's mirror score {planes[0].score:.3f} is under {th.min_score}; it passed because {why}: "
+            "the object is only approximately symmetric, or much of it is missing. "
+            "The restored surface is the mirror image of the other side; an asymmetry the object had there (a pose, a worn side) is not in it"
+        )
+    return warnings
 
 
 def repair(inputs, outdir, options=None, progress=None):
@@ -365,72 +454,14 @@ def repair(inputs, outdir, options=None, progress=None):
     options = options or RepairOptions()
     scale = options.scale_to_mm()
     run = _Run(options, outdir, progress)
-    t0 = time.perf_counter()
-    fragments = load_inputs(inputs)
-    _check_memory(fragments)
-    origin = local_origin(fragments)
-    if origin.any():  # float32 far from the origin would round the shape away: work (and write) relative to a point near it
-        run.input_warnings += _origin_warnings(fragments, origin)
-        fragments = shifted(fragments, origin)
-        run.report.input_origin = origin.tolist()
-    if options.plane is None:
-        start_helper()  # the detection's second process starts up while the inputs are merged
-    run.done("load", t0)
-    run.report.inputs = [f.name for f in fragments]
-
-    t0 = time.perf_counter()
-    merged = merge(fragments, depth=options.depth, force=options.force_merge, drop_fracture=options.drop_fracture)
+    found = _detection(run, inputs, options)
+    run.judge(found.reasons, final=not found.planes)
+    run.input_warnings += _plane_warnings(found.planes, found.reasons, run.report.rival, options.thresholds)
+    fragments, merged, invented, replaceable, not_data, planes = (found.fragments, found.merged, found.invented, found.replaceable,
+                                                                   found.not_data, found.planes)
     O_V, O_F = merged.V, merged.F
-    run.done("merge", t0)
-    run.report.merge = {k: v for k, v in merged.info.items()} | {"skipped": merged.skipped}
     diag = _mesh.bbox_diagonal(O_V)
-    run.input_warnings += [f"{count} faces of {Path(name).name} were wound against their neighbours and were turned "
-                           "(as MeshLab's \"Re-Orient all faces coherently\") before the repair"
-                           for name, count in merged.info.get("faces_reoriented", {}).items()]
-    run.input_warnings += _smoothing_warnings(merged, _mesh.bbox_diagonal(np.concatenate([f.V for f in fragments])) * scale)
-    run.input_warnings += [f"the normals of {Path(name).name} point opposite ways between neighbouring points ({share:.0%} of the pairs): "
-                           "their signs were made consistent (as MeshLab's or CloudCompare's normal orientation) before the repair"
-                           for name, share in merged.info.get("normals_reoriented", {}).items()]
-
-    # Poisson's bridges and the caps over an open mesh's holes are not data, and the uncovered break faces of a set of
-    # fragments are not the object's surface: the detector leaves them out.  (One mesh's cut caps
-    # it finds and sets aside itself; the merge's break test would also take a low-poly mesh's own
-    # flat faces: suzanne's are 57 % of its surface.)
-    invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag, merged.filled)
-    not_data = None if merged.skipped else replaceable if len(fragments) > 1 else invented
-    _, face_areas = _mesh.face_normals_and_areas(O_V, O_F)
-    run.report.merge["left_out_of_detection"] = 0.0 if not_data is None else float(face_areas[not_data].sum() / face_areas.sum())
-    planes, reasons, run.report.rival, axis = _choose_planes(O_V, O_F, options, run.timings, not_data, origin, replaceable)
-    if axis is not None and any(r.rule == "ambiguous-plane" for r in reasons):
-        run.report.revolution, reasons = _revolution_hint(O_V, O_F, replaceable, axis, origin, reasons, (planes[0].normal, planes[0].offset))
-    stop_helper()  # a repair detects once: the idle helper's memory goes back before the union and the check
-    run.notify("detect")
-    run.report.planes = [p.to_dict() for p in planes]
-    # several objects in one input are refused unless each is mirrored onto itself by the planes
-    separate = separate_objects(O_V, O_F, options.thresholds, [(p.normal, p.offset) for p in planes], options.tau * diag)
-    if separate and len(fragments) > 1:  # pieces of one object given unaligned look the same
-        separate = [dataclasses.replace(r, message=r.message + "; if they are fragments of one object, align them in one frame first "
-                                        "(e.g. CloudCompare's or MeshLab's point-pair alignment)") for r in separate]
-    run.judge(separate + reasons, final=not planes)
     th = options.thresholds
-    if run.report.rival and run.report.rival.get("set_aside_by_breaks"):
-        rv = run.report.rival
-        run.input_warnings.append(
-            f"a plane {rv['angle']:.0f}° from the chosen one scores as well or better (mirror score {rv['score']:.3f} against {planes[0].score:.3f}); "
-            f"it was set aside because the breaks explain what its mirror image misses far less: of its mirror image that does not land beyond a break, "
-            f"{rv['break_agreement']:.0%} lies on the surface, against {planes[0].break_agreement:.0%} for the chosen plane")
-    passed_below = planes and planes[0].score < th.min_score and not any(r.rule in ("weak-mirror-agreement", "plane-contradicted") for r in reasons)
-    if passed_below:  # the score alone would have refused it: say what the replica then is
-        why = (f"its mirror image runs deeper than 3 % of the diagonal into the solid for only {planes[0].deep_buried_share:.1%} of the surface "
-               f"(at most {th.max_deep_buried:.1%})"
-               if planes[0].score >= th.min_score_unburied else
-               f"of its mirror image that lands neither beyond a break nor out in the air, {planes[0].checked_agreement:.0%} lies on the surface "
-               f"(at least {th.min_checked_agreement:.0%}) and only {planes[0].buried_share:.1%} runs through the solid")
-        run.input_warnings.append(
-            f"the plane's mirror score {planes[0].score:.3f} is under {th.min_score}; it passed because {why}: "
-            "the object is only approximately symmetric, or much of it is missing. "
-            "The restored surface is the mirror image of the other side; an asymmetry the object had there (a pose, a worn side) is not in it"
-        )
 
     t0 = time.perf_counter()
     reflections, alignments = _aligned_reflections(O_V, O_F, planes, not_data)
@@ -479,6 +510,80 @@ def repair(inputs, outdir, options=None, progress=None):
     run.timings["total"] = time.perf_counter() - run.t_start
     write_text_atomic(Path(outdir) / "report.json", json.dumps(report.to_dict(), indent=1) + "\n")
     return report
+
+
+@dataclasses.dataclass
+class DetectionReport:
+    """What :func:`detect_planes` found; ``to_dict()`` is ``chrepair detect --json``.
+
+    ``verdict`` is ``"trusted"`` when the planes pass the repair's plane
+    rules and the separate-objects rule, else ``"refused"`` with
+    ``reasons`` (dicts: ``rule``, ``message``, ``value``, ``limit``).  The
+    alignment's and the union's rules are judged only by a repair.
+    """
+
+    inputs: list
+    verdict: str
+    reasons: list
+    planes: list
+    rival: dict = None
+    revolution: dict = None
+    merge: dict = dataclasses.field(default_factory=dict)
+    warnings: list = dataclasses.field(default_factory=list)
+    timings: dict = dataclasses.field(default_factory=dict)
+    input_origin: list = None
+
+    def to_dict(self):
+        return jsonable(dataclasses.asdict(self))
+
+
+
+def detect_planes(inputs, options=None, params=None):
+    """The planes a repair of ``inputs`` would mirror about, and whether its plane rules trust them.
+
+    The inputs are loaded and merged as :func:`repair` merges them, the
+    faces that are not data (caps, Poisson's bridges, uncovered breaks) are
+    left out of the detection and the breaks are read as the repair reads
+    them, so the planes are the ones the repair would use.  Nothing is
+    written and nothing is refused by raising: the verdict is in the report.
+
+    Parameters
+    ----------
+    inputs : list of str or Path
+        As for :func:`repair`.
+    options : RepairOptions, optional
+        ``planes``, ``plane`` (a plane given by hand is measured on the
+        data), ``depth``, ``force_merge``, ``drop_fracture``, ``thresholds``
+        and ``tau`` are used.
+    params : chrepair.symmetry.DetectorParams, optional
+
+    Returns
+    -------
+    DetectionReport
+
+    Example
+    -------
+    A tetrahedron with one mirror plane, x = 1:
+
+    >>> import tempfile, pathlib, trimesh
+    >>> tet = trimesh.Trimesh([[0, 0, 0], [2, 0, 0], [1, 1.2, 0], [1, 0.3, 1.5]], [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]])
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "tet.stl"
+    >>> _ = tet.subdivide().subdivide().subdivide().export(path)
+    >>> found = detect_planes([path])
+    >>> found.verdict, [round(abs(c), 3) for c in found.planes[0]["normal"]], round(abs(found.planes[0]["offset"]), 3)
+    ('trusted', [1.0, 0.0, 0.0], 1.0)
+    """
+    options = options or RepairOptions()
+    run = _Run(options, None)
+    found = _detection(run, inputs, options, params)
+    report = run.report
+    warnings = list(run.input_warnings)
+    if not found.reasons:
+        warnings += _plane_warnings(found.planes, found.reasons, report.rival, options.thresholds)
+    run.timings["total"] = time.perf_counter() - run.t_start
+    return DetectionReport(inputs=report.inputs, verdict=REFUSED if found.reasons else TRUSTED, reasons=[r.to_dict() for r in found.reasons],
+                           planes=report.planes, rival=report.rival, revolution=report.revolution, merge=report.merge, warnings=warnings,
+                           timings=run.timings, input_origin=report.input_origin)
 
 
 #: Peak memory of a repair per input face or point, with a margin: measured

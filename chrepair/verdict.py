@@ -23,6 +23,8 @@ from . import mesh as _mesh
 
 REPAIRED = "repaired"
 REFUSED = "refused"
+#: the verdict of ``chrepair detect`` on planes that pass the plane rules (the alignment and the union are judged by a repair)
+TRUSTED = "trusted"
 
 
 @dataclasses.dataclass(frozen=True)

@@ -26,6 +26,43 @@ def test_detect_prints_and_writes_json(mesh_path, reference_planes, tmp_path):
     assert isinstance(p["offset"], float) and p["weight"] > 0
     # spot is closed and symmetric: its mirror image runs through none of it, and the line says so with the score
     assert p["buried_share"] == p["deep_buried_share"] == 0.0 and f"score {p['score']:.3f}" in proc.stdout and "buried 0.0% (deeper than 3 %: 0.00%)" in proc.stdout
+    assert data["verdict"] == "trusted" and data["reasons"] == [] and "trusted: the repair would mirror about this plane" in proc.stdout
+
+
+def test_detect_finds_the_plane_the_repair_would_use_on_a_cut_scan(mesh_path, reference_planes, tmp_path):
+    # cheburashka with 40 % cut away across its plane: its flat cap makes a plane 87 deg off score best on the surface
+    # as given (0.576 against 0.538); the cap read as a break, the right plane is the one the repair mirrors about
+    from chrepair import damage
+    from chrepair.io import load_mesh
+    from chrepair.planes import plane_errors
+
+    V, F = load_mesh(mesh_path("cheburashka.obj"))
+    ref = reference_planes["cheburashka.obj"]
+    Vc, Fc, _ = damage.cut_halfspace(V, F, damage.tilted(ref["normal"], 20.0), 0.40)
+    path, out = tmp_path / "cheburashka-cut-40.ply", tmp_path / "planes.json"
+    trimesh.Trimesh(Vc, Fc, process=False).export(path)
+    proc = _run("detect", path, "--json", out)
+    assert proc.returncode == EXIT_OK, proc.stdout + proc.stderr
+    data = json.loads(out.read_text())
+    p = data["planes"][0]
+    angle, offset = plane_errors(np.array(p["normal"]), p["offset"], np.array(ref["normal"]), ref["offset"], V)
+    assert angle < 2.0 and offset < 0.005
+    assert data["verdict"] == "trusted" and data["rival"]["set_aside_by_breaks"] and data["rival"]["angle"] > 80
+    assert "set aside because the breaks explain" in proc.stderr
+
+
+def test_detect_refuses_what_the_repair_would_refuse_and_measures_a_hand_plane(mesh_path, tmp_path):
+    out = tmp_path / "fandisk.json"
+    proc = _run("detect", mesh_path("fandisk.obj"), "--json", out)  # not symmetric
+    assert proc.returncode == EXIT_NO_SYMMETRY
+    data = json.loads(out.read_text())
+    assert data["verdict"] == "refused" and [r["rule"] for r in data["reasons"]] == ["weak-mirror-agreement"]
+    assert data["planes"] and "refused: the repair would make no replica" in proc.stdout and "weak-mirror-agreement" in proc.stdout
+    # spot's plane x = 0 turned 30 deg about z, given by hand: the data contradicts it
+    proc = _run("detect", mesh_path("spot.obj"), "--plane", f"{np.cos(np.pi / 6)},{np.sin(np.pi / 6)},0,0", "--json", out)
+    assert proc.returncode == EXIT_NO_SYMMETRY
+    data = json.loads(out.read_text())
+    assert data["planes"][0]["source"] == "given" and "plane-contradicted" in [r["rule"] for r in data["reasons"]]
 
 
 def test_detect_all_sorted_by_weight(mesh_path, tmp_path, capsys):
@@ -54,7 +91,7 @@ def test_featureless_sphere_says_no_symmetry_found(tmp_path):
     assert proc.returncode == EXIT_NO_SYMMETRY
     assert "no symmetry found" in proc.stdout and "Traceback" not in proc.stderr
     data = json.loads(out.read_text())
-    assert data["planes"] == [] and "featureless" in data["reason"]
+    assert data["planes"] == [] and data["verdict"] == "refused" and "featureless" in data["reasons"][0]["message"]
 
 
 def test_flat_sheet_says_no_symmetry_found(mesh_path):
