@@ -1,9 +1,11 @@
-"""The process in which :func:`chrepair.backends.remesh_faces` runs MeshLab's remeshing
-and :func:`chrepair.backends.refill_faces` its hole filling.
+"""The process in which :func:`chrepair.backends.remesh_faces` runs MeshLab's remeshing,
+:func:`chrepair.backends.refill_faces` its hole filling and
+:func:`chrepair.backends.meshlab_repair_manifold` its repairs towards a 2-manifold.
 
 ``python -m chrepair._remesh_process``: the mesh and the parameters as
 ``.npz`` bytes on standard input (``params`` for the remeshing, ``refill``
-for the filling, ``cpu_seconds`` for a limit on its processor time), the new mesh as ``.npz`` bytes on standard output.  It
+for the filling, ``repair`` for the repairs, ``cpu_seconds`` for a limit on
+its processor time), the new mesh as ``.npz`` bytes on standard output.  It
 imports only numpy and pymeshlab, so that it starts in about a third of a
 second.
 """
@@ -137,13 +139,29 @@ def remesh(V, F, mask, rings, target_length, max_distance, iterations):
     return np.vstack([V[kept], Vp]), np.vstack([index[rest], len(kept) + Fp])
 
 
+def repaired(V, F):
+    """MeshLab's repairs towards a closed 2-manifold (:func:`chrepair.backends.meshlab_repair_manifold`)."""
+    import pymeshlab
+
+    ms = pymeshlab.MeshSet()
+    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(V, np.float64), face_matrix=np.asarray(F, np.int32)))
+    ms.meshing_remove_duplicate_faces()
+    ms.meshing_repair_non_manifold_edges(method="Remove Faces")
+    ms.meshing_repair_non_manifold_vertices(vertdispratio=0)
+    ms.meshing_close_holes(maxholesize=100000, selfintersection=False)
+    ms.meshing_re_orient_faces_coherently()
+    return _arrays(ms)
+
+
 def main():
     data = np.load(io.BytesIO(sys.stdin.buffer.read()))
     if "cpu_seconds" in data:
         # the kernel stops the process with SIGPROF once it has used this much processor time
         # (all threads): a limit that does not depend on what else the machine runs
         signal.setitimer(signal.ITIMER_PROF, max(float(data["cpu_seconds"][0]), 1e-6))
-    if "refill" in data:
+    if "repair" in data:
+        V, F = repaired(data["V"], data["F"])
+    elif "refill" in data:
         V, F = refill(data["V"], data["F"], data["mask"], int(data["refill"][0]))
     else:
         rings, target_length, max_distance, iterations = data["params"]

@@ -492,19 +492,23 @@ def meshlab_repair_manifold(V, F):
     extra faces of non-manifold edges, split non-manifold vertices, close the holes this
     leaves, orient coherently and outward.
 
+    The filters run in MeshLab's own process (:func:`_in_meshlab_process`):
+    its hole closing and its coherent orientation each take a face flag bit
+    from a counter shared by the whole process and do not give it back.
+    After four such repairs the counter has run past the last bit, and
+    MeshLab's self-intersection test (:func:`self_intersecting_mask`), which
+    takes a bit too to test each pair of faces once, then tests pairs both
+    ways round: faces lying in one plane side by side are taken for
+    crossings (19 more faces of 103,534 on the ogre's capped scan).  Here
+    this process takes none of those bits.
+
     Returns
     -------
     V, F : arrays
         Check the result (e.g. :func:`to_manifold`): the repair is not guaranteed.
     """
     V, F = _mesh.clean(V, F)
-    ms = to_pymeshlab(V, F)
-    ms.meshing_remove_duplicate_faces()
-    ms.meshing_repair_non_manifold_edges(method="Remove Faces")
-    ms.meshing_repair_non_manifold_vertices(vertdispratio=0)
-    ms.meshing_close_holes(maxholesize=100000, selfintersection=False)
-    ms.meshing_re_orient_faces_coherently()
-    V, F = from_pymeshlab(ms)
+    V, F = _in_meshlab_process("repairs towards a 2-manifold", V, F, np.zeros(len(F), bool), repair=np.array([1], np.int64))
     V, F = _mesh.clean(V, F)
     if _mesh.signed_volume(V, F) < 0:
         F = _mesh.flip_winding(F)
