@@ -495,7 +495,7 @@ def meshlab_repair_manifold(V, F):
     The filters run in MeshLab's own process (:func:`_in_meshlab_process`):
     its hole closing and its coherent orientation each take a face flag bit
     from a counter shared by the whole process and do not give it back.
-    After four such repairs the counter has run past the last bit, and
+    After two such repairs the counter has run past the last bit, and
     MeshLab's self-intersection test (:func:`self_intersecting_mask`), which
     takes a bit too to test each pair of faces once, then tests pairs both
     ways round: faces lying in one plane side by side are taken for

@@ -91,7 +91,7 @@ _SIDE_BY_SIDE_F = np.array([[14, 13, 10], [11, 10, 13], [11, 9, 10], [10, 9, 8],
 
 def test_meshlabs_crossing_test_gives_a_fresh_processs_answer_however_many_repairs_ran_before():
     # MeshLab's hole closing and coherent orientation each take a face flag bit from a counter of the
-    # whole process and keep it; run here, four of chrepair's repairs used the counter up, and the
+    # whole process and keep it; run here, two of chrepair's repairs used the counter up, and the
     # crossing test then took these two faces side by side for a crossing (the ogre's cut-10 merged
     # with 19 more crossing faces in a benchmark's process than alone, and mirrored about another plane)
     import trimesh
