@@ -84,17 +84,20 @@ def test_a_refill_steps_limit_counts_processor_time_not_the_clock(mesh_path):
 
     V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
     mask = backends.self_intersecting_mask(V, F)
+    t0 = time.perf_counter()
     alone = backends.refill_faces(V, F, mask, 0)
-    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(4 * (os.cpu_count() or 1))]
+    # alone, the step's one thread runs on an idle core: its processor time is at most its time on the clock
+    limit = 1.5 * (time.perf_counter() - t0)
+    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(8 * (os.cpu_count() or 1))]
     try:
         t0 = time.perf_counter()
-        loaded = backends.refill_faces(V, F, mask, 0, cpu_seconds=1.0)
+        loaded = backends.refill_faces(V, F, mask, 0, cpu_seconds=limit)
         wall = time.perf_counter() - t0
     finally:
         for p in busy:
             p.kill()
             p.wait()
-    assert wall > 1.0  # the clock passed the limit: a limit on it would have stopped the step
+    assert wall > limit, (wall, limit)  # the clock passed the limit: a limit on it would have stopped the step
     assert loaded is not None and np.array_equal(loaded[0], alone[0]) and np.array_equal(loaded[1], alone[1])
 
 
