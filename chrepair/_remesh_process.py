@@ -1,11 +1,14 @@
 """The process in which :func:`chrepair.backends.remesh_faces` runs MeshLab's remeshing,
-:func:`chrepair.backends.refill_faces` its hole filling and
-:func:`chrepair.backends.meshlab_repair_manifold` its repairs towards a 2-manifold.
+:func:`chrepair.backends.refill_faces` its hole filling,
+:func:`chrepair.backends.meshlab_repair_manifold` its repairs towards a 2-manifold and
+:func:`chrepair.backends.self_intersecting_mask` its crossing test when the calling process's
+MeshLab has run out of face flag bits.
 
 ``python -m chrepair._remesh_process``: the mesh and the parameters as
 ``.npz`` bytes on standard input (``params`` for the remeshing, ``refill``
-for the filling, ``repair`` for the repairs, ``cpu_seconds`` for a limit on
-its processor time), the new mesh as ``.npz`` bytes on standard output.  It
+for the filling, ``repair`` for the repairs, ``crossing`` for the crossing
+test, ``cpu_seconds`` for a limit on its processor time), the new mesh (or
+the test's ``mask``) as ``.npz`` bytes on standard output.  It
 imports only numpy and pymeshlab, so that it starts in about a third of a
 second.
 """
@@ -139,12 +142,25 @@ def remesh(V, F, mask, rings, target_length, max_distance, iterations):
     return np.vstack([V[kept], Vp]), np.vstack([index[rest], len(kept) + Fp])
 
 
-def repaired(V, F):
-    """MeshLab's repairs towards a closed 2-manifold (:func:`chrepair.backends.meshlab_repair_manifold`)."""
+def pymeshlab_mesh(V, F):
+    """A MeshSet of ``(V, F)``."""
     import pymeshlab
 
     ms = pymeshlab.MeshSet()
     ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(V, np.float64), face_matrix=np.asarray(F, np.int32)))
+    return ms
+
+
+def crossing_mask(V, F):
+    """MeshLab's per-face self-intersection test (:func:`chrepair.backends.self_intersecting_mask`), ``(m,) bool``."""
+    ms = pymeshlab_mesh(V, F)
+    ms.compute_selection_by_self_intersections_per_face()
+    return np.asarray(ms.current_mesh().face_selection_array(), bool)
+
+
+def repaired(V, F):
+    """MeshLab's repairs towards a closed 2-manifold (:func:`chrepair.backends.meshlab_repair_manifold`)."""
+    ms = pymeshlab_mesh(V, F)
     ms.meshing_remove_duplicate_faces()
     ms.meshing_repair_non_manifold_edges(method="Remove Faces")
     ms.meshing_repair_non_manifold_vertices(vertdispratio=0)
@@ -159,15 +175,17 @@ def main():
         # the kernel stops the process with SIGPROF once it has used this much processor time
         # (all threads): a limit that does not depend on what else the machine runs
         signal.setitimer(signal.ITIMER_PROF, max(float(data["cpu_seconds"][0]), 1e-6))
-    if "repair" in data:
-        V, F = repaired(data["V"], data["F"])
+    if "crossing" in data:
+        result = {"mask": crossing_mask(data["V"], data["F"])}
+    elif "repair" in data:
+        result = dict(zip("VF", repaired(data["V"], data["F"])))
     elif "refill" in data:
-        V, F = refill(data["V"], data["F"], data["mask"], int(data["refill"][0]))
+        result = dict(zip("VF", refill(data["V"], data["F"], data["mask"], int(data["refill"][0]))))
     else:
         rings, target_length, max_distance, iterations = data["params"]
-        V, F = remesh(data["V"], data["F"], data["mask"], int(rings), float(target_length), float(max_distance), int(iterations))
+        result = dict(zip("VF", remesh(data["V"], data["F"], data["mask"], int(rings), float(target_length), float(max_distance), int(iterations))))
     buf = io.BytesIO()
-    np.savez(buf, V=V, F=F)
+    np.savez(buf, **result)
     sys.stdout.buffer.write(buf.getvalue())
     sys.stdout.buffer.flush()
 

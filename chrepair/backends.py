@@ -342,14 +342,66 @@ def drop_sliver_shells(manifold, relative=1e-5):
     return manifold3d.Manifold.compose(keep), len(parts) - len(keep)
 
 
-def self_intersecting_mask(V, F):
-    """Which faces intersect another face (MeshLab's per-face self-intersection test), ``(m,) bool``."""
+#: 17 faces of the ogre's scan with its holes capped: faces 11 and 16 lie side by side in one plane, and
+#: MeshLab's crossing test flags none of them unless the process has run out of face flag bits
+#: (:func:`crossing_test_is_fresh`)
+CANARY_V = np.array([
+    [0.5116999745368958, 25.65999984741211, 1.503999948501587], [0.5152142704676939, 25.630155005263475, 1.4787271687515307],
+    [0.526199996471405, 25.65999984741211, 1.625], [0.5448826720410482, 25.616269756349794, 1.5229847611646947],
+    [0.5476999878883362, 25.639999389648438, 1.6510000228881836], [0.5482043850498675, 25.614782237188912, 1.5282715305027026],
+    [0.5615589257355246, 25.610000610351562, 1.5475665588148757], [0.5979999899864197, 25.65999984741211, 1.5440000295639038],
+    [0.6033999919891357, 25.639999389648438, 1.5379999876022339], [0.6046645071699505, 25.639999389648438, 1.5355714452076528],
+    [0.6082000136375427, 25.65999984741211, 1.524999976158142], [0.6116161599631332, 25.653366389283903, 1.5196933203608203],
+    [0.6165000200271606, 25.690000534057617, 1.4639999866485596], [0.6166816315370325, 25.659730842498494, 1.5136421018281556],
+    [0.6202991261289302, 25.66487863296124, 1.5093882462458637]])
+CANARY_F = np.array([[14, 13, 10], [11, 10, 13], [11, 9, 10], [10, 9, 8], [10, 8, 7], [1, 5, 3], [1, 0, 4], [1, 4, 5], [5, 4, 6],
+                     [0, 2, 4], [1, 3, 12], [3, 5, 13], [5, 6, 13], [3, 13, 12], [11, 13, 6], [12, 13, 14], [11, 6, 9]])
+
+
+def _meshlab_crossing_mask(V, F):
     ms = to_pymeshlab(V, F)
     ms.compute_selection_by_self_intersections_per_face()
     mask = np.asarray(ms.current_mesh().face_selection_array(), bool)
     if mask.shape != (len(F),):
         raise RuntimeError("pymeshlab changed the face count while testing self-intersections")
     return mask
+
+
+def crossing_test_is_fresh():
+    """Whether MeshLab's crossing test in this process answers as in a fresh one.
+
+    A MeshLab filter that needs a scratch bit on the faces takes one from a
+    counter the whole process shares; MeshLab's hole closing and coherent
+    orientation keep theirs.  Once the counter has run past the last bit,
+    the crossing test tests each pair of faces both ways round and takes
+    faces side by side in one plane for crossings.  chrepair runs those
+    filters in MeshLab's own process (:func:`meshlab_repair_manifold`); a
+    program that runs them itself before calling chrepair spends the bits.
+    The test: :data:`CANARY_V`, :data:`CANARY_F`, in which a fresh process
+    flags no face.
+    """
+    return not _meshlab_crossing_mask(CANARY_V, CANARY_F).any()
+
+
+def self_intersecting_mask(V, F):
+    """Which faces intersect another face (MeshLab's per-face self-intersection test), ``(m,) bool``.
+
+    The answer of a fresh MeshLab process: when this process's MeshLab has
+    run out of face flag bits (:func:`crossing_test_is_fresh`), the test runs
+    in MeshLab's own process.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> a = trimesh.creation.box()
+    >>> b = trimesh.creation.box()
+    >>> _ = b.apply_translation([0.5, 0.5, 0.5])
+    >>> int(self_intersecting_mask(*_mesh.concatenate([(a.vertices, a.faces), (b.vertices, b.faces)])).sum()) > 0
+    True
+    """
+    if crossing_test_is_fresh():
+        return _meshlab_crossing_mask(V, F)
+    return _in_meshlab_process("self-intersection test", V, F, np.zeros(len(F), bool), returns=("mask",), crossing=np.array([1], np.int64))[0]
 
 
 def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
@@ -463,7 +515,7 @@ class OutOfProcessorTime(RuntimeError):
 WALL_CLOCK_FACTOR = 10.0
 
 
-def _in_meshlab_process(what, V, F, mask, cpu_seconds=None, **params):
+def _in_meshlab_process(what, V, F, mask, cpu_seconds=None, returns=("V", "F"), **params):
     import io
     import signal
     import subprocess
@@ -482,7 +534,7 @@ def _in_meshlab_process(what, V, F, mask, cpu_seconds=None, **params):
     if proc.returncode != 0:
         raise MeshLabError(what, proc.returncode, proc.stderr.decode(errors="replace"))
     out = np.load(io.BytesIO(proc.stdout))
-    return out["V"], out["F"]
+    return tuple(out[name] for name in returns)
 
 
 

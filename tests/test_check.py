@@ -73,34 +73,42 @@ def test_edge_table_pairs_faces_across_shared_edges():
     assert idx.tolist() == [0, 2] and labels[0] != labels[1]
 
 
-#: 17 faces of the ogre's scan with its holes capped (the completion benchmark's cut-10): faces 11 and
-#: 16 lie in one plane side by side, touching nowhere; MeshLab's test, run in a fresh process, says no
-#: face crosses another
-_SIDE_BY_SIDE_V = np.array([
-    [0.5116999745368958, 25.65999984741211, 1.503999948501587], [0.5152142704676939, 25.630155005263475, 1.4787271687515307],
-    [0.526199996471405, 25.65999984741211, 1.625], [0.5448826720410482, 25.616269756349794, 1.5229847611646947],
-    [0.5476999878883362, 25.639999389648438, 1.6510000228881836], [0.5482043850498675, 25.614782237188912, 1.5282715305027026],
-    [0.5615589257355246, 25.610000610351562, 1.5475665588148757], [0.5979999899864197, 25.65999984741211, 1.5440000295639038],
-    [0.6033999919891357, 25.639999389648438, 1.5379999876022339], [0.6046645071699505, 25.639999389648438, 1.5355714452076528],
-    [0.6082000136375427, 25.65999984741211, 1.524999976158142], [0.6116161599631332, 25.653366389283903, 1.5196933203608203],
-    [0.6165000200271606, 25.690000534057617, 1.4639999866485596], [0.6166816315370325, 25.659730842498494, 1.5136421018281556],
-    [0.6202991261289302, 25.66487863296124, 1.5093882462458637]])
-_SIDE_BY_SIDE_F = np.array([[14, 13, 10], [11, 10, 13], [11, 9, 10], [10, 9, 8], [10, 8, 7], [1, 5, 3], [1, 0, 4], [1, 4, 5], [5, 4, 6],
-                            [0, 2, 4], [1, 3, 12], [3, 5, 13], [5, 6, 13], [3, 13, 12], [11, 13, 6], [12, 13, 14], [11, 6, 9]])
-
-
-def test_meshlabs_crossing_test_gives_a_fresh_processs_answer_however_many_repairs_ran_before():
+def test_chrepairs_repairs_leave_meshlabs_crossing_test_as_in_a_fresh_process():
     # MeshLab's hole closing and coherent orientation each take a face flag bit from a counter of the
     # whole process and keep it; run here, two of chrepair's repairs used the counter up, and the
-    # crossing test then took these two faces side by side for a crossing (the ogre's cut-10 merged
-    # with 19 more crossing faces in a benchmark's process than alone, and mirrored about another plane)
+    # crossing test then took two faces side by side for a crossing (the ogre's cut-10 merged with
+    # 19 more crossing faces in a benchmark's process than alone, and mirrored about another plane)
     import trimesh
 
     from chrepair import backends
 
-    assert not backends.self_intersecting_mask(_SIDE_BY_SIDE_V, _SIDE_BY_SIDE_F).any()
+    assert backends.crossing_test_is_fresh()
     sphere = trimesh.creation.icosphere(subdivisions=2)
     for _ in range(6):
         V, F = backends.meshlab_repair_manifold(sphere.vertices, sphere.faces[4:])  # a hole closed, the faces oriented
         assert len(M.open_half_edges(F)) == 0 and M.signed_volume(V, F) > 0
-    assert not backends.self_intersecting_mask(_SIDE_BY_SIDE_V, _SIDE_BY_SIDE_F).any()
+    assert backends.crossing_test_is_fresh()
+
+
+def test_a_process_whose_meshlab_spent_its_flag_bits_still_gets_a_fresh_processs_crossing_test():
+    # a program that ran MeshLab's hole closing itself before calling chrepair (in a process of its own here,
+    # so that this one keeps its bits): the test then runs in MeshLab's own process, with the same answer
+    import subprocess
+    import sys
+
+    code = """
+import numpy as np, trimesh
+from chrepair import backends, mesh as M
+a, b = trimesh.creation.box(), trimesh.creation.box()
+b.apply_translation([0.5, 0.5, 0.5])
+V, F = M.concatenate([(a.vertices, a.faces), (b.vertices, b.faces)])
+fresh = backends.self_intersecting_mask(V, F)
+for _ in range(6):
+    backends.to_pymeshlab(a.vertices, a.faces[2:]).meshing_close_holes()
+assert not backends.crossing_test_is_fresh()
+assert not backends.self_intersecting_mask(backends.CANARY_V, backends.CANARY_F).any()
+assert fresh.sum() > 0 and np.array_equal(backends.self_intersecting_mask(V, F), fresh)
+print("ok")
+"""
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr[-2000:]
