@@ -4,7 +4,9 @@ Run from the repository root:
 
 - ``python -m benchmarks.detect`` -- detection under missing surface;
 - ``python -m benchmarks.complete`` -- completion against baselines, and
-  the repair's speed.
+  the repair's speed;
+- ``python -m benchmarks.compare`` -- two runs of ``complete`` or ``refusal``,
+  row by row.
 
 ``docs/benchmarks.md`` holds their output with the machine it ran on.
 """
