@@ -1,8 +1,9 @@
 """Which of chrepair's MeshLab filters leave MeshLab's self-intersection test changed in the process (2026-12-24).
 
 For each filter, a fresh process runs it up to 8 times on a small sphere with a hole, and after each
-run tests the 17 faces of the ogre's capped scan that `tests/test_check.py` holds (two faces side by
-side in one plane; a fresh process finds no crossing).  The last two rows: the repairs towards a
+run tests, with MeshLab's crossing test in that process (``backends._meshlab_crossing_mask``), the 17
+faces of the ogre's capped scan in ``backends.CANARY_V``, ``CANARY_F`` (two faces side by side in one
+plane; a fresh process finds no crossing).  The last two rows: the repairs towards a
 2-manifold as they ran before (their five filters in this process) and as they run now
 (``backends.meshlab_repair_manifold``, in MeshLab's own process).
 
@@ -12,9 +13,8 @@ import subprocess
 import sys
 
 CHILD = r'''
-import importlib.util, sys, numpy as np, trimesh, pymeshlab
+import sys, numpy as np, trimesh, pymeshlab
 from chrepair import backends
-spec = importlib.util.spec_from_file_location("t", "tests/test_check.py"); t = importlib.util.module_from_spec(spec); spec.loader.exec_module(t)
 s = trimesh.creation.icosphere(subdivisions=2)
 what, counts = sys.argv[1], []
 for _ in range(8):
@@ -33,7 +33,7 @@ for _ in range(8):
         ms.meshing_repair_non_manifold_vertices(vertdispratio=0); ms.meshing_close_holes(maxholesize=100000, selfintersection=False)
         ms.meshing_re_orient_faces_coherently()
     elif what == "repair towards a 2-manifold (now)": backends.meshlab_repair_manifold(s.vertices, s.faces[5:])
-    counts.append(int(backends.self_intersecting_mask(t._SIDE_BY_SIDE_V, t._SIDE_BY_SIDE_F).sum()))
+    counts.append(int(backends._meshlab_crossing_mask(backends.CANARY_V, backends.CANARY_F).sum()))
 print(" ".join(map(str, counts)))
 '''
 print("| filter run in this process | faces the crossing test flags after run 1, 2, ... 8 (fresh: 0) |")
