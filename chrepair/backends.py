@@ -263,10 +263,11 @@ def manifold_union(parts):
 
 
 def meshlab_errors():
-    """The exception types MeshLab's filters raise in this process (pymeshlab's own), for a caller that falls back on them with the reason."""
+    """The exception types MeshLab's filters raise, in this process (pymeshlab's own) or in MeshLab's own
+    process (:class:`MeshLabError`), for a caller that falls back on them with the reason."""
     import pymeshlab
 
-    return (pymeshlab.PyMeshLabException,)
+    return (pymeshlab.PyMeshLabException, MeshLabError)
 
 
 def replaced_in_balls(V, F, V2, F2, centres, radii, overlap, source="<array>"):

@@ -1003,7 +1003,10 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
         V, F = _mesh.clean(V, F, "<poisson>")
     repaired = False
     if not is_watertight_manifold(V, F):
-        V, F = _backends.meshlab_repair_manifold(V, F)
+        try:
+            V, F = _backends.meshlab_repair_manifold(V, F)
+        except _backends.meshlab_errors() as exc:
+            raise MergeError(f"Poisson reconstruction is not closed and 2-manifold, and MeshLab's repair of it failed: {exc}") from exc
         repaired = True
         if not is_watertight_manifold(V, F):
             raise MergeError("Poisson reconstruction is not closed and 2-manifold, and MeshLab's repair did not fix it (manifold3d rejected it)")

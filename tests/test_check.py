@@ -88,6 +88,8 @@ def test_chrepairs_repairs_leave_meshlabs_crossing_test_as_in_a_fresh_process():
         V, F = backends.meshlab_repair_manifold(sphere.vertices, sphere.faces[4:])  # a hole closed, the faces oriented
         assert len(M.open_half_edges(F)) == 0 and M.signed_volume(V, F) > 0
     assert backends.crossing_test_is_fresh()
+    # a filter failing in MeshLab's process is one of the errors the merge's callers fall back on with the reason
+    assert backends.MeshLabError in backends.meshlab_errors()
 
 
 def test_a_process_whose_meshlab_spent_its_flag_bits_still_gets_a_fresh_processs_crossing_test():
