@@ -360,9 +360,10 @@ CANARY_F = np.array([[14, 13, 10], [11, 10, 13], [11, 9, 10], [10, 9, 8], [10, 8
 
 
 def _meshlab_crossing_mask(V, F):
-    ms = to_pymeshlab(V, F)
-    ms.compute_selection_by_self_intersections_per_face()
-    mask = np.asarray(ms.current_mesh().face_selection_array(), bool)
+    """MeshLab's crossing test in this process: the filter MeshLab's own process runs (:func:`chrepair._remesh_process.crossing_mask`)."""
+    from ._remesh_process import crossing_mask
+
+    mask = crossing_mask(V, F)
     if mask.shape != (len(F),):
         raise RuntimeError("pymeshlab changed the face count while testing self-intersections")
     return mask
