@@ -428,6 +428,19 @@ def _vertex_is_manifold(F, v):
     return len(set(M._fans(np.asarray(F), v).values())) == 1
 
 
+def _icosphere_fan():
+    """An icosphere (3 subdivisions), a vertex ``v`` of six faces, those faces (``fan``) and the same in order about it (each shares an edge at it with the next)."""
+    sphere = trimesh.creation.icosphere(subdivisions=3)
+    V, F = sphere.vertices, sphere.faces
+    v = int(np.flatnonzero(np.bincount(F.ravel()) == 6)[0])
+    fan = np.flatnonzero((F == v).any(axis=1))
+    order = [int(fan[0])]
+    while len(order) < len(fan):
+        last = set(F[order[-1]].tolist())
+        order.append(next(int(f) for f in fan if f not in order and len(last & set(F[f].tolist())) == 2 and (len(order) < 2 or f != order[-2])))
+    return V, F, v, fan, order
+
+
 def test_two_holes_touching_at_a_vertex_are_capped_through_it_and_the_sphere_comes_back_face_for_face():
     # a ground truth: two faces of one vertex's fan deleted, not neighbours, leave two triangular holes that touch at
     # that vertex; capping each rim through it gives back the two faces, where trimming the rims lost the vertex's fan
@@ -435,15 +448,7 @@ def test_two_holes_touching_at_a_vertex_are_capped_through_it_and_the_sphere_com
     from chrepair import mesh as M
     from chrepair.merge import holes_closed
 
-    sphere = trimesh.creation.icosphere(subdivisions=3)
-    V, F = sphere.vertices, sphere.faces
-    v = int(np.flatnonzero(np.bincount(F.ravel()) == 6)[0])
-    fan = np.flatnonzero((F == v).any(axis=1))
-    # the fan's faces in order about v: each shares an edge at v with the next
-    order = [int(fan[0])]
-    while len(order) < len(fan):
-        last = set(F[order[-1]].tolist())
-        order.append(next(int(f) for f in fan if f not in order and len(last & set(F[f].tolist())) == 2 and (len(order) < 2 or f != order[-2])))
+    V, F, v, fan, order = _icosphere_fan()
     deleted = [order[0], order[3]]  # opposite sides of the fan
     Fh = np.delete(F, deleted, axis=0)
     assert M.boundary_loops(Fh) is None
@@ -467,14 +472,7 @@ def test_a_hole_whose_rim_touches_itself_at_a_vertex_is_capped_through_it():
     from chrepair import mesh as M
     from chrepair.merge import holes_closed
 
-    sphere = trimesh.creation.icosphere(subdivisions=3)
-    V, F = sphere.vertices, sphere.faces
-    v = int(np.flatnonzero(np.bincount(F.ravel()) == 6)[0])
-    fan = np.flatnonzero((F == v).any(axis=1))
-    order = [int(fan[0])]
-    while len(order) < len(fan):
-        last = set(F[order[-1]].tolist())
-        order.append(next(int(f) for f in fan if f not in order and len(last & set(F[f].tolist())) == 2 and (len(order) < 2 or f != order[-2])))
+    V, F, v, fan, order = _icosphere_fan()
     neighbours = {}
     for a, b in M.EdgeTable(F).face_pairs_and_edges()[0]:
         neighbours.setdefault(int(a), []).append(int(b))

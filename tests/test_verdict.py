@@ -230,6 +230,18 @@ def test_a_broken_half_whose_lost_limbs_mirror_image_floats_in_the_air_is_repair
     assert report.verdict["verdict"] == "repaired" and report.verdict["reasons"] == [] and report.verdict["printable"]
 
 
+def _fragment_set_folder(mesh_path, reference_planes, tmp_path, name, seed):
+    """The mesh ``(V, F)``, its reference plane, the refusal benchmark's fragment set ``seed`` of it (:func:`chrepair.damage.fragment_set`) and a folder of its pieces."""
+    V, F = load_mesh(mesh_path(name))
+    ref = reference_planes[name]
+    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=seed)
+    folder = tmp_path / f"{Path(name).stem}-fragments-{seed}"
+    folder.mkdir()
+    for k, (Vp, Fp) in enumerate(kept):
+        trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
+    return V, F, ref, kept, folder
+
+
 def test_an_approximate_symmetrys_mirror_image_that_dips_under_the_surface_only_shallowly_is_repaired(mesh_path, reference_planes, tmp_path):
     # rocker-arm's first fragment set of the refusal benchmark: the part is only approximately symmetric,
     # its plane scores 0.655 (under min_score) and 1.3 % of its mirror image lies more than 2 % of the
@@ -238,13 +250,7 @@ def test_an_approximate_symmetrys_mirror_image_that_dips_under_the_surface_only_
     # objects in the band: 0.8-6.8 % that deep; docs/repair.md §7)
     from chrepair.planes import plane_errors
 
-    V, F = load_mesh(mesh_path("rocker-arm.obj"))
-    ref = reference_planes["rocker-arm.obj"]
-    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=0)
-    folder = tmp_path / "rocker-arm-fragments"
-    folder.mkdir()
-    for k, (Vp, Fp) in enumerate(kept):
-        trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
+    V, F, ref, kept, folder = _fragment_set_folder(mesh_path, reference_planes, tmp_path, "rocker-arm.obj", 0)
     report = repair([folder], tmp_path / "out")
     plane, th = report.planes[0], Thresholds()
     assert plane_errors(plane["normal"], plane["offset"], ref["normal"], ref["offset"], V)[0] < 2.0   # measured 0.9
@@ -301,13 +307,7 @@ def test_a_loose_pieces_mirror_twin_is_added_and_the_replica_repaired(mesh_path,
     # image brings the other ear back, detached as the first one is (docs/repair.md section 7)
     from chrepair.backends import closest_on_surface
 
-    V, F = load_mesh(mesh_path("cheburashka.obj"))
-    ref = reference_planes["cheburashka.obj"]
-    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=3)
-    folder = tmp_path / "pieces"
-    folder.mkdir()
-    for k, (Vp, Fp) in enumerate(kept):
-        trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
+    V, F, ref, kept, folder = _fragment_set_folder(mesh_path, reference_planes, tmp_path, "cheburashka.obj", 3)
     report = repair([folder], tmp_path / "out")
     assert report.verdict["verdict"] == "repaired" and report.verdict["reasons"] == []
     assert report.union["mirror_twins"] == 1 and any("mirror twins of loose pieces" in w for w in report.warnings)
