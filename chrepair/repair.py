@@ -276,8 +276,13 @@ def _smoothing_warnings(merged, diag_mm):
 
 
 def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0), breaks=None, params=None):
-    """The planes to mirror across, the refusal reasons their evidence gives, the best plane's rival, and the
-    axis of revolution the detector found (``{"direction", "point"}``, or None).
+    """The planes to mirror across, the refusal reasons their evidence gives, the best plane's rival, the
+    axis of revolution the detector found (``{"direction", "point"}``, or None), and a warning for each
+    plane left out.
+
+    Of several planes asked for (``options.planes`` ``"all"`` or a number), each is judged by the plane
+    rules on its own; those that fail are left out (the warnings say why) and the others are mirrored
+    across. When none passes, their reasons refuse the repair.
 
     A plane given by hand is measured like a detected one (its mirror score
     and overlap on the data), so the same rules decide whether the data
@@ -304,23 +309,29 @@ def _choose_planes(V, F, options, timings, invented=None, origin=(0.0, 0.0, 0.0)
                           buried_share=evidence["buried_share"], deep_buried_share=evidence["deep_buried_share"],
                           break_agreement=evidence["break_agreement"],
                           checked_agreement=evidence["checked_agreement"], score=evidence["score"], source="given")
-        return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None, None
+        return [p], plane_reasons(evidence, options.thresholds, hand_given=True), None, None, []
     rule = "all" if options.planes in ("all",) or isinstance(options.planes, int) else "best"
     t0 = time.perf_counter()
     result = detect_symmetry(V, F, rule=rule, params=params or DetectorParams(), invented=invented, breaks=breaks)
     timings["detect"] = time.perf_counter() - t0
     if not result.planes:
-        return [], [Reason("no-symmetry", f"no symmetry found: {result.reason}")], None, None
+        return [], [Reason("no-symmetry", f"no symmetry found: {result.reason}")], None, None, []
     planes = result.planes
     if isinstance(options.planes, int):
         planes = planes[: max(1, options.planes)]
-    reasons = []
-    for p in planes:
-        reasons += plane_reasons(_evidence(p), options.thresholds)
+    judged = [(p, plane_reasons(_evidence(p), options.thresholds, name=f"plane {k}" if k else "the best plane")) for k, p in enumerate(planes)]
+    left_out = []
+    if len(planes) > 1 and any(not r for _, r in judged):
+        # of several planes asked for, the ones the data does not support are not mirrored across; the others are
+        left_out = [f"{r[0].message}; it is left out and the repair mirrors across the other planes "
+                    f"(its normal ({', '.join(f'{c:.4f}' for c in p.normal)}), offset {p.offset:.6g})" for p, r in judged if r]
+        judged = [(p, r) for p, r in judged if not r]
+        planes = [p for p, _ in judged]
+    reasons = [reason for _, r in judged for reason in r]
     rival = result.stats.get("rival")
     if rule == "best":  # with several planes asked for, a second symmetry is no rival
         reasons += rival_reasons(planes[0].score, rival, options.thresholds, planes[0].break_agreement)
-    return planes, reasons, rival, result.stats.get("revolution_axis")
+    return planes, reasons, rival, result.stats.get("revolution_axis"), left_out
 
 
 def _evidence(plane):
@@ -380,7 +391,8 @@ def _detection(run, inputs, options, params=None):
     not_data = None if merged.skipped else replaceable if len(fragments) > 1 else invented
     _, face_areas = _mesh.face_normals_and_areas(O_V, O_F)
     run.report.merge["left_out_of_detection"] = 0.0 if not_data is None else float(face_areas[not_data].sum() / face_areas.sum())
-    planes, reasons, run.report.rival, axis = _choose_planes(O_V, O_F, options, run.timings, not_data, origin, replaceable, params)
+    planes, reasons, run.report.rival, axis, left_out = _choose_planes(O_V, O_F, options, run.timings, not_data, origin, replaceable, params)
+    run.input_warnings += left_out
     if axis is not None and any(r.rule == "ambiguous-plane" for r in reasons):
         run.report.revolution, reasons = _revolution_hint(O_V, O_F, replaceable, axis, origin, reasons, (planes[0].normal, planes[0].offset))
     stop_helper()  # a repair detects once: the idle helper's memory goes back before the union and the check

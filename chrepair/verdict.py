@@ -207,7 +207,7 @@ def _self_overlap(V, F, normal, offset, distance):
     return float(A[d <= distance].sum() / max(A.sum(), 1e-300))
 
 
-def plane_reasons(evidence, thresholds, hand_given=False):
+def plane_reasons(evidence, thresholds, hand_given=False, name="the best plane"):
     """Reasons to refuse a plane whose mirror agreement is too weak to trust.
 
     Parameters
@@ -219,6 +219,8 @@ def plane_reasons(evidence, thresholds, hand_given=False):
         (:func:`chrepair.symmetry.plane_evidence`).
     hand_given : bool
         The plane came from ``--plane``: the message says the data contradicts it.
+    name : str
+        What the messages call the plane (one of several asked for: "plane 2").
 
     Example
     -------
@@ -235,7 +237,7 @@ def plane_reasons(evidence, thresholds, hand_given=False):
       break nor out in the air only 60% lies on the surface (a score from 0.5 passes with at least 85% and at most 0.5% buried)"]
     """
     rule = "plane-contradicted" if hand_given else "weak-mirror-agreement"
-    what = "the plane given by hand is contradicted by the data" if hand_given else "the best plane's mirror agreement is too weak to trust"
+    what = "the plane given by hand is contradicted by the data" if hand_given else f"{name}'s mirror agreement is too weak to trust"
     reasons = []
     score, buried = evidence["score"], evidence.get("buried_share", float("nan"))
     deep = evidence.get("deep_buried_share", float("nan"))

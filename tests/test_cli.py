@@ -49,6 +49,14 @@ def test_detect_finds_the_plane_the_repair_would_use_on_a_cut_scan(mesh_path, re
     assert angle < 2.0 and offset < 0.005
     assert data["verdict"] == "trusted" and data["rival"]["set_aside_by_breaks"] and data["rival"]["angle"] > 80
     assert "set aside because the breaks explain" in proc.stderr
+    # every plane asked for, as `repair --planes all` asks: the breaks set the 87 deg plane aside there too, and a
+    # third plane the data does not support (0.462) is left out, with a warning, instead of refusing the right one
+    proc = _run("detect", path, "--all", "--json", out)
+    assert proc.returncode == EXIT_OK, proc.stdout + proc.stderr
+    data = json.loads(out.read_text())
+    assert [round(q["score"], 3) for q in data["planes"]] == [round(p["score"], 3)] and data["rival"]["set_aside_by_breaks"]
+    (left_out,) = [w for w in data["warnings"] if "it is left out" in w]
+    assert left_out.startswith("plane 1's mirror agreement is too weak to trust: mirror score 0.4")
 
 
 def test_detect_refuses_what_the_repair_would_refuse_and_measures_a_hand_plane(mesh_path, tmp_path):

@@ -165,7 +165,9 @@ def _break_tie(found, scorer, surface, break_surface, rule, stats):
     body of revolution's axis, or a partial symmetry of what is left) can
     score as well as the true one, whose overlap the missing part caps.
     The true plane's unmatched mirror image lands beyond the breaks; the
-    wrong one's runs past real surface.
+    wrong one's runs past real surface.  With every plane asked for
+    (``rule="all"``), the plane set aside leaves the list and the others
+    follow the one chosen.
     """
     for f in found:
         f["break_agreement"], f["checked_agreement"] = scorer.break_agreements(f["n"], f["d"], surface, break_surface)
@@ -174,7 +176,7 @@ def _break_tie(found, scorer, surface, break_surface, rule, stats):
         return found
     rival_agreement, rival_checked = scorer.break_agreements(rival["n"], rival["d"], surface, break_surface)
     best["rival"] = dict(best["rival"], break_agreement=rival_agreement)
-    if rule != "best" or rival["score"] < best["score"] - BREAK_TIE_SCORE or rival_agreement < best["break_agreement"] + BREAK_TIE_MARGIN:
+    if rival["score"] < best["score"] - BREAK_TIE_SCORE or rival_agreement < best["break_agreement"] + BREAK_TIE_MARGIN:
         return found
     buried, deep_buried = scorer.buried(rival["n"], rival["d"], surface)
     chosen = dict(rival, break_agreement=rival_agreement, checked_agreement=rival_checked, buried=buried, deep_buried=deep_buried)
@@ -182,7 +184,7 @@ def _break_tie(found, scorer, surface, break_surface, rule, stats):
                        "set_aside_by_breaks": True}
     stats["break_tie"] = {"score": float(best["score"]), "break_agreement": best["break_agreement"],
                           "chosen_score": float(rival["score"]), "chosen_break_agreement": rival_agreement, "angle": float(best["rival"]["angle"])}
-    return [chosen]
+    return [chosen] + ([f for f in found[1:] if f is not rival] if rule == "all" else [])
 
 
 def _checked_mask(mask, F, name="invented"):
