@@ -64,7 +64,8 @@ class RepairOptions:
     Attributes
     ----------
     planes : str or int
-        ``"best"``, ``"all"`` or the number of heaviest planes to use.
+        ``"best"``, ``"all"`` or the number of heaviest planes to use (of
+        several, those the plane rules refuse are left out with a warning).
     plane : tuple of 4 floats, optional
         Use this plane ``(nx, ny, nz, d)`` instead of detecting one.
     depth : int, optional
