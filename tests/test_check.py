@@ -114,3 +114,54 @@ print("ok")
 """
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr[-2000:]
+
+
+def _orient(a, b, c, d):
+    """The sign of det[b - a, c - a, d - a], exactly (coordinates as Fractions)."""
+    u, v, w = ([q[i] - a[i] for i in range(3)] for q in (b, c, d))
+    det = u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])
+    return (det > 0) - (det < 0)
+
+
+def _triangles_cross(T, U):
+    """Whether an edge of either triangle meets the other, in exact arithmetic (None: an edge in the other's plane)."""
+    seen = []
+    for X, Y in ((T, U), (U, T)):
+        for i in range(3):
+            p, q = X[i], X[(i + 1) % 3]
+            s1, s2 = _orient(*Y, p), _orient(*Y, q)
+            if s1 == s2 == 0:
+                seen.append(None)
+            elif s1 == s2:
+                seen.append(False)
+            else:
+                t = [_orient(p, q, Y[j], Y[(j + 1) % 3]) for j in range(3)]
+                seen.append(all(x >= 0 for x in t) or all(x <= 0 for x in t))
+    return True if True in seen else None if None in seen else False
+
+
+def test_meshlabs_crossing_test_agrees_with_exact_arithmetic_on_the_samples_replica(sample_run):
+    # open3d's test (double precision, with a tolerance) flags face pairs of the replica that MeshLab's
+    # passes; decided exactly, none of them crosses (the same on the armadillo's and max-planck's
+    # fragment replicas: docs/benchmarks.md, "Which crossing test is right")
+    from fractions import Fraction
+
+    import open3d as o3d
+    import trimesh
+
+    from chrepair import backends
+    from chrepair.io import load_mesh
+
+    out, _ = sample_run
+    V, F = M.weld(*load_mesh(out / "replica.stl"))
+    pairs = np.asarray(o3d.geometry.TriangleMesh(o3d.utility.Vector3dVector(V), o3d.utility.Vector3iVector(F)).get_self_intersecting_triangles())
+    exact = lambda f: [[Fraction(float(x)) for x in V[k]] for k in F[f]]  # noqa: E731
+    assert len(pairs) > 0   # measured 6: near misses the tolerance takes for crossings
+    assert [_triangles_cross(exact(a), exact(b)) for a, b in pairs] == [False] * len(pairs)
+    assert not backends.self_intersecting_mask(V, F).any()
+    # the exact test itself: two boxes through each other cross at every pair open3d names
+    box = trimesh.creation.box()
+    Vb, Fb = M.concatenate([(box.vertices, box.faces), (box.vertices + [0.5, 0.3, 0.2], box.faces)])
+    pairs = np.asarray(o3d.geometry.TriangleMesh(o3d.utility.Vector3dVector(Vb), o3d.utility.Vector3iVector(Fb)).get_self_intersecting_triangles())
+    exact = lambda f: [[Fraction(float(x)) for x in Vb[k]] for k in Fb[f]]  # noqa: E731
+    assert len(pairs) > 10 and all(_triangles_cross(exact(a), exact(b)) is True for a, b in pairs)
