@@ -403,7 +403,7 @@ def self_intersecting_mask(V, F):
     """
     if crossing_test_is_fresh():
         return _meshlab_crossing_mask(V, F)
-    return _in_meshlab_process("self-intersection test", V, F, np.zeros(len(F), bool), returns=("mask",), crossing=np.array([1], np.int64))[0]
+    return _in_meshlab_process("self-intersection test", V, F, returns=("mask",), crossing=np.array([1], np.int64))[0]
 
 
 def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
@@ -517,7 +517,7 @@ class OutOfProcessorTime(RuntimeError):
 WALL_CLOCK_FACTOR = 10.0
 
 
-def _in_meshlab_process(what, V, F, mask, cpu_seconds=None, returns=("V", "F"), **params):
+def _in_meshlab_process(what, V, F, mask=None, cpu_seconds=None, returns=("V", "F"), **params):
     import io
     import signal
     import subprocess
@@ -525,7 +525,8 @@ def _in_meshlab_process(what, V, F, mask, cpu_seconds=None, returns=("V", "F"), 
 
     buf = io.BytesIO()
     limit = {} if cpu_seconds is None else {"cpu_seconds": np.array([float(cpu_seconds)])}
-    np.savez(buf, V=np.asarray(V, np.float64), F=np.asarray(F, np.int64), mask=np.asarray(mask, bool), **limit, **params)
+    selection = {} if mask is None else {"mask": np.asarray(mask, bool)}
+    np.savez(buf, V=np.asarray(V, np.float64), F=np.asarray(F, np.int64), **selection, **limit, **params)
     wall = None if cpu_seconds is None else WALL_CLOCK_FACTOR * float(cpu_seconds) + 60.0
     try:
         proc = subprocess.run([sys.executable, "-m", "chrepair._remesh_process"], input=buf.getvalue(), capture_output=True, timeout=wall)
@@ -537,8 +538,6 @@ def _in_meshlab_process(what, V, F, mask, cpu_seconds=None, returns=("V", "F"), 
         raise MeshLabError(what, proc.returncode, proc.stderr.decode(errors="replace"))
     out = np.load(io.BytesIO(proc.stdout))
     return tuple(out[name] for name in returns)
-
-
 
 
 def meshlab_repair_manifold(V, F):
@@ -562,7 +561,7 @@ def meshlab_repair_manifold(V, F):
         Check the result (e.g. :func:`to_manifold`): the repair is not guaranteed.
     """
     V, F = _mesh.clean(V, F)
-    V, F = _in_meshlab_process("repairs towards a 2-manifold", V, F, np.zeros(len(F), bool), repair=np.array([1], np.int64))
+    V, F = _in_meshlab_process("repairs towards a 2-manifold", V, F, repair=np.array([1], np.int64))
     V, F = _mesh.clean(V, F)
     if _mesh.signed_volume(V, F) < 0:
         F = _mesh.flip_winding(F)
