@@ -411,11 +411,10 @@ def _plane_warnings(planes, reasons, rival, th):
     """Warnings about a plane that passed: a rival set aside by the breaks, a score under ``min_score`` that passed by another rule."""
     warnings = []
     if rival and rival.get("set_aside_by_breaks"):
-        rv = rival
         warnings.append(
-            f"a plane {rv['angle']:.0f}° from the chosen one scores as well or better (mirror score {rv['score']:.3f} against {planes[0].score:.3f}); "
+            f"a plane {rival['angle']:.0f}° from the chosen one scores as well or better (mirror score {rival['score']:.3f} against {planes[0].score:.3f}); "
             f"it was set aside because the breaks explain what its mirror image misses far less: of its mirror image that does not land beyond a break, "
-            f"{rv['break_agreement']:.0%} lies on the surface, against {planes[0].break_agreement:.0%} for the chosen plane")
+            f"{rival['break_agreement']:.0%} lies on the surface, against {planes[0].break_agreement:.0%} for the chosen plane")
     passed_below = planes and planes[0].score < th.min_score and not any(r.rule in ("weak-mirror-agreement", "plane-contradicted") for r in reasons)
     if passed_below:  # the score alone would have refused it: say what the replica then is
         why = (f"its mirror image runs deeper than 3 % of the diagonal into the solid for only {planes[0].deep_buried_share:.1%} of the surface "
