@@ -262,6 +262,33 @@ def manifold_union(parts):
     return manifold3d.Manifold.batch_boolean(list(parts), manifold3d.OpType.Add)
 
 
+def united(pieces, source="<array>"):
+    """``(V, F)`` of the union of closed, 2-manifold, outward-wound meshes (manifold3d), as manifold3d returns it.
+
+    Pieces that touch without overlapping can leave pinched sheets along
+    where they touch, so the result may not be 2-manifold once welded by position.
+
+    Raises
+    ------
+    MeshError
+        When manifold3d rejects a piece or returns an invalid or empty solid.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> a, b = trimesh.creation.box(), trimesh.creation.box().apply_translation([0.5, 0.0, 0.0])
+    >>> V, F = united([(a.vertices, a.faces), (b.vertices, b.faces)])
+    >>> round(float(_mesh.signed_volume(V, F)), 6)
+    1.5
+    """
+    import manifold3d
+
+    result = manifold_union([to_manifold(V, F, source) for V, F in pieces])
+    if result.status() != manifold3d.Error.NoError or result.is_empty():
+        raise MeshError(source, f"uniting {len(pieces)} pieces: manifold3d returned {result.status().name}{' (empty)' if result.is_empty() else ''}")
+    return from_manifold(result)
+
+
 def meshlab_errors():
     """The exception types MeshLab's filters raise, in this process (pymeshlab's own) or in MeshLab's own
     process (:class:`MeshLabError`), for a caller that falls back on them with the reason."""
@@ -315,6 +342,52 @@ def replaced_in_balls(V, F, V2, F2, centres, radii, overlap, source="<array>"):
     result = manifold_union([solid - holes, filling ^ reach])
     if result.status() != manifold3d.Error.NoError or result.is_empty():
         raise MeshError(source, f"replacing {len(radii)} balls: manifold3d returned {result.status().name}{' (empty)' if result.is_empty() else ''}")
+    return from_manifold(result)
+
+
+def replaced_in_region(pieces, V2, F2, region, reach, source="<array>"):
+    """The union of the closed ``pieces`` with a region cut out and filled from the solid ``(V2, F2)`` there.
+
+    As :func:`replaced_in_balls`, for any region: the filling reaches over
+    ``reach`` (a solid holding ``region``) so that the two solids overlap
+    rather than meet on the region's boundary.
+
+    Parameters
+    ----------
+    pieces : list of ((n, 3) float, (m, 3) int)
+        Closed, 2-manifold, wound outwards; they may touch or overlap.
+    V2, F2 : (k, 3) float, (l, 3) int
+        Closed and 2-manifold.
+    region, reach : ((p, 3) float, (q, 3) int)
+        Closed, 2-manifold, wound outwards.
+
+    Returns
+    -------
+    V, F : arrays
+        manifold3d's result.
+
+    Raises
+    ------
+    MeshError
+        When manifold3d rejects an input or returns an invalid or empty solid.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> box, ball = trimesh.creation.box(), trimesh.creation.icosphere(3, radius=0.6)
+    >>> corner = trimesh.creation.box(bounds=[[0.2, 0.2, 0.2], [0.6, 0.6, 0.6]])
+    >>> reach = trimesh.creation.box(bounds=[[0.1, 0.1, 0.1], [0.7, 0.7, 0.7]])
+    >>> V, F = replaced_in_region([(box.vertices, box.faces)], ball.vertices, ball.faces, (corner.vertices, corner.faces), (reach.vertices, reach.faces))
+    >>> bool(float(_mesh.signed_volume(V, F)) < 1.0)  # the box's corner replaced by the ball's surface there
+    True
+    """
+    import manifold3d
+
+    solid = manifold_union([to_manifold(V, F, source) for V, F in pieces])
+    filling = to_manifold(V2, F2, source)
+    result, _ = drop_sliver_shells(manifold_union([solid - to_manifold(*region, source), filling ^ to_manifold(*reach, source)]))
+    if result.status() != manifold3d.Error.NoError or result.is_empty():
+        raise MeshError(source, f"replacing a region: manifold3d returned {result.status().name}{' (empty)' if result.is_empty() else ''}")
     return from_manifold(result)
 
 

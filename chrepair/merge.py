@@ -140,6 +140,12 @@ class MergeResult:
         caps over one open mesh's holes), known exactly; None when the merge
         does not know them face by face (Poisson's bridges are found by
         their distance to ``real_points``).
+    pieces : list of (V, F) or None
+        The fragments as closed, outward-wound meshes (scanner holes capped)
+        when Poisson's surface stands for them although every one is closed:
+        their union pinches where they touch, or leaves gaps.  Once the
+        replica is built on Poisson's surface, their own surface is put back
+        where the two agree (:mod:`chrepair.resurface`).  None otherwise.
     """
 
     V: np.ndarray
@@ -150,6 +156,7 @@ class MergeResult:
     real_surface: object = None
     on_break: object = None
     filled: object = None
+    pieces: object = None
 
     def __post_init__(self):
         if self.on_break is None:
@@ -1023,7 +1030,7 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
         **reoriented,
         **fill_failed,
     }
-    filled = None
+    filled = pieces = None
     if exact and not fill_failed:
         # pieces a scanner left holes in are capped first, so that they can be united as they are
         capped, caps, cap_info = fragments_holes_closed(fragments)
@@ -1038,6 +1045,8 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
                 if cap_info:
                     info.update(cap_info)
                     filled = faces_on_caps(V, F, capped, caps)
+            elif len(capped) > 1 and all(f.is_mesh and is_watertight_manifold(f.V, f.F) for f in capped):
+                pieces = [(f.V, _mesh.wound_outwards(f.V, f.F)) for f in capped]
     if not info.get("exact") and not depth_given and depth > DEFAULT_DEPTH:
         V, F, info["decimated"] = _as_dense_as_default(V, F, depth)
     if not info.get("exact"):
@@ -1046,5 +1055,5 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
         info["input_surface_moved"] = {"share": float((moved > SMOOTHED_DISTANCE * diag).mean()),
                                        "p99": float(np.percentile(moved, 99) / diag), "max": float(moved.max() / diag)}
     every_mesh = all(f.is_mesh for f in fragments)
-    return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None, on_break, filled)
+    return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None, on_break, filled, pieces)
 

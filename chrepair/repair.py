@@ -22,6 +22,8 @@ from . import mesh as _mesh
 from ._json import jsonable
 from .align import align_reflection, apply_transform, fitness_beyond_breaks, reflect_mesh
 from .check import check_mesh, is_solid
+from .resurface import TOLERANCE as RESURFACE_TOLERANCE
+from .resurface import resurfaced
 from .seams import clean_seams
 from .io import load_inputs, local_origin, shifted, write_text_atomic
 from .merge import SMOOTHED_DISTANCE, merge
@@ -379,7 +381,8 @@ def _detection(run, inputs, options, params=None):
     run.input_warnings += [f"{count} faces of {Path(name).name} were wound against their neighbours and were turned "
                            "(as MeshLab's \"Re-Orient all faces coherently\") before the repair"
                            for name, count in merged.info.get("faces_reoriented", {}).items()]
-    run.input_warnings += _smoothing_warnings(merged, _mesh.bbox_diagonal(np.concatenate([f.V for f in fragments])) * scale)
+    run.smoothing_warnings = _smoothing_warnings(merged, _mesh.bbox_diagonal(np.concatenate([f.V for f in fragments])) * scale)
+    run.input_warnings += run.smoothing_warnings
     run.input_warnings += [f"the normals of {Path(name).name} point opposite ways between neighbouring points ({share:.0%} of the pairs): "
                            "their signs were made consistent (as MeshLab's or CloudCompare's normal orientation) before the repair"
                            for name, share in merged.info.get("normals_reoriented", {}).items()]
@@ -496,9 +499,25 @@ def repair(inputs, outdir, options=None, progress=None):
     additions = added_parts(O_V, O_F, V, F, [Rv for Rv, _ in reflections], options.tau * diag, options.thresholds.min_part_share)
     run.report.union["mirror_twins"] = additions.twins
     run.judge(additions.reasons())
+    put_back = None
+    if merged.pieces is not None:
+        t0 = time.perf_counter()
+        put_back, run.report.union["pieces_surface"] = resurfaced(V, F, merged.pieces, "the replica")
+        run.timings["union"] += time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    Vmm, F, check, seam_warnings = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
+    checked = _checked_replica(*(put_back or (V, F)), scale, diag, union_info, (O_V, O_F))
+    if put_back is not None and not checked[2].printable:
+        # the seams between the pieces' surface and the judged one did not come out printable: the judged replica, if it does
+        judged = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
+        if judged[2].printable:
+            faults = checked[2]
+            run.report.union["pieces_surface"]["reason"] = (
+                f"with it the replica is not printable ({faults.self_intersecting_faces} self-intersecting faces, "
+                f"{faults.open_edges} open and {faults.non_manifold_edges} non-manifold edges once written), without it the replica is")
+            checked, put_back = judged, None
+    run.input_warnings += _pieces_surface_warnings(run, merged, put_back is not None)
+    Vmm, F, check, seam_warnings = checked
     run.report.warnings = run.input_warnings + seam_warnings
     V = Vmm / scale  # the replica as written, in input units
     added = _distance_to_real(merged, V[F].mean(axis=1)) > options.added_distance * diag
@@ -636,6 +655,8 @@ class _Run:
         self.overridden = []
         #: warnings about the input itself, given whether the repair is refused or not
         self.input_warnings = []
+        #: of those, the one saying that screened Poisson's surface stands for the input's
+        self.smoothing_warnings = []
         self.report = RepairReport(inputs=[], outdir=None if outdir is None else str(Path(outdir)), timings=self.timings,
                                    parameters=jsonable(dataclasses.asdict(options)), versions=_versions(), scale_to_output=options.scale_to_mm())
 
@@ -734,6 +755,22 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
     reasons = print_reasons(check, input_crossing, min_wall)
     printable = check.printable and not reasons
     run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in reasons], bool(run.overridden), printable).to_dict()
+
+
+def _pieces_surface_warnings(run, merged, kept):
+    """What became of the fragments' own surface on a replica built on Poisson's (:mod:`chrepair.resurface`); ``kept``: it is on the replica."""
+    info = run.report.union.get("pieces_surface")
+    if info is None:
+        return []
+    if not kept:
+        return [f"the fragments' own surface was not put back on the replica ({info['reason']}): where the input has surface, "
+                "the replica's is screened Poisson's"]
+    for warning in run.smoothing_warnings:  # it no longer holds
+        run.input_warnings.remove(warning)
+    return [f"the fragments were merged by screened Poisson ({merged.info.get('exact_reason', 'their union is not a clean solid')}), and the "
+            f"replica built on that surface; then the fragments' own surface was put back wherever it lies within {RESURFACE_TOLERANCE:.2%} "
+            f"of the diagonal of the replica's: {info['kept_exactly']:.1%} of the replica's surface is the fragments' own, the rest is the "
+            f"restored surface, the joins and what Poisson moved farther (the replica moved by up to {info['deviation']['max']:.2%} of the diagonal)"]
 
 
 def _distance_to_real(merged, Q):

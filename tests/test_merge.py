@@ -1,4 +1,6 @@
 """Merging fragments: fracture faces on fragments whose break surfaces are known, and the exact union of closed fragments."""
+import re
+
 import numpy as np
 import pytest
 import trimesh
@@ -93,6 +95,41 @@ def test_fragments_with_a_slit_between_them_are_bridged_by_poisson_and_say_so():
     assert not result.info["exact"] and "gaps" in result.info["exact_reason"]
     assert result.info["components"] == 1  # Poisson closed the slit
     backends.to_manifold(result.V, result.F)
+
+
+def test_pieces_with_a_slit_get_their_own_surface_back_and_poissons_bridge_across_the_slit():
+    from chrepair import backends, resurface
+    from chrepair import mesh as M
+    from chrepair.merge import merge
+
+    left, right, _ = _ball_pieces(0.01)  # a slit of 0.25 % of the diagonal: Poisson bridges it
+    merged = merge([Fragment("left", *left), Fragment("right", *right)], depth=7)
+    assert not merged.info["exact"] and merged.pieces is not None
+    (V, F), info = resurface.resurfaced(merged.V, merged.F, merged.pieces)
+    Vw, Fw = M.weld(V, F)
+    assert M.EdgeTable(Fw).counts() == (0, 0, 0) and M.part_count(Fw, len(Vw)) == 1
+    diag = M.bbox_diagonal(V)
+    on_pieces = np.minimum(backends.closest_on_surface(*left, V, signed=False)[2], backends.closest_on_surface(*right, V, signed=False)[2])
+    away = np.abs(V[:, 0] - 0.005) > 0.1  # farther than ten cells from the slit
+    assert on_pieces[away].max() < 1e-6 * diag  # the pieces' own surface there, not Poisson's
+    assert (on_pieces[~away] > 1e-4 * diag).any()  # Poisson's bridge over the slit
+    assert info["kept_exactly"] > 0.8
+    assert backends.closest_on_surface(V, F, [[0.005, 0.0, 0.0]], signed=True)[2][0] < -0.5  # solid across the slit
+    assert info["deviation"]["max"] <= resurface.MAX_DEVIATION * resurface.TOLERANCE
+    assert M.signed_volume(V, F) == pytest.approx(M.signed_volume(merged.V, merged.F), rel=5e-3)
+
+
+def test_a_replica_far_from_the_pieces_is_not_given_their_surface():
+    from chrepair import resurface
+    from chrepair import mesh as M
+    from chrepair.merge import merge
+
+    left, right, _ = _ball_pieces(0.01)
+    merged = merge([Fragment("left", *left), Fragment("right", *right)], depth=7)
+    shifted = merged.V + [0.0, 0.0, 0.02 * M.bbox_diagonal(merged.V)]  # 8 tolerances off the pieces
+    result, info = resurface.resurfaced(shifted, merged.F, merged.pieces, "shifted")
+    share = re.match(r"shifted: (\d+)% of its surface lies farther than 0.25% of the diagonal from the fragments'", info["reason"])
+    assert result is None and int(share.group(1)) > 50 and info["reason"].endswith("it does not stand for their surface")
 
 
 def _cow_broken_half(mesh_path, reference_planes, tmp_path):

@@ -485,6 +485,34 @@ def test_fragments_with_scanner_holes_keep_their_surface_and_give_the_samples_re
     assert closed_share > 0.6 and share > closed_share - 0.01
 
 
+def test_pieces_cut_by_software_are_merged_by_poisson_and_given_their_own_surface_back(mesh_path, reference_planes, tmp_path):
+    # the completion benchmark's fragment case: pieces that share their break planes exactly pinch when
+    # united, so Poisson's surface stands for them in the detection and the union; then the replica gets
+    # the pieces' scanned surface back wherever Poisson's lies within 0.25 % of the diagonal of it
+    V, F = load_mesh(mesh_path("cheburashka.obj"))
+    ref = reference_planes["cheburashka.obj"]
+    kept, (Vd, Fd) = damage.fragment_case(V, F, ref["normal"], ref["offset"])
+    folder = tmp_path / "pieces"
+    folder.mkdir()
+    for k, (Vp, Fp) in enumerate(kept):
+        trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
+    report = repair([folder], tmp_path / "out", RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    assert not report.merge["exact"] and "non-manifold edges" in report.merge["exact_reason"]
+    assert report.union["pieces_surface"]["kept_exactly"] > 0.85
+    assert any("put back wherever it lies within 0.25%" in w for w in report.warnings)
+    assert not any("remade by screened Poisson" in w for w in report.warnings)
+    # the pieces' outer surface, away from the dropped piece, lies on the written replica (Poisson's: 5 %)
+    diag = M.bbox_diagonal(V)
+    P, _, _ = M.sample_surface(*M.concatenate(kept), 30000, seed=3)
+    outer = backends.closest_on_surface(V, F, P, signed=False)[2] < 1e-6 * diag  # not on a break
+    apart = backends.closest_on_surface(Vd, Fd, P, signed=False)[2] > 0.02 * diag
+    Vr, Fr = load_mesh(tmp_path / "out" / "replica.stl")
+    d = backends.closest_on_surface(Vr, Fr, P[outer & apart], signed=False)[2]
+    assert (d < 1e-5 * diag).mean() > 0.9
+    assert report.volumes["replica"] == pytest.approx(trimesh.Trimesh(V, F).volume * report.scale_to_output**3, rel=0.01)
+
+
 def test_a_broken_half_whose_shells_cross_is_printable(mesh_path, tmp_path, reference_planes):
     # the cow's 25 % broken half: two closed shells passing through each other (the severed tip of
     # the tail reaches into the body); the seams of the mirror image over them crossed at 439 faces
