@@ -339,10 +339,21 @@ def replaced_in_balls(V, F, V2, F2, centres, radii, overlap, source="<array>"):
     segments = 48  # the sphere's facets are far smaller than the balls' margin around what they replace
     holes = manifold_union([manifold3d.Manifold.sphere(float(r), segments).translate(tuple(c)) for c, r in zip(centres, radii)])
     reach = manifold_union([manifold3d.Manifold.sphere(float(r + overlap), segments).translate(tuple(c)) for c, r in zip(centres, radii)])
+    return _replaced(solid, filling, holes, reach, f"{len(radii)} balls", source)
+
+
+def _replaced(solid, filling, holes, reach, what, source, slivers_dropped=False):
+    """``(solid − holes) ∪ (filling ∩ reach)`` of manifolds, as arrays; :class:`MeshError` naming ``what`` when invalid or empty.
+
+    ``slivers_dropped``: shells of no volume left where the two solids overlap are removed (:func:`drop_sliver_shells`).
+    """
+    import manifold3d
+
     result = manifold_union([solid - holes, filling ^ reach])
     if result.status() != manifold3d.Error.NoError or result.is_empty():
-        raise MeshError(source, f"replacing {len(radii)} balls: manifold3d returned {result.status().name}{' (empty)' if result.is_empty() else ''}")
-    return from_manifold(result)
+        raise MeshError(source, f"replacing {what}: manifold3d returned {result.status().name}{' (empty)' if result.is_empty() else ''}")
+    V, F = from_manifold(result)
+    return _mesh.without_sliver_shells(V, F)[:2] if slivers_dropped else (V, F)
 
 
 def replaced_in_region(pieces, V2, F2, region, reach, source="<array>"):
@@ -361,15 +372,8 @@ def replaced_in_region(pieces, V2, F2, region, reach, source="<array>"):
     region, reach : ((p, 3) float, (q, 3) int)
         Closed, 2-manifold, wound outwards.
 
-    Returns
-    -------
-    V, F : arrays
-        manifold3d's result.
-
-    Raises
-    ------
-    MeshError
-        When manifold3d rejects an input or returns an invalid or empty solid.
+    Returns ``V, F`` and raises :class:`MeshError` as :func:`replaced_in_balls`; shells of no volume
+    left where the two solids overlap are removed.
 
     Example
     -------
@@ -381,14 +385,9 @@ def replaced_in_region(pieces, V2, F2, region, reach, source="<array>"):
     >>> bool(float(_mesh.signed_volume(V, F)) < 1.0)  # the box's corner replaced by the ball's surface there
     True
     """
-    import manifold3d
-
     solid = manifold_union([to_manifold(V, F, source) for V, F in pieces])
-    filling = to_manifold(V2, F2, source)
-    result, _ = drop_sliver_shells(manifold_union([solid - to_manifold(*region, source), filling ^ to_manifold(*reach, source)]))
-    if result.status() != manifold3d.Error.NoError or result.is_empty():
-        raise MeshError(source, f"replacing a region: manifold3d returned {result.status().name}{' (empty)' if result.is_empty() else ''}")
-    return from_manifold(result)
+    return _replaced(solid, to_manifold(V2, F2, source), to_manifold(*region, source), to_manifold(*reach, source), "a region", source,
+                     slivers_dropped=True)
 
 
 def drop_sliver_shells(manifold, relative=1e-5):

@@ -243,6 +243,41 @@ def signed_volume(V, F):
     return float(face_volume_terms(V, F).sum())
 
 
+def without_sliver_shells(V, F, relative=1e-5):
+    """The mesh without its shells (parts by shared vertices) whose volume is at most ``relative`` of all shells' absolute volumes, and without its cavities.
+
+    As :func:`chrepair.backends.drop_sliver_shells`, on arrays whose shells
+    share no vertex (manifold3d's output), without decomposing the manifold:
+    manifold3d's ``compose`` leaves out the shells wound inwards, so that a
+    closed cavity is filled, and so does this.
+
+    Returns
+    -------
+    V : (n', 3) float
+    F : (m', 3) int
+    removed : int
+        Shells removed.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> big, speck = trimesh.creation.box(), trimesh.creation.box(extents=(1e-3, 1e-3, 1e-3))
+    >>> hollow = trimesh.creation.box(extents=(0.5, 0.5, 0.5))
+    >>> V, F = concatenate([(big.vertices, big.faces), (speck.vertices + 5.0, speck.faces), (hollow.vertices, hollow.faces[:, ::-1])])
+    >>> W, G, removed = without_sliver_shells(V, F)  # the speck and the cavity go
+    >>> len(G), removed
+    (12, 2)
+    """
+    V, F = np.asarray(V, float), np.asarray(F)
+    shell = np.unique(component_labels(F, len(V))[F[:, 0]], return_inverse=True)[1].ravel()
+    volume = np.bincount(shell, face_volume_terms(V, F))
+    keep = volume > relative * np.abs(volume).sum()
+    if keep.all():
+        return V, F, 0
+    used, index = np.unique(F[keep[shell]], return_inverse=True)
+    return V[used], index.reshape(-1, 3), int((~keep).sum())
+
+
 def bbox_diagonal(V):
     """Length of the axis-aligned bounding-box diagonal."""
     return float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))

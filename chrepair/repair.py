@@ -509,14 +509,18 @@ def repair(inputs, outdir, options=None, progress=None):
     checked = _checked_replica(*(put_back or (V, F)), scale, diag, union_info, (O_V, O_F))
     if put_back is not None and not checked[2].printable:
         # the seams between the pieces' surface and the judged one did not come out printable: the judged replica, if it does
-        judged = _checked_replica(V, F, scale, diag, union_info, (O_V, O_F))
+        judged_info = {}
+        judged = _checked_replica(V, F, scale, diag, judged_info, (O_V, O_F))
         if judged[2].printable:
             faults = checked[2]
             run.report.union["pieces_surface"]["reason"] = (
                 f"with it the replica is not printable ({faults.self_intersecting_faces} self-intersecting faces, "
                 f"{faults.open_edges} open and {faults.non_manifold_edges} non-manifold edges once written), without it the replica is")
             checked, put_back = judged, None
-    run.input_warnings += _pieces_surface_warnings(run, merged, put_back is not None)
+            union_info.update(judged_info)
+    if merged.pieces is not None:
+        still_true = [w for w in run.input_warnings if w not in run.smoothing_warnings] if put_back is not None else run.input_warnings
+        run.input_warnings = still_true + _pieces_surface_warnings(run.report.union["pieces_surface"], merged, put_back is not None)
     Vmm, F, check, seam_warnings = checked
     run.report.warnings = run.input_warnings + seam_warnings
     V = Vmm / scale  # the replica as written, in input units
@@ -757,16 +761,12 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
     run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in reasons], bool(run.overridden), printable).to_dict()
 
 
-def _pieces_surface_warnings(run, merged, kept):
-    """What became of the fragments' own surface on a replica built on Poisson's (:mod:`chrepair.resurface`); ``kept``: it is on the replica."""
-    info = run.report.union.get("pieces_surface")
-    if info is None:
-        return []
+def _pieces_surface_warnings(info, merged, kept):
+    """What became of the fragments' own surface on a replica built on Poisson's (``info``: :func:`chrepair.resurface.resurfaced`'s);
+    ``kept``: it is on the replica, and replaces the warning that Poisson smoothed the input."""
     if not kept:
         return [f"the fragments' own surface was not put back on the replica ({info['reason']}): where the input has surface, "
                 "the replica's is screened Poisson's"]
-    for warning in run.smoothing_warnings:  # it no longer holds
-        run.input_warnings.remove(warning)
     return [f"the fragments were merged by screened Poisson ({merged.info.get('exact_reason', 'their union is not a clean solid')}), and the "
             f"replica built on that surface; then the fragments' own surface was put back wherever it lies within {RESURFACE_TOLERANCE:.2%} "
             f"of the diagonal of the replica's: {info['kept_exactly']:.1%} of the replica's surface is the fragments' own, the rest is the "

@@ -34,6 +34,8 @@ GROWTH = 1
 MAX_SAMPLES = 1_500_000
 #: at most this share of the replica's surface may lie farther than the tolerance from the fragments'
 MAX_APART = 0.5
+#: samples of the result measured against the replica and the fragments
+CHECK_SAMPLES = 200_000
 #: the result may lie at most this many tolerances from the judged replica
 MAX_DEVIATION = 2.0
 
@@ -236,7 +238,7 @@ def resurfaced(V, F, pieces, source="<replica>"):
     if open_edges or non_manifold or reversed_faces or parts != parts_before:
         return None, {**info, "reason": f"{source}: with the fragments' surface put back, welded by position it has {open_edges} open and "
                                         f"{non_manifold} non-manifold edges, {reversed_faces} reversed faces, {parts} parts (the replica {parts_before})"}
-    check = _samples(Vn, Fn, size / 2, seed=14)
+    check = _mesh.sample_surface(Vn, Fn, CHECK_SAMPLES, seed=14)[0]
     off = replica.closest(check, signed=False)[2] / diag
     on = exact.closest(check, signed=False)[2] / diag
     info.update(kept_exactly=float((on < 1e-6).mean()), deviation={"p99": float(np.percentile(off, 99)), "max": float(off.max())})

@@ -485,6 +485,14 @@ def test_fragments_with_scanner_holes_keep_their_surface_and_give_the_samples_re
     assert closed_share > 0.6 and share > closed_share - 0.01
 
 
+def _pieces_folder(pieces, folder):
+    """The pieces ``[(V, F), ...]`` written as ``piece-k.ply`` into a new ``folder``, as the benchmarks give them."""
+    folder.mkdir()
+    for k, (V, F) in enumerate(pieces):
+        trimesh.Trimesh(V, F, process=False).export(folder / f"piece-{k}.ply")
+    return folder
+
+
 def test_pieces_cut_by_software_are_merged_by_poisson_and_given_their_own_surface_back(mesh_path, reference_planes, tmp_path):
     # the completion benchmark's fragment case: pieces that share their break planes exactly pinch when
     # united, so Poisson's surface stands for them in the detection and the union; then the replica gets
@@ -492,11 +500,7 @@ def test_pieces_cut_by_software_are_merged_by_poisson_and_given_their_own_surfac
     V, F = load_mesh(mesh_path("cheburashka.obj"))
     ref = reference_planes["cheburashka.obj"]
     kept, (Vd, Fd) = damage.fragment_case(V, F, ref["normal"], ref["offset"])
-    folder = tmp_path / "pieces"
-    folder.mkdir()
-    for k, (Vp, Fp) in enumerate(kept):
-        trimesh.Trimesh(Vp, Fp, process=False).export(folder / f"piece-{k}.ply")
-    report = repair([folder], tmp_path / "out", RepairOptions())
+    report = repair([_pieces_folder(kept, tmp_path / "pieces")], tmp_path / "out", RepairOptions())
     assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
     assert not report.merge["exact"] and "non-manifold edges" in report.merge["exact_reason"]
     assert report.union["pieces_surface"]["kept_exactly"] > 0.85
@@ -511,6 +515,21 @@ def test_pieces_cut_by_software_are_merged_by_poisson_and_given_their_own_surfac
     d = backends.closest_on_surface(Vr, Fr, P[outer & apart], signed=False)[2]
     assert (d < 1e-5 * diag).mean() > 0.9
     assert report.volumes["replica"] == pytest.approx(trimesh.Trimesh(V, F).volume * report.scale_to_output**3, rel=0.01)
+
+
+def test_pieces_whose_surface_put_back_would_not_print_keep_poissons_and_say_why(mesh_path, reference_planes, tmp_path):
+    # the refusal benchmark's first fragment set of homer: with the pieces' surface put back, 7 faces along
+    # the seams between theirs and Poisson's still cross once written; Poisson's replica prints
+    V, F = load_mesh(mesh_path("homer.obj"))
+    ref = reference_planes["homer.obj"]
+    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=0)
+    report = repair([_pieces_folder(kept, tmp_path / "pieces")], tmp_path / "out", RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    assert report.union["pieces_surface"]["reason"].startswith("with it the replica is not printable (")
+    assert report.union["pieces_surface"]["kept_exactly"] > 0.5  # it was put back, and then not kept
+    assert any(w.startswith("the fragments' own surface was not put back on the replica (with it") for w in report.warnings)
+    assert any("remade by screened Poisson" in w for w in report.warnings)
+    assert report.check["self_intersecting_faces"] == 0
 
 
 def test_a_broken_half_whose_shells_cross_is_printable(mesh_path, tmp_path, reference_planes):
