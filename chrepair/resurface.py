@@ -166,8 +166,11 @@ def resurfaced(V, F, pieces, source="<replica>"):
     Returns
     -------
     (V, F) or None
-        None when the result is not a closed 2-manifold of as many parts, or
-        lies farther than :data:`MAX_DEVIATION` tolerances from the replica.
+        None when more than :data:`MAX_APART` of the replica's surface lies
+        farther than the tolerance from the fragments', when manifold3d
+        fails, or when the result is not a closed 2-manifold of as many
+        parts or lies farther than :data:`MAX_DEVIATION` tolerances from the
+        replica.
     info : dict
         ``cells`` (replaced), ``kept_exactly`` (the share of the result's
         surface on the fragments' surface), ``deviation`` (p99 and maximum
