@@ -506,18 +506,7 @@ def repair(inputs, outdir, options=None, progress=None):
         run.timings["union"] += time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    checked = _checked_replica(*(put_back or (V, F)), scale, diag, union_info, (O_V, O_F))
-    if put_back is not None and not checked[2].printable:
-        # the seams between the pieces' surface and the judged one did not come out printable: the judged replica, if it does
-        judged_info = {}
-        judged = _checked_replica(V, F, scale, diag, judged_info, (O_V, O_F))
-        if judged[2].printable:
-            faults = checked[2]
-            run.report.union["pieces_surface"]["reason"] = (
-                f"with it the replica is not printable ({faults.self_intersecting_faces} self-intersecting faces, "
-                f"{faults.open_edges} open and {faults.non_manifold_edges} non-manifold edges once written), without it the replica is")
-            checked, put_back = judged, None
-            union_info.update(judged_info)
+    checked, put_back = _checked_choice(put_back, (V, F), scale, diag, union_info, (O_V, O_F))
     if merged.pieces is not None:
         still_true = [w for w in run.input_warnings if w not in run.smoothing_warnings] if put_back is not None else run.input_warnings
         run.input_warnings = still_true + _pieces_surface_warnings(run.report.union["pieces_surface"], merged, put_back is not None)
@@ -759,6 +748,28 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
     reasons = print_reasons(check, input_crossing, min_wall)
     printable = check.printable and not reasons
     run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in reasons], bool(run.overridden), printable).to_dict()
+
+
+def _checked_choice(put_back, judged, scale, diag, union_info, original):
+    """:func:`_checked_replica` of the replica with the fragments' surface put back (``put_back``, or None), or of the
+    ``judged`` one when only that prints; and the put-back replica if it is the one kept (else None).
+
+    ``union_info["pieces_surface"]["reason"]`` says why when the judged one is kept.
+    """
+    checked = _checked_replica(*(put_back or judged), scale, diag, union_info, original)
+    if put_back is None or checked[2].printable:
+        return checked, put_back
+    # the seams between the pieces' surface and the judged one did not come out printable: the judged replica, if it does
+    judged_info = {}
+    plain = _checked_replica(*judged, scale, diag, judged_info, original)
+    if not plain[2].printable:
+        return checked, put_back
+    faults = checked[2]
+    union_info.update(judged_info)
+    union_info["pieces_surface"]["reason"] = (
+        f"with it the replica is not printable ({faults.self_intersecting_faces} self-intersecting faces, "
+        f"{faults.open_edges} open and {faults.non_manifold_edges} non-manifold edges once written), without it the replica is")
+    return plain, None
 
 
 def _pieces_surface_warnings(info, merged, kept):
