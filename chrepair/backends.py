@@ -345,7 +345,8 @@ def replaced_in_balls(V, F, V2, F2, centres, radii, overlap, source="<array>"):
 def _replaced(solid, filling, holes, reach, what, source, slivers_dropped=False):
     """``(solid − holes) ∪ (filling ∩ reach)`` of manifolds, as arrays; :class:`MeshError` naming ``what`` when invalid or empty.
 
-    ``slivers_dropped``: shells of no volume left where the two solids overlap are removed (:func:`drop_sliver_shells`).
+    ``slivers_dropped``: shells of no volume left where the two solids overlap are removed, and closed cavities filled
+    (:func:`chrepair.mesh.without_sliver_shells`).
     """
     import manifold3d
 
@@ -373,7 +374,7 @@ def replaced_in_region(pieces, V2, F2, region, reach, source="<array>"):
         Closed, 2-manifold, wound outwards.
 
     Returns ``V, F`` and raises :class:`MeshError` as :func:`replaced_in_balls`; shells of no volume
-    left where the two solids overlap are removed.
+    left where the two solids overlap are removed, and closed cavities filled.
 
     Example
     -------
