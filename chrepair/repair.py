@@ -506,7 +506,8 @@ def repair(inputs, outdir, options=None, progress=None):
         run.timings["union"] += time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    checked, put_back = _checked_choice(put_back, (V, F), scale, diag, union_info, (O_V, O_F))
+    again = None if merged.pieces is None else (lambda faces: resurfaced(V, F, merged.pieces, "the replica", also=faces))
+    checked, put_back = _checked_choice(put_back, (V, F), scale, diag, union_info, (O_V, O_F), again)
     if merged.pieces is not None:
         still_true = [w for w in run.input_warnings if w not in run.smoothing_warnings] if put_back is not None else run.input_warnings
         run.input_warnings = still_true + _pieces_surface_warnings(run.report.union["pieces_surface"], merged, put_back is not None)
@@ -750,25 +751,47 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
     run.report.verdict = Verdict(REPAIRED, run.overridden + [r.to_dict() for r in reasons], bool(run.overridden), printable).to_dict()
 
 
-def _checked_choice(put_back, judged, scale, diag, union_info, original):
+def _checked_choice(put_back, judged, scale, diag, union_info, original, again=None):
     """:func:`_checked_replica` of the replica with the fragments' surface put back (``put_back``, or None), or of the
     ``judged`` one when only that prints; and the put-back replica if it is the one kept (else None).
 
+    When the put-back replica's seams cross themselves once written,
+    ``again((V, F))`` (:func:`chrepair.resurface.resurfaced` with ``also``
+    those faces, in input units) puts the surface back once more, keeping
+    the replica's solid around them too; the result is kept if it prints.
     ``union_info["pieces_surface"]["reason"]`` says why when the judged one is kept.
     """
     checked = _checked_replica(*(put_back or judged), scale, diag, union_info, original)
     if put_back is None or checked[2].printable:
         return checked, put_back
+    faults = checked[2]
+    second_try = ""
+    if again is not None and faults.self_intersecting_faces and not (faults.open_edges or faults.non_manifold_edges):
+        Vw, Fw = _mesh.weld(checked[0], checked[1])
+        crossing = _backends.self_intersecting_mask(Vw, Fw)
+        retried, info = again((Vw / scale, Fw[crossing]))
+        if retried is not None:
+            retry_info = {}
+            second = _checked_replica(*retried, scale, diag, retry_info, original)
+            if second[2].printable:
+                first = union_info["pieces_surface"]
+                union_info.update(retry_info)
+                union_info["pieces_surface"] = {**info, "seconds": first.get("seconds", 0.0) + info["seconds"],
+                                                "first_round_crossing": int(faults.self_intersecting_faces)}
+                return second, retried
+            why = f"{second[2].self_intersecting_faces} self-intersecting faces once written"
+        else:
+            why = info["reason"]
+        second_try = f"; kept Poisson's solid around the {int(crossing.sum())} crossing faces too: {why}"
     # the seams between the pieces' surface and the judged one did not come out printable: the judged replica, if it does
     judged_info = {}
     plain = _checked_replica(*judged, scale, diag, judged_info, original)
     if not plain[2].printable:
         return checked, put_back
-    faults = checked[2]
     union_info.update(judged_info)
     union_info["pieces_surface"]["reason"] = (
         f"with it the replica is not printable ({faults.self_intersecting_faces} self-intersecting faces, "
-        f"{faults.open_edges} open and {faults.non_manifold_edges} non-manifold edges once written), without it the replica is")
+        f"{faults.open_edges} open and {faults.non_manifold_edges} non-manifold edges once written{second_try}), without it the replica is")
     return plain, None
 
 

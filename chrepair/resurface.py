@@ -150,7 +150,7 @@ def _samples(V, F, spacing, seed, least=10_000):
     return _mesh.sample_surface(V, F, count, seed=seed)[0]
 
 
-def resurfaced(V, F, pieces, source="<replica>"):
+def resurfaced(V, F, pieces, source="<replica>", also=None):
     """The replica ``(V, F)`` with the fragments' own surface wherever it agrees with the replica's.
 
     Parameters
@@ -162,6 +162,9 @@ def resurfaced(V, F, pieces, source="<replica>"):
         The fragments, each closed, 2-manifold and wound outwards, in the replica's frame.
     source : str
         Named in the reason.
+    also : ((p, 3) float, (q, 3) int), optional
+        Faces whose cells keep the replica's solid too: where a first
+        result's seams crossed themselves once written (:func:`chrepair.repair.repair`).
 
     Returns
     -------
@@ -212,6 +215,8 @@ def resurfaced(V, F, pieces, source="<replica>"):
     joins |= _backends.self_intersecting_mask(Wv, Wf)
     if joins.any():
         apart.append(_samples(Wv, Wf[joins], size / 4, seed=13, least=100 * int(joins.sum())))
+    if also is not None and len(also[1]):
+        apart.append(_samples(also[0], also[1], size / 4, seed=16, least=100 * len(also[1])))
     apart = np.concatenate(apart)
     low = np.minimum(V.min(axis=0), Ev.min(axis=0))
     high = np.maximum(V.max(axis=0), Ev.max(axis=0))

@@ -536,20 +536,50 @@ def test_a_put_back_surface_that_does_not_print_gives_way_to_the_judged_replica(
     assert kept is not None and check.printable and "reason" not in union_info["pieces_surface"]
 
 
-def test_homers_fragment_set_prints_with_or_without_the_pieces_surface_and_the_report_says_which(mesh_path, reference_planes, tmp_path):
+def test_a_put_back_surface_whose_seams_cross_is_put_back_again_around_the_crossing_faces():
+    from chrepair.repair import _checked_choice
+
+    box = trimesh.creation.box()
+    other = trimesh.creation.box().apply_translation([0.5, 0.3, 0.2])
+    crossing = M.concatenate([(box.vertices, box.faces), (other.vertices, other.faces)])
+    asked = []
+
+    def again(faces):  # as resurfaced(..., also=faces) would answer: a second result, which prints
+        asked.append(faces)
+        return (other.vertices, other.faces), {"cells": 7, "kept_exactly": 0.8, "seconds": 1.0}
+
+    union_info = {"pieces_surface": {"kept_exactly": 0.9, "seconds": 2.0}}
+    (_, F, check, _), kept = _checked_choice(crossing, (box.vertices, box.faces), 1.0, 1.7, union_info, (box.vertices, box.faces), again)
+    assert kept is not None and check.printable and len(F) == 12
+    (Va, Fa), = asked
+    # given in input units (the written mesh's float32 positions): the faces of the first result that cross
+    ps = union_info["pieces_surface"]
+    assert 0 < len(Fa) == ps["first_round_crossing"] < len(crossing[1])
+    assert cKDTree(crossing[0]).query(Va[np.unique(Fa)])[0].max() < 1e-6
+    assert ps["cells"] == 7 and ps["seconds"] == 3.0 and "reason" not in ps
+    # a second result that crosses too: the judged replica, and the reason says both
+    union_info = {"pieces_surface": {"kept_exactly": 0.9}}
+    (_, F, check, _), kept = _checked_choice(crossing, (box.vertices, box.faces), 1.0, 1.7, union_info, (box.vertices, box.faces),
+                                             lambda faces: (crossing, {"cells": 7, "seconds": 1.0}))
+    assert kept is None and check.printable and len(F) == 12
+    assert "kept Poisson's solid around the" in union_info["pieces_surface"]["reason"]
+
+
+def test_homers_fragment_set_keeps_its_surface_and_prints(mesh_path, reference_planes, tmp_path):
     # the refusal benchmark's first fragment set of homer: with the pieces' surface put back, the seams
-    # between theirs and Poisson's still cross once written (7 faces, run alone; none after the whole suite); then
-    # Poisson's replica, which prints, is written, and the report says why
+    # between theirs and Poisson's cross at 9 faces once written, and MeshLab's remeshing of them gives one of two
+    # results depending on the directory pymeshlab is installed in (docs/algorithm.md): none left, or 7; then
+    # the surface is put back again with Poisson's solid kept around those 7 faces, and that prints
     V, F = load_mesh(mesh_path("homer.obj"))
     ref = reference_planes["homer.obj"]
     kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=0)
     report = repair([_pieces_folder(kept, tmp_path / "pieces")], tmp_path / "out", RepairOptions())
     assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
-    assert report.check["self_intersecting_faces"] == 0 and report.union["pieces_surface"]["kept_exactly"] > 0.5
-    put_back = "reason" not in report.union["pieces_surface"]
-    assert any("put back wherever it lies within" in w for w in report.warnings) is put_back
-    assert any(w.startswith("the fragments' own surface was not put back on the replica (with it") for w in report.warnings) is not put_back
-    assert any("remade by screened Poisson" in w for w in report.warnings) is not put_back
+    ps = report.union["pieces_surface"]
+    assert report.check["self_intersecting_faces"] == 0 and "reason" not in ps and ps["kept_exactly"] > 0.65
+    assert ps.get("first_round_crossing") in (None, 7)
+    assert any("put back wherever it lies within" in w for w in report.warnings)
+    assert not any("remade by screened Poisson" in w for w in report.warnings)
 
 
 def test_a_broken_half_whose_shells_cross_is_printable(mesh_path, tmp_path, reference_planes):
