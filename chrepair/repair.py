@@ -7,6 +7,7 @@ and every file is written atomically, so a failed or interrupted run never
 leaves a replica that looks finished.
 """
 import dataclasses
+import functools
 import json
 import platform
 import time
@@ -506,7 +507,7 @@ def repair(inputs, outdir, options=None, progress=None):
         run.timings["union"] += time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    again = None if merged.pieces is None else (lambda faces: resurfaced(V, F, merged.pieces, "the replica", also=faces))
+    again = None if merged.pieces is None else functools.partial(resurfaced, V, F, merged.pieces, "the replica")
     checked, put_back = _checked_choice(put_back, (V, F), scale, diag, union_info, (O_V, O_F), again)
     if merged.pieces is not None:
         still_true = [w for w in run.input_warnings if w not in run.smoothing_warnings] if put_back is not None else run.input_warnings
