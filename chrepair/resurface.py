@@ -12,7 +12,11 @@ breaks, the pinched joins, what Poisson smoothed most) keep the replica's
 solid, grown by :data:`GROWTH` cells; every other cell is the fragments'
 union.  The two solids overlap by one more cell, so that they join by a
 boolean rather than touch.  The result lies within about the tolerance of
-the judged replica everywhere, and is checked to.
+the judged replica everywhere, and is checked to.  The samples mark where
+the two surfaces part, not the volume between them; when a result strays
+from the replica (a pit between surfaces far apart, a core of the wrong
+solid), the cells where the two solids part deeply are added and the
+result is made again.
 """
 import time
 
@@ -38,6 +42,8 @@ MAX_APART = 0.5
 CHECK_SAMPLES = 200_000
 #: the result may lie at most this many tolerances from the judged replica
 MAX_DEVIATION = 2.0
+#: when it does not, or its parts change, cells this many rings around the first ones where the two solids part deeply are added
+DEEP_RINGS = 4
 
 
 def well_composed(grid):
@@ -178,7 +184,10 @@ def resurfaced(V, F, pieces, source="<replica>", also=None):
         ``cells`` (replaced), ``kept_exactly`` (the share of the result's
         surface on the fragments' surface), ``deviation`` (p99 and maximum
         distance from the replica, bbox diagonals), ``seconds``; ``reason``
-        when None.
+        when None; ``deep_cells`` when a first result strayed from the
+        replica or changed its parts, and cells where the two solids part
+        deeply (:func:`deep_disagreement`, :data:`DEEP_RINGS` rings) were
+        added for a second.
 
     Example
     -------
@@ -230,7 +239,92 @@ def resurfaced(V, F, pieces, source="<replica>", also=None):
         grid[idx[:, 0], idx[:, 1], idx[:, 2]] = True
     structure = np.ones((3, 3, 3), bool)
     cells = well_composed(ndimage.binary_dilation(grid, structure, iterations=GROWTH) if GROWTH and grid.any() else grid)
-    reach = well_composed(ndimage.binary_dilation(cells, structure))
+    Vr, Fr = _mesh.weld(V, F)
+    parts_before = _mesh.part_count(Fr, len(Vr))
+    result, info = _put_back(pieces, V, F, cells, origin, size, replica, exact, parts_before, Ev, Ef, source)
+    if result is None and info.get("strays"):
+        # the surfaces' samples mark where they part, not the volume between them: where that is
+        # thicker than a few cells, cells in it with no sample left a pit or a core of the wrong solid
+        deep = deep_disagreement(cells, origin, size, replica, exact, tol, DEEP_RINGS)
+        # (an occupancy test's stray answer outside both solids must not reach the grid's border)
+        border = np.ones(shape, bool)
+        border[pad:-pad, pad:-pad, pad:-pad] = False
+        deep &= ~border
+        if deep.any():
+            grown = well_composed(cells | ndimage.binary_dilation(deep, structure, iterations=GROWTH))
+            result, info = _put_back(pieces, V, F, grown, origin, size, replica, exact, parts_before, Ev, Ef, source)
+            info["deep_cells"] = int(deep.sum())
+    info.pop("strays", None)
+    if result is None:
+        return None, info
+    info["seconds"] = time.perf_counter() - t0
+    return result, info
+
+
+def deep_disagreement(cells, origin, size, inside_a, inside_b, depth, rings=None):
+    """Cells reached from ``cells`` through cells whose centre lies inside exactly one of two closed surfaces,
+    farther than ``depth`` from both: the volume between two surfaces that part by more than that.
+
+    Parameters
+    ----------
+    cells : (a, b, c) bool
+        Where to start: the cells the search grows from, one ring at a time.
+    origin : (3,) float
+    size : float
+    inside_a, inside_b : chrepair.backends.SurfaceQueries
+        Of closed meshes wound outwards.
+    depth : float
+    rings : int, optional
+        At most this many rings of cells beyond ``cells``.
+
+    Returns
+    -------
+    (a, b, c) bool
+        The cells found, none of ``cells``.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> from chrepair import backends
+    >>> big, small = trimesh.creation.box(extents=(1, 1, 1)), trimesh.creation.box(extents=(1, 1, 0.3))
+    >>> start = np.zeros((12, 12, 12), bool); start[:, :, 0] = True  # a layer of cells below both boxes
+    >>> deep = deep_disagreement(start, np.full(3, -0.6), 0.1, backends.SurfaceQueries(big.vertices, big.faces),
+    ...                          backends.SurfaceQueries(small.vertices, small.faces), 0.04)
+    >>> # inside the big box only, off both surfaces, below the small box: the layers above it are not reached through it
+    >>> int(deep.sum()), sorted({int(k) for k in np.argwhere(deep)[:, 2]})
+    (300, [1, 2, 3])
+    """
+    structure = np.ones((3, 3, 3), bool)
+    seen = np.array(cells, bool)
+    found = np.zeros_like(seen)
+    front = ndimage.binary_dilation(seen, structure) & ~seen
+    ring = 0
+    while front.any() and (rings is None or ring < rings):
+        ring += 1
+        idx = np.argwhere(front)
+        centres = np.asarray(origin, float) + (idx + 0.5) * size
+        da = inside_a.closest(centres, signed=True)[2]
+        db = inside_b.closest(centres, signed=True)[2]
+        hit = idx[((da < 0) != (db < 0)) & (np.minimum(np.abs(da), np.abs(db)) > depth)]
+        seen |= front
+        front = np.zeros_like(seen)
+        if len(hit):
+            found[tuple(hit.T)] = True
+            low, high = np.maximum(hit.min(axis=0) - 1, 0), hit.max(axis=0) + 2
+            box = tuple(slice(a, b) for a, b in zip(low, high))
+            new = np.zeros_like(seen)
+            new[tuple(hit.T)] = True
+            front[box] = ndimage.binary_dilation(new[box], structure) & ~seen[box]
+    return found
+
+
+def _put_back(pieces, V, F, cells, origin, size, replica, exact, parts_before, Ev, Ef, source):
+    """``(E − cells) ∪ (replica ∩ cells grown by one)`` checked (:func:`resurfaced`): ``(V, F)`` or None, and the info.
+
+    ``info["strays"]`` is set when the result was refused for its parts or its distance from the replica.
+    """
+    diag = _mesh.bbox_diagonal(V)
+    reach = well_composed(ndimage.binary_dilation(cells, np.ones((3, 3, 3), bool)))
     info = {"cells": int(cells.sum())}
     try:
         if cells.any():
@@ -241,17 +335,17 @@ def resurfaced(V, F, pieces, source="<replica>", also=None):
         return None, {**info, "reason": str(exc)}
     Vw, Fw = _mesh.weld(Vn, Fn)
     open_edges, non_manifold, reversed_faces = _mesh.EdgeTable(Fw).counts()
-    Vr, Fr = _mesh.weld(V, F)
-    parts, parts_before = _mesh.part_count(Fw, len(Vw)), _mesh.part_count(Fr, len(Vr))
+    parts = _mesh.part_count(Fw, len(Vw))
     if open_edges or non_manifold or reversed_faces or parts != parts_before:
-        return None, {**info, "reason": f"{source}: with the fragments' surface put back, welded by position it has {open_edges} open and "
-                                        f"{non_manifold} non-manifold edges, {reversed_faces} reversed faces, {parts} parts (the replica {parts_before})"}
+        return None, {**info, "strays": parts != parts_before,
+                      "reason": f"{source}: with the fragments' surface put back, welded by position it has {open_edges} open and "
+                                f"{non_manifold} non-manifold edges, {reversed_faces} reversed faces, {parts} parts (the replica {parts_before})"}
     check = _mesh.sample_surface(Vn, Fn, CHECK_SAMPLES, seed=14)[0]
     off = replica.closest(check, signed=False)[2] / diag
     on = exact.closest(check, signed=False)[2] / diag
     info.update(kept_exactly=float((on < 1e-6).mean()), deviation={"p99": float(np.percentile(off, 99)), "max": float(off.max())})
     if off.max() > MAX_DEVIATION * TOLERANCE:
-        return None, {**info, "reason": f"{source}: with the fragments' surface put back it lies up to {off.max():.2%} of the diagonal "
-                                        f"from the replica (at most {MAX_DEVIATION * TOLERANCE:.2%})"}
-    info["seconds"] = time.perf_counter() - t0
+        return None, {**info, "strays": True,
+                      "reason": f"{source}: with the fragments' surface put back it lies up to {off.max():.2%} of the diagonal "
+                                f"from the replica (at most {MAX_DEVIATION * TOLERANCE:.2%})"}
     return (Vn, Fn), info

@@ -582,6 +582,25 @@ def test_homers_fragment_set_keeps_its_surface_and_prints(mesh_path, reference_p
     assert not any("remade by screened Poisson" in w for w in report.warnings)
 
 
+def test_a_put_back_surface_that_strays_is_made_again_with_the_cells_where_the_solids_part_deeply(mesh_path, reference_planes, tmp_path):
+    # the refusal benchmark's first fragment set of cheburashka: one piece holds a detached fleck, which Poisson
+    # thins. The first put-back surface, with cells only where the two surfaces part, kept a core of the pieces'
+    # solid there: 1 part against the judged replica's 2, 1.0 % of the diagonal from it. Made again with the cells
+    # where the two solids part deeply, it has 2 parts, lies within the tolerance of the judged replica and prints
+    from chrepair.resurface import MAX_DEVIATION, TOLERANCE
+
+    V, F = load_mesh(mesh_path("cheburashka.obj"))
+    ref = reference_planes["cheburashka.obj"]
+    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=0)
+    report = repair([_pieces_folder(kept, tmp_path / "pieces")], tmp_path / "out", RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    ps = report.union["pieces_surface"]
+    assert "reason" not in ps and ps["deep_cells"] > 0 and ps["kept_exactly"] > 0.65
+    assert ps["deviation"]["max"] <= MAX_DEVIATION * TOLERANCE
+    Vr, Fr = M.weld(*report.replica)
+    assert M.part_count(Fr, len(Vr)) == 2
+
+
 def test_a_broken_half_whose_shells_cross_is_printable(mesh_path, tmp_path, reference_planes):
     # the cow's 25 % broken half: two closed shells passing through each other (the severed tip of
     # the tail reaches into the body); the seams of the mirror image over them crossed at 439 faces
