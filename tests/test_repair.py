@@ -565,15 +565,19 @@ def test_a_put_back_surface_whose_seams_cross_is_put_back_again_around_the_cross
     assert "kept Poisson's solid around the" in union_info["pieces_surface"]["reason"]
 
 
+def _repaired_fragment_set(path, ref, seed, tmp_path):
+    """The repair's report on the refusal benchmark's fragment set ``seed`` of the mesh at ``path`` (plane ``ref``)."""
+    V, F = load_mesh(path)
+    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=seed)
+    return repair([_pieces_folder(kept, tmp_path / "pieces")], tmp_path / "out", RepairOptions())
+
+
 def test_homers_fragment_set_keeps_its_surface_and_prints(mesh_path, reference_planes, tmp_path):
     # the refusal benchmark's first fragment set of homer: with the pieces' surface put back, the seams
     # between theirs and Poisson's cross at 9 faces once written, and MeshLab's remeshing of them gives one of two
     # results depending on the directory pymeshlab is installed in (docs/algorithm.md): none left, or 7; then
     # the surface is put back again with Poisson's solid kept around those 7 faces, and that prints
-    V, F = load_mesh(mesh_path("homer.obj"))
-    ref = reference_planes["homer.obj"]
-    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=0)
-    report = repair([_pieces_folder(kept, tmp_path / "pieces")], tmp_path / "out", RepairOptions())
+    report = _repaired_fragment_set(mesh_path("homer.obj"), reference_planes["homer.obj"], 0, tmp_path)
     assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
     ps = report.union["pieces_surface"]
     assert report.check["self_intersecting_faces"] == 0 and "reason" not in ps and ps["kept_exactly"] > 0.65
@@ -589,10 +593,7 @@ def test_a_put_back_surface_that_strays_is_made_again_with_the_cells_where_the_s
     # where the two solids part deeply, it has 2 parts, lies within the tolerance of the judged replica and prints
     from chrepair.resurface import MAX_DEVIATION, TOLERANCE
 
-    V, F = load_mesh(mesh_path("cheburashka.obj"))
-    ref = reference_planes["cheburashka.obj"]
-    kept, _ = damage.fragment_set(V, F, ref["normal"], ref["offset"], seed=0)
-    report = repair([_pieces_folder(kept, tmp_path / "pieces")], tmp_path / "out", RepairOptions())
+    report = _repaired_fragment_set(mesh_path("cheburashka.obj"), reference_planes["cheburashka.obj"], 0, tmp_path)
     assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
     ps = report.union["pieces_surface"]
     assert "reason" not in ps and ps["deep_cells"] > 0 and ps["kept_exactly"] > 0.65
