@@ -494,17 +494,16 @@ def repair(inputs, outdir, options=None, progress=None):
         O_V, O_F, reflections, merged.real_points, options.tau * diag, options.min_height * diag, options.min_area * _mesh.surface_area(O_V, O_F),
         invented_O=invented, replaceable_O=replaceable,
     )
-    run.done("union", t0)
     run.report.regions = [[r.to_dict() for r in rs] for rs in regions]
     run.report.union = union_info
     additions = added_parts(O_V, O_F, V, F, [Rv for Rv, _ in reflections], options.tau * diag, options.thresholds.min_part_share)
     run.report.union["mirror_twins"] = additions.twins
-    run.judge(additions.reasons())
+    refusals = additions.reasons()
     put_back = None
-    if merged.pieces is not None:
-        t0 = time.perf_counter()
+    if merged.pieces is not None and (options.force or not refusals):
         put_back, run.report.union["pieces_surface"] = resurfaced(V, F, merged.pieces, "the replica")
-        run.timings["union"] += time.perf_counter() - t0
+    run.done("union", t0)
+    run.judge(refusals)
 
     t0 = time.perf_counter()
     again = None if merged.pieces is None else functools.partial(resurfaced, V, F, merged.pieces, "the replica")
