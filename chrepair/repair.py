@@ -499,15 +499,16 @@ def repair(inputs, outdir, options=None, progress=None):
     additions = added_parts(O_V, O_F, V, F, [Rv for Rv, _ in reflections], options.tau * diag, options.thresholds.min_part_share)
     run.report.union["mirror_twins"] = additions.twins
     refusals = additions.reasons()
-    put_back = None
-    if merged.pieces is not None and (options.force or not refusals):
-        put_back, run.report.union["pieces_surface"] = resurfaced(V, F, merged.pieces, "the replica")
+    put_back = surface_put_back = None
+    if merged.pieces is not None:
+        surface_put_back = functools.partial(resurfaced, V, F, merged.pieces, "the replica")
+        if options.force or not refusals:
+            put_back, run.report.union["pieces_surface"] = surface_put_back()
     run.done("union", t0)
     run.judge(refusals)
 
     t0 = time.perf_counter()
-    again = None if merged.pieces is None else functools.partial(resurfaced, V, F, merged.pieces, "the replica")
-    checked, put_back = _checked_choice(put_back, (V, F), scale, diag, union_info, (O_V, O_F), again)
+    checked, put_back = _checked_choice(put_back, (V, F), scale, diag, union_info, (O_V, O_F), surface_put_back)
     if merged.pieces is not None:
         still_true = [w for w in run.input_warnings if w not in run.smoothing_warnings] if put_back is not None else run.input_warnings
         run.input_warnings = still_true + _pieces_surface_warnings(run.report.union["pieces_surface"], merged, put_back is not None)
@@ -779,7 +780,7 @@ def _checked_choice(put_back, judged, scale, diag, union_info, original, again=N
                 union_info["pieces_surface"] = {**info, "seconds": first.get("seconds", 0.0) + info["seconds"],
                                                 "first_round_crossing": int(faults.self_intersecting_faces)}
                 return second, retried
-            why = f"{second[2].self_intersecting_faces} self-intersecting faces once written"
+            why = f"{_faults(second[2])} once written"
         else:
             why = info["reason"]
         second_try = f"; kept Poisson's solid around the {int(crossing.sum())} crossing faces too: {why}"
@@ -790,9 +791,13 @@ def _checked_choice(put_back, judged, scale, diag, union_info, original, again=N
         return checked, put_back
     union_info.update(judged_info)
     union_info["pieces_surface"]["reason"] = (
-        f"with it the replica is not printable ({faults.self_intersecting_faces} self-intersecting faces, "
-        f"{faults.open_edges} open and {faults.non_manifold_edges} non-manifold edges once written{second_try}), without it the replica is")
+        f"with it the replica is not printable ({_faults(faults)} once written{second_try}), without it the replica is")
     return plain, None
+
+
+def _faults(check):
+    """What keeps a checked replica (:class:`chrepair.check.CheckReport`) from printing, in words."""
+    return f"{check.self_intersecting_faces} self-intersecting faces, {check.open_edges} open and {check.non_manifold_edges} non-manifold edges"
 
 
 def _pieces_surface_warnings(info, merged, kept):

@@ -44,6 +44,8 @@ CHECK_SAMPLES = 200_000
 MAX_DEVIATION = 2.0
 #: when it does not, or its parts change, cells this many rings around the first ones where the two solids part deeply are added
 DEEP_RINGS = 4
+#: a cell's 26 neighbours and itself, for growing cell sets
+_NEIGHBOURS = np.ones((3, 3, 3), bool)
 
 
 def well_composed(grid):
@@ -237,8 +239,7 @@ def resurfaced(V, F, pieces, source="<replica>", also=None):
     if len(apart):
         idx = np.floor((apart - origin) / size).astype(int)
         grid[idx[:, 0], idx[:, 1], idx[:, 2]] = True
-    structure = np.ones((3, 3, 3), bool)
-    cells = well_composed(ndimage.binary_dilation(grid, structure, iterations=GROWTH) if GROWTH and grid.any() else grid)
+    cells = well_composed(ndimage.binary_dilation(grid, _NEIGHBOURS, iterations=GROWTH) if GROWTH and grid.any() else grid)
     Vr, Fr = _mesh.weld(V, F)
     parts_before = _mesh.part_count(Fr, len(Vr))
     result, info = _put_back(pieces, V, F, cells, origin, size, replica, exact, parts_before, Ev, Ef, source)
@@ -251,7 +252,7 @@ def resurfaced(V, F, pieces, source="<replica>", also=None):
         border[pad:-pad, pad:-pad, pad:-pad] = False
         deep &= ~border
         if deep.any():
-            grown = well_composed(cells | ndimage.binary_dilation(deep, structure, iterations=GROWTH))
+            grown = well_composed(cells | ndimage.binary_dilation(deep, _NEIGHBOURS, iterations=GROWTH))
             result, info = _put_back(pieces, V, F, grown, origin, size, replica, exact, parts_before, Ev, Ef, source)
             info["deep_cells"] = int(deep.sum())
     info.pop("strays", None)
@@ -294,10 +295,9 @@ def deep_disagreement(cells, origin, size, inside_a, inside_b, depth, rings=None
     >>> int(deep.sum()), sorted({int(k) for k in np.argwhere(deep)[:, 2]})
     (300, [1, 2, 3])
     """
-    structure = np.ones((3, 3, 3), bool)
     seen = np.array(cells, bool)
     found = np.zeros_like(seen)
-    front = ndimage.binary_dilation(seen, structure) & ~seen
+    front = ndimage.binary_dilation(seen, _NEIGHBOURS) & ~seen
     ring = 0
     while front.any() and (rings is None or ring < rings):
         ring += 1
@@ -314,7 +314,7 @@ def deep_disagreement(cells, origin, size, inside_a, inside_b, depth, rings=None
             box = tuple(slice(a, b) for a, b in zip(low, high))
             new = np.zeros_like(seen)
             new[tuple(hit.T)] = True
-            front[box] = ndimage.binary_dilation(new[box], structure) & ~seen[box]
+            front[box] = ndimage.binary_dilation(new[box], _NEIGHBOURS) & ~seen[box]
     return found
 
 
@@ -324,7 +324,7 @@ def _put_back(pieces, V, F, cells, origin, size, replica, exact, parts_before, E
     ``info["strays"]`` is set when the result was refused for its parts or its distance from the replica.
     """
     diag = _mesh.bbox_diagonal(V)
-    reach = well_composed(ndimage.binary_dilation(cells, np.ones((3, 3, 3), bool)))
+    reach = well_composed(ndimage.binary_dilation(cells, _NEIGHBOURS))
     info = {"cells": int(cells.sum())}
     try:
         if cells.any():
