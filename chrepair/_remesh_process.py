@@ -170,6 +170,12 @@ def repaired(V, F):
 
 
 def main():
+    import os
+
+    # the result goes out on the standard output this process was given; whatever MeshLab itself
+    # prints goes to the standard error instead, so that it cannot corrupt the result
+    result_fd = os.dup(1)
+    os.dup2(2, 1)
     data = np.load(io.BytesIO(sys.stdin.buffer.read()))
     if "cpu_seconds" in data:
         # the kernel stops the process with SIGPROF once it has used this much processor time
@@ -186,8 +192,8 @@ def main():
         result = dict(zip("VF", remesh(data["V"], data["F"], data["mask"], int(rings), float(target_length), float(max_distance), int(iterations))))
     buf = io.BytesIO()
     np.savez(buf, **result)
-    sys.stdout.buffer.write(buf.getvalue())
-    sys.stdout.buffer.flush()
+    with os.fdopen(result_fd, "wb") as out:
+        out.write(buf.getvalue())
 
 
 if __name__ == "__main__":

@@ -164,6 +164,33 @@ def _canonical_rotation(F):
     return np.take_along_axis(F, idx, axis=1)
 
 
+def corner(V, F, k):
+    """The ``k``-th corner of every face, ``(m, 3) float``: ``V[F[:, k]]``, gathered faster (``np.take``)."""
+    return np.take(V, F[:, k], axis=0)
+
+
+def cross_rows(a, b):
+    """Row-wise cross products of ``(m, 3)`` arrays, ``(m, 3) float``.
+
+    The same products, in the same order, as ``np.cross(a, b)``, which is
+    several times slower on rows (2M rows: 0.23-0.34 against 0.06-0.08 s).
+
+    Example
+    -------
+    >>> a, b = np.random.default_rng(0).normal(size=(2, 1000, 3))
+    >>> bool(np.array_equal(cross_rows(a, b), np.cross(a, b)))
+    True
+    """
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape), np.result_type(a, b))
+    np.multiply(a[:, 1], b[:, 2], out=out[:, 0])
+    out[:, 0] -= a[:, 2] * b[:, 1]
+    np.multiply(a[:, 2], b[:, 0], out=out[:, 1])
+    out[:, 1] -= a[:, 0] * b[:, 2]
+    np.multiply(a[:, 0], b[:, 1], out=out[:, 2])
+    out[:, 2] -= a[:, 1] * b[:, 0]
+    return out
+
+
 def face_normals_and_areas(V, F):
     """Unit face normals and face areas.
 
@@ -174,7 +201,8 @@ def face_normals_and_areas(V, F):
     A : (m,) float
         Face areas.
     """
-    cross = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    a = corner(V, F, 0)
+    cross = cross_rows(corner(V, F, 1) - a, corner(V, F, 2) - a)
     double_area = np.linalg.norm(cross, axis=1)
     N = np.divide(cross, double_area[:, None], out=np.zeros_like(cross), where=double_area[:, None] > 0)
     return N, 0.5 * double_area
@@ -224,10 +252,13 @@ def face_volume_terms(V, F):
     F = np.asarray(F)
     if len(F) == 0:
         return np.zeros(0)
-    used = V[F.ravel()]
-    centre = (used.min(axis=0) + used.max(axis=0)) / 2.0
-    a, b, c = V[F[:, 0]] - centre, V[F[:, 1]] - centre, V[F[:, 2]] - centre
-    return np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0
+    a, b, c = (corner(V, F, k) for k in range(3))
+    centre = (np.minimum(np.minimum(a.min(axis=0), b.min(axis=0)), c.min(axis=0))
+              + np.maximum(np.maximum(a.max(axis=0), b.max(axis=0)), c.max(axis=0))) / 2.0
+    a -= centre
+    b -= centre
+    c -= centre
+    return np.einsum("ij,ij->i", a, cross_rows(b, c)) / 6.0
 
 
 def signed_volume(V, F):
@@ -276,6 +307,31 @@ def without_sliver_shells(V, F, relative=1e-5):
         return V, F, 0
     used, index = np.unique(F[keep[shell]], return_inverse=True)
     return V[used], index.reshape(-1, 3), int((~keep).sum())
+
+
+def point_tree(points):
+    """A k-d tree of ``points`` (scipy's ``cKDTree``) that answers queries far from them fast too.
+
+    scipy's default tree (balanced, its cells shrunk to the points) answers a
+    query point far from every point slowly: the mirror image of a 2M-face
+    scan's kept side over its missing side, 600k of 2M queries farther than
+    ``tau`` from 100k samples, took 16 s, against 3 s with this tree
+    (``docs/benchmarks.md``).  Nearest distances are the same with any exact
+    tree; among points equally near a query, the index returned may differ.
+
+    Parameters
+    ----------
+    points : (k, 3) float
+
+    Example
+    -------
+    >>> P = np.array([[0.0, 0, 0], [1, 0, 0]])
+    >>> point_tree(P).query([[3.0, 4, 0]])[0].tolist()
+    [4.47213595499958]
+    """
+    from scipy.spatial import cKDTree
+
+    return cKDTree(points, leafsize=32, balanced_tree=False, compact_nodes=False)
 
 
 def bbox_diagonal(V):

@@ -14,7 +14,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from . import __version__
 from . import backends as _backends
@@ -816,7 +815,7 @@ def _distance_to_real(merged, Q):
     """Distance of each point to the real input surface: exact to the input meshes, else to the input points."""
     if merged.real_surface is not None:
         return _backends.closest_on_surface(*merged.real_surface, Q, signed=False)[2]
-    return cKDTree(merged.real_points).query(Q)[0]
+    return _mesh.point_tree(merged.real_points).query(Q)[0]
 
 
 #: a correction that moves the mirror plane by less than this (degrees, and diagonals for the offset)

@@ -75,6 +75,140 @@ class SeamReport:
         return dataclasses.asdict(self)
 
 
+#: share of a mesh's faces changed beyond which :func:`crossing_after_change` tests the whole mesh
+WHOLE_TEST_SHARE = 0.25
+
+
+def crossing_after_change(V, F, crossing, V2, F2):
+    """MeshLab's crossing test of ``(V2, F2)``, a change of ``(V, F)`` whose crossing faces are ``crossing``.
+
+    Equal to :func:`chrepair.backends.self_intersecting_mask` of ``(V2,
+    F2)``, which tests every face (4.4 s on a 2M-face mesh), by testing
+    only near what changed.  MeshLab tests each pair of faces whose boxes
+    meet once, the earlier one first, and the answer depends on the two
+    triangles and the vertices they share alone.  A face both meshes hold
+    (the same three positions) whose box meets no face that changed (gone
+    from ``F`` or new in ``F2``) keeps its answer.  The others, the faces
+    near a change and the new ones, are tested on the submesh of every face
+    whose box meets theirs, in the faces' order, with their shared vertices:
+    each of their pairs is tested as in the whole mesh.  Boxes are found
+    through the spheres around them, a superset.  When a quarter of the
+    faces or more changed, or a face's three positions are not unique to it,
+    the whole mesh is tested.
+
+    Parameters
+    ----------
+    V, F : arrays
+        The mesh before, welded by position.
+    crossing : (len(F),) bool
+        Its crossing faces.
+    V2, F2 : arrays
+        The mesh after, welded by position.
+
+    Returns
+    -------
+    (len(F2),) bool
+
+    Example
+    -------
+    >>> import trimesh
+    >>> a, b = trimesh.creation.box(), trimesh.creation.box()
+    >>> _ = b.apply_translation([0.5, 0.5, 0.5])
+    >>> c = trimesh.creation.box().apply_translation([3.0, 0, 0])
+    >>> V, F = _mesh.concatenate([(a.vertices, a.faces), (c.vertices, c.faces)])
+    >>> V2, F2 = _mesh.concatenate([(a.vertices, a.faces), (b.vertices, b.faces)])
+    >>> before = _backends.self_intersecting_mask(V, F)
+    >>> bool(np.array_equal(crossing_after_change(V, F, before, V2, F2), _backends.self_intersecting_mask(V2, F2)))
+    True
+    """
+    old_key, old_corners = _face_keys(V, F)
+    new_key, new_corners = _face_keys(V2, F2)
+    order = np.argsort(old_key, kind="stable")
+    old_sorted = old_key[order]
+    if len(old_sorted) and (np.diff(old_sorted) == 0).any() or len(np.unique(new_key)) != len(new_key):
+        return _backends.self_intersecting_mask(V2, F2)
+    at = np.minimum(np.searchsorted(old_sorted, new_key), max(len(old_sorted) - 1, 0))
+    kept_new = old_sorted[at] == new_key if len(old_sorted) else np.zeros(len(F2), bool)
+    source = order[at[kept_new]]
+    if not np.array_equal(old_corners[source], new_corners[kept_new]):  # two faces whose keys collide
+        return _backends.self_intersecting_mask(V2, F2)
+    gone = np.ones(len(F), bool)
+    gone[source] = False
+    if int((~kept_new).sum()) + int(gone.sum()) > WHOLE_TEST_SHARE * len(F2):
+        return _backends.self_intersecting_mask(V2, F2)
+    result = np.zeros(len(F2), bool)
+    result[kept_new] = crossing[source]
+    c_old, r_old = _face_spheres(V, F[gone])
+    c_new, r_new = _face_spheres(V2, F2)
+    near = np.flatnonzero(~kept_new)
+    near = np.union1d(near, _meeting(c_new, r_new, np.vstack([c_old, c_new[near]]), np.concatenate([r_old, r_new[near]])))
+    if not len(near):
+        return result
+    tested = np.union1d(near, _meeting(c_new, r_new, c_new[near], r_new[near]))
+    used, local = np.unique(F2[tested], return_inverse=True)
+    mask = _backends.self_intersecting_mask(V2[used], local.reshape(-1, 3))
+    result[near] = mask[np.searchsorted(tested, near)]
+    return result
+
+
+def _mixed(h):
+    """A 64-bit mix of each value (splitmix64's finaliser): every input bit moves every output bit."""
+    h = h ^ (h >> np.uint64(30))
+    h = h * np.uint64(0xBF58476D1CE4E5B9)
+    h = h ^ (h >> np.uint64(27))
+    h = h * np.uint64(0x94D049BB133111EB)
+    return h ^ (h >> np.uint64(31))
+
+
+def _face_keys(V, F):
+    """A hash of each face's three positions, whatever their order, ``(m,) uint64``; and the
+    positions, in the order of their hashes, ``(m, 9) float``, to tell colliding keys apart."""
+    bits = np.ascontiguousarray(V, np.float64).view(np.uint64)
+    with np.errstate(over="ignore"):
+        vertex = _mixed(_mixed(_mixed(bits[:, 0]) ^ bits[:, 1]) ^ bits[:, 2])
+        corners = np.take_along_axis(F, np.argsort(vertex[F], axis=1, kind="stable"), axis=1)
+        h = vertex[corners]
+        key = _mixed(_mixed(_mixed(h[:, 0]) ^ h[:, 1]) ^ h[:, 2])
+    return key, V[corners].reshape(-1, 9)
+
+
+def _face_spheres(V, F):
+    """Centre and radius of a sphere around each face's bounding box."""
+    a, b, c = (_mesh.corner(V, F, k) for k in range(3))
+    lo, hi = np.minimum(np.minimum(a, b), c), np.maximum(np.maximum(a, b), c)
+    return (lo + hi) / 2.0, np.linalg.norm(hi - lo, axis=1) / 2.0
+
+
+def _meeting(centres, radii, query_centres, query_radii):
+    """Indices (sorted) of the spheres ``centres, radii`` that may meet a query sphere: a superset.
+
+    Spheres and queries are taken in classes of radius within a factor of
+    two, so that a few large faces do not widen the search around every
+    query; within a pair of classes, a sphere is kept when the nearest query
+    centre lies within its radius plus the class's largest query radius."""
+    if not len(query_centres) or not len(centres):
+        return np.zeros(0, np.int64)
+    slack = 1e-9 * (float(np.ptp(centres, axis=0).max()) + float(radii.max()))
+    classes = np.floor(np.log2(np.maximum(radii, 1e-300))).astype(np.int64)
+    query_classes = np.floor(np.log2(np.maximum(query_radii, 1e-300))).astype(np.int64)
+    members_of = {c: np.flatnonzero(classes == c) for c in np.unique(classes)}
+    meets = np.zeros(len(centres), bool)
+    for qc in np.unique(query_classes):
+        Q = query_centres[query_classes == qc]
+        reach = float(query_radii[query_classes == qc].max()) + slack
+        tree = cKDTree(Q)
+        for members in members_of.values():
+            members = members[~meets[members]]
+            if not len(members):
+                continue
+            bound = float(radii[members].max()) + reach
+            members = members[((centres[members] >= Q.min(axis=0) - bound) & (centres[members] <= Q.max(axis=0) + bound)).all(axis=1)]
+            if len(members):
+                d = tree.query(centres[members], distance_upper_bound=2.0 * bound)[0]
+                meets[members[d <= radii[members] + reach]] = True
+    return np.flatnonzero(meets)
+
+
 def clean_seams(V, F, diag, original=None):
     """Remesh the self-intersecting faces of a closed mesh (and rings around them) until none is left.
 
@@ -115,12 +249,21 @@ def clean_seams(V, F, diag, original=None):
     (0, 0, 0)
     """
     V, F = _mesh.weld(V, F)
-    crossing = _backends.self_intersecting_mask(V, F)
+    V0 = F0 = crossing0 = None
+    if original is not None and np.array_equal(original[0], np.asarray(original[0], np.float32)):
+        # the replica keeps the original's faces where nothing was missing, at the same float32
+        # positions: tested first, the original makes the replica's test a test near what changed
+        V0, F0 = _mesh.weld(*original)
+        crossing0 = _backends.self_intersecting_mask(V0, F0)
+        crossing = crossing_after_change(V0, F0, crossing0, V, F)
+    else:
+        crossing = _backends.self_intersecting_mask(V, F)
     before = int(crossing.sum())
     inherited_tree, original_crossing = None, None
     if before and original is not None:
-        V0, F0 = _mesh.weld(*original)
-        crossing0 = _backends.self_intersecting_mask(V0, F0)
+        if crossing0 is None:
+            V0, F0 = _mesh.weld(*original)
+            crossing0 = _backends.self_intersecting_mask(V0, F0)
         original_crossing = int(crossing0.sum())
         if original_crossing:
             inherited_tree = cKDTree(V0[F0[crossing0]].mean(axis=1))
@@ -149,7 +292,7 @@ def clean_seams(V, F, diag, original=None):
         V2, F2 = _mesh.weld(V2.astype(np.float32).astype(np.float64), F2)
         if _mesh.EdgeTable(F2).counts() != (0, 0, 0):
             continue  # the remeshing broke the surface: this round is not kept
-        crossing2 = _backends.self_intersecting_mask(V2, F2)
+        crossing2 = crossing_after_change(V, F, crossing, V2, F2)
         seam2 = seams_of(V2, F2, crossing2)
         if seam2.sum() < seam.sum():
             V, F, crossing, seam = V2, F2, crossing2, seam2
@@ -185,7 +328,7 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
         # mesh is closed but falls apart (the cow's 25 % broken half), which the part count tells
         if _mesh.EdgeTable(F2).counts() != (0, 0, 0) or _mesh.part_count(F2, len(V2)) != parts:
             continue
-        crossing2 = _backends.self_intersecting_mask(V2, F2)
+        crossing2 = crossing_after_change(V, F, crossing, V2, F2)
         if not crossing2.sum() < crossing.sum():
             continue
         # how far the surface moved: both ways, vertex to surface

@@ -187,7 +187,7 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
     """
     if overlap is None:
         overlap = 0.25 * tau
-    real_tree = cKDTree(real_points)
+    real_tree = _mesh.point_tree(real_points)  # the mirror image over missing data lies far from every sample
     if invented_O is None:
         invented_O = invented_faces(O_V, O_F, real_points, tau)
     if replaceable_O is None:

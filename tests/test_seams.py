@@ -169,3 +169,40 @@ def test_the_remeshing_given_only_the_selections_neighbourhood_remeshes_as_on_th
     far = np.linalg.norm(C - C[100], axis=1) > 0.2 * diag
     kept = {tuple(sorted(map(tuple, V[f]))) for f in F[far]}
     assert kept <= {tuple(sorted(map(tuple, V2[f]))) for f in F2}
+
+
+def test_the_crossing_test_near_a_change_equals_the_test_of_the_whole_mesh(mesh_path, monkeypatch):
+    # a fast path equal to the brute-force one, on changes the seam cleaning makes: the cow's fold (82
+    # crossing faces) cut out and filled; a patch far from the fold remeshed, the fold's answers carried
+    # over; the crossing faces of two boxes through each other remeshed, the new faces crossing the others
+    from chrepair.seams import crossing_after_change
+
+    V, F = M.weld(load_mesh(mesh_path("cow.obj"))[0].astype(np.float32).astype(np.float64), load_mesh(mesh_path("cow.obj"))[1])
+    diag = M.bbox_diagonal(V)
+    crossing = backends.self_intersecting_mask(V, F)
+    C = V[F].mean(axis=1)
+    patch = np.linalg.norm(C - C[100], axis=1) < 0.03 * diag
+    assert crossing.sum() == 82 and not (patch & crossing).any()
+    edges = M.edges_unique(F)
+    target = 0.5 * float(np.median(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1)))
+    a = trimesh.creation.box(extents=(2.0, 2.0, 2.0)).subdivide_to_size(0.1)
+    b = trimesh.creation.box(extents=(1.0, 1.0, 3.0)).subdivide_to_size(0.1).apply_translation([0.6, 0.3, 0.2])
+    Vb, Fb = M.concatenate([(a.vertices, a.faces), (b.vertices, b.faces)])
+    Vb, Fb = M.weld(Vb.astype(np.float32).astype(np.float64), Fb)
+    crossing_b = backends.self_intersecting_mask(Vb, Fb)
+    cases = [((V, F, crossing), backends.refill_faces(V, F, crossing, 1)),
+             ((V, F, crossing), backends.remesh_faces(V, F, patch, 3, target, 1e-4 * diag)),
+             ((Vb, Fb, crossing_b), backends.remesh_faces(Vb, Fb, crossing_b, 0, 0.05, 1e-3))]
+    tested = []
+    whole_test = backends.self_intersecting_mask
+    monkeypatch.setattr(backends, "self_intersecting_mask", lambda V, F: tested.append(len(F)) or whole_test(V, F))
+    answers = []
+    for (V0, F0, crossing0), (V2, F2) in cases:
+        V2, F2 = M.weld(V2.astype(np.float32).astype(np.float64), F2)
+        tested.clear()
+        fast = crossing_after_change(V0, F0, crossing0, V2, F2)
+        assert len(tested) == 1 and tested[0] < 0.5 * len(F2)  # a submesh was tested, not the whole mesh
+        whole = whole_test(V2, F2)
+        assert np.array_equal(fast, whole)
+        answers.append(int(whole.sum()))
+    assert answers[0] < 82 and answers[1] == 82 and answers[2] > 0
