@@ -87,8 +87,9 @@ def crossing_after_change(V, F, crossing, V2, F2):
     only near what changed.  MeshLab tests each pair of faces whose boxes
     meet once, the earlier one first, and the answer depends on the two
     triangles and the vertices they share alone.  A face both meshes hold
-    (the same three positions) whose box meets no face that changed (gone
-    from ``F`` or new in ``F2``) keeps its answer.  The others, the faces
+    (the same three positions, and after the same faces it came after)
+    whose box meets no face that changed (gone from ``F``, new in ``F2``, or
+    moved in the order) keeps its answer.  The others, the faces
     near a change and the new ones, are tested on the submesh of every face
     whose box meets theirs, in the faces' order, with their shared vertices:
     each of their pairs is tested as in the whole mesh.  Boxes are found
@@ -134,13 +135,20 @@ def crossing_after_change(V, F, crossing, V2, F2):
         return _backends.self_intersecting_mask(V2, F2)
     gone = np.ones(len(F), bool)
     gone[source] = False
-    if int((~kept_new).sum()) + int(gone.sum()) > WHOLE_TEST_SHARE * len(F2):
+    # a kept face that now comes after a face it came before is tested with its pairs again: MeshLab
+    # tests a pair earlier face first, and a face beside the other tests one way round only. Every
+    # such pair holds a face whose old index is below the largest before it
+    moved = np.zeros(len(F2), bool)
+    if len(source) > 1:
+        moved[np.flatnonzero(kept_new)[1:]] = source[1:] < np.maximum.accumulate(source)[:-1]
+    changed = ~kept_new | moved
+    if int(changed.sum()) + int(gone.sum()) > WHOLE_TEST_SHARE * len(F2):
         return _backends.self_intersecting_mask(V2, F2)
     result = np.zeros(len(F2), bool)
     result[kept_new] = crossing[source]
     c_old, r_old = _face_spheres(V, F[gone])
     c_new, r_new = _face_spheres(V2, F2)
-    near = np.flatnonzero(~kept_new)
+    near = np.flatnonzero(changed)
     near = np.union1d(near, _meeting(c_new, r_new, np.vstack([c_old, c_new[near]]), np.concatenate([r_old, r_new[near]])))
     if not len(near):
         return result
@@ -249,21 +257,12 @@ def clean_seams(V, F, diag, original=None):
     (0, 0, 0)
     """
     V, F = _mesh.weld(V, F)
-    V0 = F0 = crossing0 = None
-    if original is not None and np.array_equal(original[0], np.asarray(original[0], np.float32)):
-        # the replica keeps the original's faces where nothing was missing, at the same float32
-        # positions: tested first, the original makes the replica's test a test near what changed
-        V0, F0 = _mesh.weld(*original)
-        crossing0 = _backends.self_intersecting_mask(V0, F0)
-        crossing = crossing_after_change(V0, F0, crossing0, V, F)
-    else:
-        crossing = _backends.self_intersecting_mask(V, F)
+    crossing = _backends.self_intersecting_mask(V, F)
     before = int(crossing.sum())
     inherited_tree, original_crossing = None, None
     if before and original is not None:
-        if crossing0 is None:
-            V0, F0 = _mesh.weld(*original)
-            crossing0 = _backends.self_intersecting_mask(V0, F0)
+        V0, F0 = _mesh.weld(*original)
+        crossing0 = _backends.self_intersecting_mask(V0, F0)
         original_crossing = int(crossing0.sum())
         if original_crossing:
             inherited_tree = cKDTree(V0[F0[crossing0]].mean(axis=1))

@@ -174,7 +174,7 @@ def test_the_remeshing_given_only_the_selections_neighbourhood_remeshes_as_on_th
 def test_the_crossing_test_near_a_change_equals_the_test_of_the_whole_mesh(mesh_path, monkeypatch):
     # a fast path equal to the brute-force one, on changes the seam cleaning makes: the cow's fold (82
     # crossing faces) cut out and filled; a patch far from the fold remeshed, the fold's answers carried
-    # over; the crossing faces of two boxes through each other remeshed, the new faces crossing the others
+    # over; some crossing faces of two boxes through each other remeshed, the new faces crossing the others
     from chrepair.seams import crossing_after_change
 
     V, F = M.weld(load_mesh(mesh_path("cow.obj"))[0].astype(np.float32).astype(np.float64), load_mesh(mesh_path("cow.obj"))[1])
@@ -190,9 +190,11 @@ def test_the_crossing_test_near_a_change_equals_the_test_of_the_whole_mesh(mesh_
     Vb, Fb = M.concatenate([(a.vertices, a.faces), (b.vertices, b.faces)])
     Vb, Fb = M.weld(Vb.astype(np.float32).astype(np.float64), Fb)
     crossing_b = backends.self_intersecting_mask(Vb, Fb)
+    Cb = Vb[Fb].mean(axis=1)
+    some_b = crossing_b & (np.linalg.norm(Cb - Cb[np.flatnonzero(crossing_b)[0]], axis=1) < 0.3)
     cases = [((V, F, crossing), backends.refill_faces(V, F, crossing, 1)),
              ((V, F, crossing), backends.remesh_faces(V, F, patch, 3, target, 1e-4 * diag)),
-             ((Vb, Fb, crossing_b), backends.remesh_faces(Vb, Fb, crossing_b, 0, 0.05, 1e-3))]
+             ((Vb, Fb, crossing_b), backends.remesh_faces(Vb, Fb, some_b, 0, 0.05, 1e-3))]
     tested = []
     whole_test = backends.self_intersecting_mask
     monkeypatch.setattr(backends, "self_intersecting_mask", lambda V, F: tested.append(len(F)) or whole_test(V, F))
