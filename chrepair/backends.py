@@ -595,7 +595,6 @@ def _in_meshlab_process(what, V, F, mask=None, cpu_seconds=None, returns=("V", "
     import signal
     import subprocess
     import sys
-    import zipfile
 
     buf = io.BytesIO()
     limit = {} if cpu_seconds is None else {"cpu_seconds": np.array([float(cpu_seconds)])}
@@ -610,10 +609,19 @@ def _in_meshlab_process(what, V, F, mask=None, cpu_seconds=None, returns=("V", "
         raise OutOfProcessorTime(f"MeshLab's {what} used up its {cpu_seconds:g} s of processor time")
     if proc.returncode != 0:
         raise MeshLabError(what, proc.returncode, proc.stderr.decode(errors="replace"))
+    return _process_result(what, proc, returns)
+
+
+def _process_result(what, proc, returns):
+    """The arrays ``returns`` of a finished MeshLab process's ``.npz`` output (``proc``: a
+    ``subprocess.CompletedProcess``), or :class:`MeshLabError` when the output is not such a file."""
+    import io
+    import zipfile
+
     try:
         out = np.load(io.BytesIO(proc.stdout))
         return tuple(out[name] for name in returns)
-    except (ValueError, OSError, KeyError, zipfile.BadZipFile) as exc:  # a result cut short or not one at all
+    except (EOFError, ValueError, OSError, KeyError, zipfile.BadZipFile) as exc:  # a result cut short, or not one at all
         raise MeshLabError(what, proc.returncode, f"{proc.stderr.decode(errors='replace')}\nits result could not be read: {exc}") from exc
 
 

@@ -208,3 +208,29 @@ def test_the_crossing_test_near_a_change_equals_the_test_of_the_whole_mesh(mesh_
         assert np.array_equal(fast, whole)
         answers.append(int(whole.sum()))
     assert answers[0] < 82 and answers[1] == 82 and answers[2] > 0
+
+
+def test_a_meshlab_process_whose_output_is_not_its_result_is_a_meshlab_failure():
+    # a process that finished but printed something else, or nothing: a MeshLabError (a failed round or
+    # step, counted in the report), not a traceback from reading it
+    import io
+    import subprocess
+    import sys
+
+    import pytest
+
+    for code in ("print('a message of MeshLab')", "pass", "import sys; sys.stdout.buffer.write(b'PK' + bytes(40))"):
+        proc = subprocess.run([sys.executable, "-c", code], capture_output=True)
+        assert proc.returncode == 0
+        with pytest.raises(backends.MeshLabError, match="could not be read"):
+            backends._process_result("remeshing", proc, ("V", "F"))
+    # the process's own output stays readable when MeshLab prints: its result has a descriptor of its own
+    V, F = M.weld(trimesh.creation.box().vertices, trimesh.creation.box().faces)
+    code = ("import chrepair._remesh_process as r\nreal = r.crossing_mask\n"
+            "def noisy(V, F):\n    print('noise from MeshLab', flush=True); return real(V, F)\n"
+            "r.crossing_mask = noisy\nr.main()")
+    buf = io.BytesIO()
+    np.savez(buf, V=V, F=F, crossing=np.array([1]))
+    proc = subprocess.run([sys.executable, "-c", code], input=buf.getvalue(), capture_output=True)
+    assert proc.returncode == 0 and b"noise from MeshLab" in proc.stderr
+    assert not backends._process_result("self-intersection test", proc, ("mask",))[0].any()
