@@ -204,13 +204,13 @@ def _meeting(centres, radii, query_centres, query_radii):
     for qc in np.unique(query_classes):
         Q = query_centres[query_classes == qc]
         reach = float(query_radii[query_classes == qc].max()) + slack
-        tree = cKDTree(Q)
+        tree, lo, hi = cKDTree(Q), Q.min(axis=0), Q.max(axis=0)
         for members in members_of.values():
             members = members[~meets[members]]
             if not len(members):
                 continue
             bound = float(radii[members].max()) + reach
-            members = members[((centres[members] >= Q.min(axis=0) - bound) & (centres[members] <= Q.max(axis=0) + bound)).all(axis=1)]
+            members = members[((centres[members] >= lo - bound) & (centres[members] <= hi + bound)).all(axis=1)]
             if len(members):
                 d = tree.query(centres[members], distance_upper_bound=2.0 * bound)[0]
                 meets[members[d <= radii[members] + reach]] = True
