@@ -552,6 +552,38 @@ def part_count(F, n):
     return int(len(np.unique(component_labels(F, n)[referenced])))
 
 
+def grown_faces(F, n, mask, rings):
+    """The faces ``mask`` grown by ``rings`` rings, as MeshLab's selection dilation grows a selection.
+
+    Each ring adds every face that shares a vertex with a face selected.
+
+    Parameters
+    ----------
+    F : (m, 3) int
+    n : int
+        Number of vertices.
+    mask : (m,) bool
+    rings : int
+
+    Returns
+    -------
+    (m,) bool
+
+    Example
+    -------
+    >>> F = np.array([[0, 1, 2], [1, 2, 3], [3, 4, 5], [5, 6, 7]])
+    >>> grown_faces(F, 8, np.array([True, False, False, False]), 2).tolist()
+    [True, True, True, False]
+    """
+    F = np.asarray(F)
+    grown = np.array(mask, bool)  # a copy, also for no ring
+    for _ in range(rings):
+        touched = np.zeros(n, bool)
+        touched[F[grown].ravel()] = True
+        grown = touched[F].any(axis=1)
+    return grown
+
+
 def ring_adjacency(F, n, rings):
     """Vertices within ``rings`` edges of each vertex (no diagonal), sparse ``(n, n)``."""
     F = np.asarray(F)

@@ -24,7 +24,7 @@ from .align import align_reflection, apply_transform, fitness_beyond_breaks, ref
 from .check import check_mesh, is_solid
 from .resurface import TOLERANCE as RESURFACE_TOLERANCE
 from .resurface import resurfaced
-from .seams import clean_seams
+from .seams import REMESH_MAX_FACES, clean_seams
 from .io import load_inputs, local_origin, shifted, write_text_atomic
 from .merge import SMOOTHED_DISTANCE, merge
 from .planes import axial_plane_facing, reflection_matrix
@@ -900,12 +900,18 @@ def _checked_replica(V, F, scale, diag, union_info, original):
         )
     if seams.refilled_crossing:
         own = f", {seams.refilled_inherited} of them where the input itself did" if seams.refilled_inherited else ""
+        apart = f" and {seams.refill_island_faces} faces of pieces the cut left apart" if seams.refill_island_faces else ""
         warnings.append(
-            f"{seams.refilled_crossing} faces that crossed each other{own} were cut out (with up to {seams.refill_rings} ring(s) of faces around them) "
+            f"{seams.refilled_crossing} faces that crossed each other{own} were cut out (with up to {seams.refill_rings} ring(s) of faces around them{apart}) "
             f"and the holes filled (MeshLab's hole filling): the surface there moved by up to {seams.refill_moved * diag * scale:.3g} mm"
         )
     if seams.refill_timed_out:
         warnings.append("cutting out the crossing faces was stopped: MeshLab's hole filling did not finish in its time (chrepair.seams.REFILL_TIMEOUT)")
+    if seams.rounds_too_wide:
+        warnings.append(
+            f"{seams.rounds_too_wide} of the seams' remeshing rounds were not tried: each would have remeshed more than "
+            f"{REMESH_MAX_FACES:,} faces around the crossing seams (chrepair.seams.REMESH_MAX_FACES)"
+        )
     if seams.meshlab_failed:
         warnings.append(f"MeshLab failed on {seams.meshlab_failed} of the steps meant to undo crossing faces (not kept): {seams.meshlab_reason}")
     if seams.inherited:

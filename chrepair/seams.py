@@ -8,14 +8,18 @@ neighbours.  The faces MeshLab flags, and a few rings of faces around them,
 are remeshed isotropically (MeshLab's explicit remeshing, held within a
 small distance of the surface), and the mesh is tested again; up to three
 rounds, each wider, and a round that would leave the mesh not closed and
-2-manifold, or crossing itself no less, is not kept.
+2-manifold, or crossing itself no less, is not kept.  A round that would
+remesh more than :data:`REMESH_MAX_FACES` faces is not tried: it would
+take minutes, and on the seams of a noisy 2.5M-face scan, the one case
+measured that large, no such round was kept.
 
 Faces that cross because the input already crossed itself there (a scan's
 own defect) are not seams: the remeshing leaves them alone, and they are
 counted apart.  What still crosses after the rounds — a fold of the scan, or
 its mirror image, which a remeshing held within a small distance of the
 surface cannot undo — is cut out, with rings of faces around it where that is
-not enough, and the holes are closed (MeshLab's hole filling), as a MeshLab
+not enough (and the small pieces such a cut leaves apart, where they keep a
+hole open), and the holes are closed (MeshLab's hole filling), as a MeshLab
 user prepares a scan for printing; never where that would move the surface
 by more than :data:`REFILL_MAX_MOVE`.  The report says how far it moved.
 """
@@ -30,6 +34,11 @@ from . import mesh as _mesh
 #: per round: rings of faces around the flagged ones remeshed with them, and the largest
 #: distance (bbox diagonals) the remeshed surface may move from the original
 ROUNDS = ((3, 1e-4), (5, 3e-4), (7, 3e-4))
+#: the most faces a remeshing round may remesh (the seams and the rings around them): MeshLab's
+#: remeshing takes about 0.6 ms a face remeshed (scan-like homer at 187k faces: 2,173 / 4,965 /
+#: 8,663 faces in 1.6 / 3.4 / 4.9 s), and the rounds kept remeshed at most 900; on the noisy seams
+#: of a 2.5M-face scan the rounds remeshed 82k / 132k / 183k faces in 200 / 252 / 421 s, none kept
+REMESH_MAX_FACES = 50_000
 #: a crossing face whose centroid lies this close (bbox diagonals) to the centroid of a
 #: crossing face of the original is the original's (float32 rounding moves it by ~1e-7)
 INHERITED_DISTANCE = 1e-5
@@ -41,6 +50,11 @@ REFILL_RINGS = (0, 1, 1, 2, 2, 3, 3)
 #: is shallow (the shared cow's, along its middle, 1.6 %); where a part passes through another
 #: the filling would reshape the object (two boxes through each other: 15 %), and is not kept
 REFILL_MAX_MOVE = 0.02
+#: a piece of the surface that a cut leaves joined to the rest by no edge, beside the cut and of
+#: fewer faces than this, is cut out with it (the size under which MeshLab's "remove isolated
+#: pieces" removes a piece by default): a face left alone between cut faces keeps a rim of three
+#: edges around it that no filling closes
+ISLAND_FACES = 25
 #: processor seconds a refill step may take, plus as many per million faces (the cow's and the
 #: horse's take under 1 s): MeshLab's hole filling can loop without end on some rims (the horse's
 #: broken half, cut out along its seam: over 8 minutes); the refill then stops.  Processor time,
@@ -65,8 +79,12 @@ class SeamReport:
     refill_steps: int = 0
     refill_rings: int = 0
     refill_moved: float = 0.0
+    #: faces of pieces the kept steps' cuts left apart, cut out with them (ISLAND_FACES)
+    refill_island_faces: int = 0
     #: the refill stopped because a step's hole filling did not finish in REFILL_TIMEOUT
     refill_timed_out: bool = False
+    #: remeshing rounds not tried because they would remesh more than REMESH_MAX_FACES faces
+    rounds_too_wide: int = 0
     #: remeshing rounds and refill steps MeshLab failed on (not kept), and MeshLab's reason for the last
     meshlab_failed: int = 0
     meshlab_reason: str = ""
@@ -276,10 +294,13 @@ def clean_seams(V, F, diag, original=None):
         return seam
 
     seam = seams_of(V, F, crossing)
-    rounds, failed = 0, []
+    rounds, too_wide, failed = 0, 0, []
     for rings, max_distance in ROUNDS:
         if not seam.any():
             break
+        if np.count_nonzero(_mesh.grown_faces(F, len(V), seam, rings)) > REMESH_MAX_FACES:
+            too_wide += 1
+            continue
         edges = _mesh.edges_unique(F)
         target = float(np.median(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1)))
         rounds += 1
@@ -299,33 +320,96 @@ def clean_seams(V, F, diag, original=None):
     if crossing.any():
         V, F, crossing, seam, refill = _refilled(V, F, crossing, seam, diag, seams_of, failed)
     return V, F, SeamReport(before, int(crossing.sum()), rounds, int(crossing.sum() - seam.sum()), original_crossing, **refill,
-                            meshlab_failed=len(failed), meshlab_reason=failed[-1] if failed else "")
+                            rounds_too_wide=too_wide, meshlab_failed=len(failed), meshlab_reason=failed[-1] if failed else "")
+
+
+def cut_islands(F, n, cut):
+    """The pieces of the surface a cut leaves apart: joined to the rest by no edge, beside the cut, of fewer than :data:`ISLAND_FACES` faces.
+
+    Parameters
+    ----------
+    F : (m, 3) int
+    n : int
+        Number of vertices.
+    cut : (m,) bool
+        The faces cut out.
+
+    Returns
+    -------
+    (m,) bool
+        Faces of such pieces (none of ``cut``).
+
+    Example
+    -------
+    >>> import trimesh
+    >>> s = trimesh.creation.icosphere(subdivisions=2)
+    >>> F = np.asarray(s.faces)
+    >>> one = np.arange(len(F)) == 0
+    >>> around = _mesh.grown_faces(F, len(s.vertices), one, 1) & ~one
+    >>> np.flatnonzero(cut_islands(F, len(s.vertices), around)).tolist()  # face 0, left alone
+    [0]
+    """
+    F, cut = np.asarray(F), np.asarray(cut, bool)
+    islands = np.zeros(len(F), bool)
+    if not cut.any() or cut.all():
+        return islands
+    rest, labels = _mesh.face_components(F, ~cut)
+    beside = np.zeros(n, bool)
+    beside[F[cut].ravel()] = True
+    small = np.bincount(labels)[labels] < ISLAND_FACES
+    islands[rest[np.isin(labels, np.unique(labels[small & beside[F[rest]].any(axis=1)]))]] = True
+    return islands
+
+
+def _filled(V, F, mask, rings, cpu_seconds):
+    """:func:`chrepair.backends.refill_faces` welded as written (float32), or None after ``cpu_seconds``."""
+    filled = _backends.refill_faces(V, F, mask, rings, cpu_seconds=cpu_seconds)
+    return None if filled is None else _mesh.weld(filled[0].astype(np.float32).astype(np.float64), filled[1])
 
 
 def _refilled(V, F, crossing, seam, diag, seams_of, failed):
     """The faces still crossing cut out and the holes closed, step by step (:data:`REFILL_RINGS`); a step is kept
     when it leaves the mesh closed, 2-manifold, in as many parts and crossing itself less, within
-    :data:`REFILL_MAX_MOVE` of the surface before the first step (both ways).  MeshLab's reason for
-    each step it failed on is appended to ``failed``."""
+    :data:`REFILL_MAX_MOVE` of the surface before the first step (both ways).  A step whose filling
+    leaves the mesh open or in more parts is filled again with the pieces its cut leaves apart
+    (:func:`cut_islands`) cut out too.  MeshLab's reason for each step it failed on is appended to
+    ``failed``."""
     V0, F0, before, inherited = V, F, int(crossing.sum()), int(crossing.sum() - seam.sum())
     original = _backends.SurfaceQueries(V0, F0)
     parts = _mesh.part_count(F0, len(V0))
-    steps, widest, moved, timed_out = 0, 0, 0.0, False
+
+    def whole(filled):
+        # the filling may close the two rims of a band cut out along a seam each on its own: the
+        # mesh is closed but falls apart (the cow's 25 % broken half), which the part count tells
+        V2, F2 = filled
+        return _mesh.EdgeTable(F2).counts() == (0, 0, 0) and _mesh.part_count(F2, len(V2)) == parts
+
+    steps, widest, moved, timed_out, island_faces = 0, 0, 0.0, False, 0
+    not_kept = None  # the rings of the last step, when it was not kept
     for rings in REFILL_RINGS:
         if not crossing.any():
             break
+        if rings == not_kept:
+            continue  # the same step on the same mesh: MeshLab's process gives the same result, not kept again
+        not_kept = rings
+        limit, islands = REFILL_TIMEOUT * (1.0 + len(F) / 1e6), 0
         try:
-            filled = _backends.refill_faces(V, F, crossing, rings, cpu_seconds=REFILL_TIMEOUT * (1.0 + len(F) / 1e6))
+            filled = _filled(V, F, crossing, rings, limit)
+            if filled is not None and not whole(filled):
+                # a piece the cut left apart may keep a rim open: cut out with it, filled again
+                cut = _mesh.grown_faces(F, len(V), crossing, rings)
+                apart = cut_islands(F, len(V), cut)
+                islands = int(np.count_nonzero(apart))
+                if islands:
+                    filled = _filled(V, F, cut | apart, 0, limit)
         except _backends.MeshLabError as exc:
             failed.append(exc.detail)
             continue
         if filled is None:
             timed_out = True
             break
-        V2, F2 = _mesh.weld(filled[0].astype(np.float32).astype(np.float64), filled[1])
-        # the filling may close the two rims of a band cut out along a seam each on its own: the
-        # mesh is closed but falls apart (the cow's 25 % broken half), which the part count tells
-        if _mesh.EdgeTable(F2).counts() != (0, 0, 0) or _mesh.part_count(F2, len(V2)) != parts:
+        V2, F2 = filled
+        if not whole(filled):
             continue
         crossing2 = crossing_after_change(V, F, crossing, V2, F2)
         if not crossing2.sum() < crossing.sum():
@@ -334,8 +418,10 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
         moved2 = max(original.closest(V2, signed=False)[2].max(), _backends.closest_on_surface(V2, F2, V0, signed=False)[2].max()) / diag
         if moved2 <= REFILL_MAX_MOVE:
             V, F, crossing, steps, widest, moved = V2, F2, crossing2, steps + 1, max(widest, rings), moved2
+            island_faces += islands
+            not_kept = None
     if not steps:
         return V, F, crossing, seam, {"refill_timed_out": timed_out}
     info = {"refilled_crossing": before, "refilled_inherited": inherited, "refill_steps": steps, "refill_rings": widest, "refill_moved": float(moved),
-            "refill_timed_out": timed_out}
+            "refill_island_faces": island_faces, "refill_timed_out": timed_out}
     return V, F, crossing, seams_of(V, F, crossing), info

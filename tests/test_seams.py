@@ -5,7 +5,7 @@ from scipy.spatial import cKDTree
 from chrepair import backends
 from chrepair import mesh as M
 from chrepair.io import load_mesh
-from chrepair.seams import REFILL_MAX_MOVE, clean_seams
+from chrepair.seams import ISLAND_FACES, REFILL_MAX_MOVE, clean_seams, cut_islands
 
 
 def _crossing_boxes():
@@ -107,7 +107,7 @@ def test_the_refill_fills_only_the_cut_out_holes_and_keeps_the_rest_of_the_mesh_
     V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
     mask = backends.self_intersecting_mask(V, F)
     V2, F2 = backends.refill_faces(V, F, mask, 1)
-    cut = _dilated(F, mask, 1)
+    cut = M.grown_faces(F, len(V), mask, 1)
     kept = F[~cut]
     assert np.array_equal(V2[F2[: len(kept)]], V[kept])
     assert M.EdgeTable(F2).counts() == (0, 0, 0) and len(F2) > len(kept)
@@ -116,14 +116,101 @@ def test_the_refill_fills_only_the_cut_out_holes_and_keeps_the_rest_of_the_mesh_
     assert cKDTree(V[F[cut]].mean(axis=1)).query(new)[0].max() < 0.02 * M.bbox_diagonal(V)
 
 
-def _dilated(F, mask, rings):
-    """Faces sharing a vertex with ``mask``'s, ``rings`` times (MeshLab's selection dilation)."""
-    mask = mask.copy()
-    for _ in range(rings):
-        touched = np.zeros(F.max() + 1, bool)
-        touched[F[mask].ravel()] = True
-        mask = touched[F].any(axis=1)
-    return mask
+def test_faces_grown_by_rings_are_those_meshlabs_selection_dilation_selects(mesh_path):
+    # the seam cleaning sizes a remeshing round in numpy (REMESH_MAX_FACES) before MeshLab's process
+    # grows the same selection: both must select the same faces
+    import pymeshlab
+
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
+    C = V[F].mean(axis=1)
+    mask = backends.self_intersecting_mask(V, F) | (np.linalg.norm(C - C[100], axis=1) < 0.02 * M.bbox_diagonal(V))
+    ms = pymeshlab.MeshSet()
+    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=V, face_matrix=F.astype(np.int32), f_scalar_array=mask.astype(np.float64)))
+    ms.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
+    sizes = []
+    for rings in range(1, 5):
+        ms.apply_selection_dilatation()
+        grown = M.grown_faces(F, len(V), mask, rings)
+        assert np.array_equal(grown, ms.current_mesh().face_selection_array())
+        sizes.append(int(grown.sum()))
+    assert mask.sum() < sizes[0] < sizes[1] < sizes[2] < sizes[3] < len(F)
+
+
+def test_a_remeshing_round_that_would_remesh_too_many_faces_is_not_tried(monkeypatch):
+    import chrepair.seams as seams
+
+    V, F, box_a = _crossing_boxes()
+    Vw, Fw = M.weld(V, F)
+    seam = backends.self_intersecting_mask(Vw, Fw)
+    # the first round remeshes the seams and 3 rings around them; with the limit just below that,
+    # no round is tried (the later ones are wider still) and the crossings stay, reported
+    monkeypatch.setattr(seams, "REMESH_MAX_FACES", int(M.grown_faces(Fw, len(Vw), seam, 3).sum()) - 1)
+    calls = []
+    monkeypatch.setattr(backends, "remesh_faces", lambda *a, **k: calls.append(a[3]))
+    _, F2, report = clean_seams(V, F, 4.0, original=box_a)
+    assert calls == [] and report.rounds == 0 and report.rounds_too_wide == len(seams.ROUNDS)
+    assert report.crossing_before == report.crossing_after == int(seam.sum()) > 0 and report.inherited == 0
+    assert len(F2) == len(Fw)
+
+
+def test_a_refill_step_not_kept_is_not_repeated_on_the_same_mesh(monkeypatch):
+    # the two boxes' crossings cut out and filled would reshape them (15 % of the diagonal): no step is
+    # kept, so each number of rings in REFILL_RINGS is tried once; the same step again would give the
+    # same mesh (MeshLab's process is deterministic)
+    import chrepair.seams as seams
+
+    V, F, _ = _crossing_boxes()
+    Vw, Fw = M.weld(V, F)
+    mask = backends.self_intersecting_mask(Vw, Fw)
+    first, again = backends.refill_faces(Vw, Fw, mask, 1), backends.refill_faces(Vw, Fw, mask, 1)
+    assert np.array_equal(first[0], again[0]) and np.array_equal(first[1], again[1])
+    calls, refill = [], backends.refill_faces
+    monkeypatch.setattr(backends, "refill_faces", lambda V, F, m, rings, **k: calls.append((rings, np.array_equal(m, mask))) or refill(V, F, m, rings, **k))
+    _, _, report = clean_seams(V, F, 4.0, original=(V, F))
+    assert report.refill_steps == 0 and report.crossing_after == int(mask.sum())
+    # the steps' fillings of the crossing faces; the others are the same steps' cuts with the pieces they left apart
+    assert [rings for rings, of_crossing in calls if of_crossing] == sorted(set(seams.REFILL_RINGS))
+    assert all(rings == 0 for rings, of_crossing in calls if not of_crossing)
+
+
+def test_a_face_a_cut_leaves_alone_is_cut_out_with_it_so_the_filling_closes_the_hole():
+    # faces around one face of a sphere cut out: the face left alone between them keeps a rim of
+    # three edges that MeshLab's filling does not close (a piece apart, open); cut out with them,
+    # the hole closes into one closed 2-manifold, the sphere's volume kept
+    s = trimesh.creation.icosphere(subdivisions=3)
+    V, F = np.asarray(s.vertices), np.asarray(s.faces)
+    one = np.arange(len(F)) == 0
+    around = M.grown_faces(F, len(V), one, 1) & ~one
+    V1, F1 = M.weld(*backends.refill_faces(V, F, around, 0))
+    assert M.EdgeTable(F1).counts()[0] == 3 and M.part_count(F1, len(V1)) == 2
+    assert np.array_equal(cut_islands(F, len(V), around), one) and not around[0]
+    V2, F2 = M.weld(*backends.refill_faces(V, F, around | one, 0))
+    assert M.EdgeTable(F2).counts() == (0, 0, 0) and M.part_count(F2, len(V2)) == 1
+    assert abs(M.signed_volume(V2, F2) / M.signed_volume(V, F) - 1) < 1e-2
+    # a small part apart that the cut does not touch stays, and so do pieces of 25 faces or more
+    far = trimesh.creation.icosphere(subdivisions=0).apply_translation((5.0, 0, 0))
+    Vb, Fb = M.concatenate([(V, F), (far.vertices, far.faces)])
+    ring = np.zeros(len(Fb), bool)
+    ring[: len(F)] = M.grown_faces(F, len(V), M.grown_faces(F, len(V), one, 3), 1) & ~M.grown_faces(F, len(V), one, 3)
+    kept_inside = int(M.grown_faces(F, len(V), one, 3).sum())
+    assert kept_inside >= ISLAND_FACES and len(far.faces) < ISLAND_FACES
+    assert not cut_islands(Fb, len(Vb), ring).any()
+
+
+def test_a_refill_step_whose_filling_stays_open_is_filled_again_without_the_piece_left_apart():
+    # the refill given the faces around one face of a sphere as its crossing faces: the first
+    # filling leaves the lone face's rim open; the step is filled again with it cut out too, and kept
+    import chrepair.seams as seams
+
+    s = trimesh.creation.icosphere(subdivisions=3)
+    V, F = np.asarray(s.vertices), np.asarray(s.faces)
+    one = np.arange(len(F)) == 0
+    around = M.grown_faces(F, len(V), one, 1) & ~one
+    failed = []
+    V2, F2, crossing, _, info = seams._refilled(V, F, around, around, 2.0, lambda V, F, c: c, failed)
+    assert info["refill_steps"] == 1 and info["refill_rings"] == 0 and info["refill_island_faces"] == 1
+    assert not crossing.any() and not failed
+    assert M.EdgeTable(F2).counts() == (0, 0, 0) and M.part_count(F2, len(V2)) == 1 and not backends.self_intersecting_mask(V2, F2).any()
 
 
 def test_a_step_meshlab_fails_on_is_counted_with_its_reason_and_not_kept():
