@@ -99,7 +99,8 @@ def refill(V, F, mask, rings):
     # the patch keeps its vertices in order: those of the faces not removed come first, then the new ones
     old_count = int(np.count_nonzero(rim_side))
     patch_old = np.unique(F[rim_side])  # in the patch's order (:func:`_patch` keeps the order in V)
-    if not np.array_equal(Vp[: len(patch_old)], V[patch_old]) or not np.array_equal(patch_old[Fp[:old_count]], F[rim_side]):
+    if (len(Vp) < len(patch_old) or len(Fp) < old_count or (old_count and Fp[:old_count].max() >= len(patch_old))
+            or not np.array_equal(Vp[: len(patch_old)], V[patch_old]) or not np.array_equal(patch_old[Fp[:old_count]], F[rim_side])):
         raise RuntimeError("MeshLab's hole filling reordered the patch's vertices or faces")
     index = np.full(len(V), -1, np.int64)
     index[referenced] = np.arange(len(referenced))

@@ -18,10 +18,11 @@ own defect) are not seams: the remeshing leaves them alone, and they are
 counted apart.  What still crosses after the rounds — a fold of the scan, or
 its mirror image, which a remeshing held within a small distance of the
 surface cannot undo — is cut out, with rings of faces around it where that is
-not enough (and the small pieces such a cut leaves apart, where they keep a
-hole open), and the holes are closed (MeshLab's hole filling), as a MeshLab
-user prepares a scan for printing; never where that would move the surface
-by more than :data:`REFILL_MAX_MOVE`.  The report says how far it moved.
+not enough (and, where the filling leaves a hole open, the small pieces such a
+cut leaves apart and the faces around the vertices where its holes meet),
+and the holes are closed (MeshLab's hole filling), as a MeshLab user
+prepares a scan for printing; never where that would move the surface by
+more than :data:`REFILL_MAX_MOVE`.  The report says how far it moved.
 """
 import dataclasses
 
@@ -55,6 +56,11 @@ REFILL_MAX_MOVE = 0.02
 #: pieces" removes a piece by default): a face left alone between cut faces keeps a rim of three
 #: edges around it that no filling closes
 ISLAND_FACES = 25
+#: ... or spanning less than this (its bounding box's diagonal, in bbox diagonals of the mesh): the
+#: filling closes the rims of such a piece on their own into a shell apart (on the 2.5M-face
+#: scan-like max-planck, two pieces of 56 faces, 0.36 % of the diagonal across); cut out, the
+#: surface there moves by about as much, well within REFILL_MAX_MOVE, which the step checks anyway
+ISLAND_SPAN = 0.01
 #: processor seconds a refill step may take, plus as many per million faces (the cow's and the
 #: horse's take under 1 s): MeshLab's hole filling can loop without end on some rims (the horse's
 #: broken half, cut out along its seam: over 8 minutes); the refill then stops.  Processor time,
@@ -81,6 +87,8 @@ class SeamReport:
     refill_moved: float = 0.0
     #: faces of pieces the kept steps' cuts left apart, cut out with them (ISLAND_FACES)
     refill_island_faces: int = 0
+    #: faces around the vertices where the holes of the kept steps' cuts met, cut out with them
+    refill_pinch_faces: int = 0
     #: the refill stopped because a step's hole filling did not finish in REFILL_TIMEOUT
     refill_timed_out: bool = False
     #: remeshing rounds not tried because they would remesh more than REMESH_MAX_FACES faces
@@ -323,16 +331,30 @@ def clean_seams(V, F, diag, original=None):
                             rounds_too_wide=too_wide, meshlab_failed=len(failed), meshlab_reason=failed[-1] if failed else "")
 
 
-def cut_islands(F, n, cut):
-    """The pieces of the surface a cut leaves apart: joined to the rest by no edge, beside the cut, of fewer than :data:`ISLAND_FACES` faces.
+def _neighbours(F):
+    """The faces' shared edges: the two faces of each and the start vertex of each face's half-edge along it."""
+    table = _mesh.EdgeTable(F)
+    same = table.edge[1:] == table.edge[:-1]
+    faces = np.c_[table.face[:-1][same], table.face[1:][same]]
+    starts = np.c_[table.half[:-1][same][:, 0], table.half[1:][same][:, 0]]
+    open_half = (table.count == 1)[table.edge]
+    return faces, starts, table.face[open_half], table.half[open_half][:, 0]
+
+
+def cut_islands(V, F, cut, diag, neighbours=None):
+    """The pieces of the surface a cut leaves apart: joined to the rest by no edge, beside the cut, and of fewer than
+    :data:`ISLAND_FACES` faces or spanning less than :data:`ISLAND_SPAN` of ``diag``.
 
     Parameters
     ----------
+    V : (n, 3) float
     F : (m, 3) int
-    n : int
-        Number of vertices.
     cut : (m,) bool
         The faces cut out.
+    diag : float
+        The mesh's bounding-box diagonal.
+    neighbours : tuple, optional
+        ``_neighbours(F)``, when it is at hand.
 
     Returns
     -------
@@ -343,22 +365,132 @@ def cut_islands(F, n, cut):
     -------
     >>> import trimesh
     >>> s = trimesh.creation.icosphere(subdivisions=2)
-    >>> F = np.asarray(s.faces)
+    >>> V, F = np.asarray(s.vertices), np.asarray(s.faces)
     >>> one = np.arange(len(F)) == 0
-    >>> around = _mesh.grown_faces(F, len(s.vertices), one, 1) & ~one
-    >>> np.flatnonzero(cut_islands(F, len(s.vertices), around)).tolist()  # face 0, left alone
+    >>> around = _mesh.grown_faces(F, len(V), one, 1) & ~one
+    >>> np.flatnonzero(cut_islands(V, F, around, 2 * 3 ** 0.5)).tolist()  # face 0, left alone
     [0]
     """
-    F, cut = np.asarray(F), np.asarray(cut, bool)
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    V, F, cut = np.asarray(V), np.asarray(F), np.asarray(cut, bool)
     islands = np.zeros(len(F), bool)
     if not cut.any() or cut.all():
         return islands
-    rest, labels = _mesh.face_components(F, ~cut)
-    beside = np.zeros(n, bool)
+    faces = (neighbours or _neighbours(F))[0]
+    joined = faces[~cut[faces[:, 0]] & ~cut[faces[:, 1]]]
+    graph = coo_matrix((np.ones(len(joined)), (joined[:, 0], joined[:, 1])), shape=(len(F), len(F)))
+    labels = connected_components(graph, directed=False)[1]
+    beside = np.zeros(len(V), bool)
     beside[F[cut].ravel()] = True
-    small = np.bincount(labels)[labels] < ISLAND_FACES
-    islands[rest[np.isin(labels, np.unique(labels[small & beside[F[rest]].any(axis=1)]))]] = True
+    touching = ~cut & beside[F].any(axis=1)
+    candidates = np.zeros(labels.max() + 1, bool)
+    candidates[labels[touching]] = True
+    candidates[labels[cut]] = False  # a cut face is a component of its own
+    sizes = np.bincount(labels, minlength=len(candidates))
+    apart = candidates & (sizes < ISLAND_FACES)
+    # a piece whose faces beside the cut already span ISLAND_SPAN is not narrow: the large rest of
+    # the surface is told apart without its bounding box
+    wide = np.zeros(len(candidates), bool)
+    wide[labels[touching][_spans(V, F, np.flatnonzero(touching), labels) >= ISLAND_SPAN * diag]] = True
+    rest = np.flatnonzero(~cut & (candidates & ~apart & ~wide)[labels])
+    apart[labels[rest][_spans(V, F, rest, labels) < ISLAND_SPAN * diag]] = True
+    islands[~cut & apart[labels]] = True
     return islands
+
+
+def _spans(V, F, faces, labels):
+    """The diagonal of the bounding box of the faces ``faces`` of each label, for each of those faces."""
+    if not len(faces):
+        return np.zeros(0)
+    order = np.argsort(labels[faces], kind="stable")
+    first = np.r_[0, np.flatnonzero(np.diff(labels[faces][order])) + 1]
+    corners = V[F[faces[order]]]
+    span = np.linalg.norm(np.maximum.reduceat(corners.max(axis=1), first) - np.minimum.reduceat(corners.min(axis=1), first), axis=1)
+    out = np.empty(len(faces))
+    out[order] = np.repeat(span, np.diff(np.r_[first, len(faces)]))
+    return out
+
+
+def rim_pinches(F, n, cut, neighbours=None):
+    """The vertices where the rims of the holes a cut leaves meet: more than one open half-edge of the faces kept leaves them.
+
+    MeshLab's hole filling closes each rim on its own: at such a vertex the
+    fillings meet and the mesh is left with an edge of more than two faces, or
+    open, and the step is not kept.
+
+    Parameters
+    ----------
+    F : (m, 3) int
+    n : int
+        Number of vertices.
+    cut : (m,) bool
+    neighbours : tuple, optional
+        ``_neighbours(F)``, when it is at hand.
+
+    Returns
+    -------
+    (n,) bool
+
+    Example
+    -------
+    >>> import trimesh
+    >>> s = trimesh.creation.icosphere(subdivisions=2)
+    >>> F = np.asarray(s.faces)
+    >>> fan = (F == 0).any(axis=1)  # the faces around vertex 0
+    >>> two = fan & (np.cumsum(fan) % 2 == 1)  # every other one: holes that meet at vertex 0
+    >>> bool(rim_pinches(F, len(s.vertices), two)[0]), int(rim_pinches(F, len(s.vertices), fan).sum())
+    (True, 0)
+    """
+    F, cut = np.asarray(F), np.asarray(cut, bool)
+    faces, starts, open_faces, open_starts = neighbours or _neighbours(F)
+    rim = np.r_[starts[:, 0][~cut[faces[:, 0]] & cut[faces[:, 1]]], starts[:, 1][cut[faces[:, 0]] & ~cut[faces[:, 1]]], open_starts[~cut[open_faces]]]
+    return np.bincount(rim, minlength=n) > 1
+
+
+def widened_cut(V, F, cut, diag):
+    """A cut widened until MeshLab's filling can close each of its holes: with the pieces it leaves apart (:func:`cut_islands`)
+    and the faces around the vertices where its holes meet (:func:`rim_pinches`), until there are none.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    cut : (m,) bool
+    diag : float
+
+    Returns
+    -------
+    wider : (m,) bool
+        ``cut`` and the faces added.
+    island_faces, pinch_faces : int
+        The faces added as pieces apart and around the vertices where holes met.
+
+    Example
+    -------
+    >>> import trimesh
+    >>> s = trimesh.creation.icosphere(subdivisions=2)
+    >>> V, F = np.asarray(s.vertices), np.asarray(s.faces)
+    >>> fan = (F == 0).any(axis=1)
+    >>> wider, islands, pinches = widened_cut(V, F, fan & (np.cumsum(fan) % 2 == 1), 2 * 3 ** 0.5)
+    >>> bool(wider[fan].all()), islands + pinches == int(wider.sum() - 3), int(rim_pinches(F, len(V), wider).sum())
+    (True, True, 0)
+    """
+    F = np.asarray(F)
+    neighbours = _neighbours(F)
+    wider = np.array(cut, bool)
+    island_faces = pinch_faces = 0
+    while not wider.all():
+        apart = cut_islands(V, F, wider, diag, neighbours)
+        wider |= apart
+        island_faces += int(apart.sum())
+        fans = rim_pinches(F, len(V), wider, neighbours)[F].any(axis=1) & ~wider
+        if not apart.any() and not fans.any():
+            break
+        pinch_faces += int(fans.sum())
+        wider |= fans
+    return wider, island_faces, pinch_faces
 
 
 def _filled(V, F, mask, rings, cpu_seconds):
@@ -371,9 +503,9 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
     """The faces still crossing cut out and the holes closed, step by step (:data:`REFILL_RINGS`); a step is kept
     when it leaves the mesh closed, 2-manifold, in as many parts and crossing itself less, within
     :data:`REFILL_MAX_MOVE` of the surface before the first step (both ways).  A step whose filling
-    leaves the mesh open or in more parts is filled again with the pieces its cut leaves apart
-    (:func:`cut_islands`) cut out too.  MeshLab's reason for each step it failed on is appended to
-    ``failed``."""
+    leaves the mesh open or in more parts is filled again with its cut widened (:func:`widened_cut`:
+    the pieces it leaves apart and the faces where its holes meet cut out too).  MeshLab's reason
+    for each step it failed on is appended to ``failed``."""
     V0, F0, before, inherited = V, F, int(crossing.sum()), int(crossing.sum() - seam.sum())
     original = _backends.SurfaceQueries(V0, F0)
     parts = _mesh.part_count(F0, len(V0))
@@ -384,7 +516,7 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
         V2, F2 = filled
         return _mesh.EdgeTable(F2).counts() == (0, 0, 0) and _mesh.part_count(F2, len(V2)) == parts
 
-    steps, widest, moved, timed_out, island_faces = 0, 0, 0.0, False, 0
+    steps, widest, moved, timed_out, island_faces, pinch_faces = 0, 0, 0.0, False, 0, 0
     not_kept = None  # the rings of the last step, when it was not kept
     for rings in REFILL_RINGS:
         if not crossing.any():
@@ -392,16 +524,15 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
         if rings == not_kept:
             continue  # the same step on the same mesh: MeshLab's process gives the same result, not kept again
         not_kept = rings
-        limit, islands = REFILL_TIMEOUT * (1.0 + len(F) / 1e6), 0
+        limit, islands, pinches = REFILL_TIMEOUT * (1.0 + len(F) / 1e6), 0, 0
         try:
             filled = _filled(V, F, crossing, rings, limit)
             if filled is not None and not whole(filled):
-                # a piece the cut left apart may keep a rim open: cut out with it, filled again
-                cut = _mesh.grown_faces(F, len(V), crossing, rings)
-                apart = cut_islands(F, len(V), cut)
-                islands = int(np.count_nonzero(apart))
-                if islands:
-                    filled = _filled(V, F, cut | apart, 0, limit)
+                # a piece the cut left apart, or holes that meet at a vertex, may keep a rim open
+                # or join two fillings at an edge: cut out with it, filled again
+                wider, islands, pinches = widened_cut(V, F, _mesh.grown_faces(F, len(V), crossing, rings), diag)
+                if islands or pinches:
+                    filled = _filled(V, F, wider, 0, limit)
         except _backends.MeshLabError as exc:
             failed.append(exc.detail)
             continue
@@ -419,9 +550,10 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
         if moved2 <= REFILL_MAX_MOVE:
             V, F, crossing, steps, widest, moved = V2, F2, crossing2, steps + 1, max(widest, rings), moved2
             island_faces += islands
+            pinch_faces += pinches
             not_kept = None
     if not steps:
         return V, F, crossing, seam, {"refill_timed_out": timed_out}
     info = {"refilled_crossing": before, "refilled_inherited": inherited, "refill_steps": steps, "refill_rings": widest, "refill_moved": float(moved),
-            "refill_island_faces": island_faces, "refill_timed_out": timed_out}
+            "refill_island_faces": island_faces, "refill_pinch_faces": pinch_faces, "refill_timed_out": timed_out}
     return V, F, crossing, seams_of(V, F, crossing), info

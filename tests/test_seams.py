@@ -5,7 +5,7 @@ from scipy.spatial import cKDTree
 from chrepair import backends
 from chrepair import mesh as M
 from chrepair.io import load_mesh
-from chrepair.seams import ISLAND_FACES, REFILL_MAX_MOVE, clean_seams, cut_islands
+from chrepair.seams import ISLAND_FACES, ISLAND_SPAN, REFILL_MAX_MOVE, clean_seams, cut_islands, rim_pinches, widened_cut
 
 
 def _crossing_boxes():
@@ -183,7 +183,7 @@ def test_a_face_a_cut_leaves_alone_is_cut_out_with_it_so_the_filling_closes_the_
     around = M.grown_faces(F, len(V), one, 1) & ~one
     V1, F1 = M.weld(*backends.refill_faces(V, F, around, 0))
     assert M.EdgeTable(F1).counts()[0] == 3 and M.part_count(F1, len(V1)) == 2
-    assert np.array_equal(cut_islands(F, len(V), around), one) and not around[0]
+    assert np.array_equal(cut_islands(V, F, around, M.bbox_diagonal(V)), one) and not around[0]
     V2, F2 = M.weld(*backends.refill_faces(V, F, around | one, 0))
     assert M.EdgeTable(F2).counts() == (0, 0, 0) and M.part_count(F2, len(V2)) == 1
     assert abs(M.signed_volume(V2, F2) / M.signed_volume(V, F) - 1) < 1e-2
@@ -194,7 +194,7 @@ def test_a_face_a_cut_leaves_alone_is_cut_out_with_it_so_the_filling_closes_the_
     ring[: len(F)] = M.grown_faces(F, len(V), M.grown_faces(F, len(V), one, 3), 1) & ~M.grown_faces(F, len(V), one, 3)
     kept_inside = int(M.grown_faces(F, len(V), one, 3).sum())
     assert kept_inside >= ISLAND_FACES and len(far.faces) < ISLAND_FACES
-    assert not cut_islands(Fb, len(Vb), ring).any()
+    assert not cut_islands(Vb, Fb, ring, M.bbox_diagonal(Vb)).any()
 
 
 def test_a_refill_step_whose_filling_stays_open_is_filled_again_without_the_piece_left_apart():
@@ -321,3 +321,65 @@ def test_a_meshlab_process_whose_output_is_not_its_result_is_a_meshlab_failure()
     proc = subprocess.run([sys.executable, "-c", code], input=buf.getvalue(), capture_output=True)
     assert proc.returncode == 0 and b"noise from MeshLab" in proc.stderr
     assert not backends._process_result("self-intersection test", proc, ("mask",))[0].any()
+
+
+def _random_cut(F, share, seed):
+    # faces cut at random, grown by a ring here and there: many small pieces apart, many rims that meet
+    rng = np.random.default_rng(seed)
+    cut = rng.random(len(F)) < share
+    return cut | (M.grown_faces(F, int(F.max()) + 1, cut & (rng.random(len(F)) < 0.3), 1))
+
+
+def test_the_pieces_a_cut_leaves_apart_are_those_a_brute_force_count_finds(mesh_path):
+    # a fast path equal to the brute-force one: every edge-connected piece of the faces kept, one by
+    # one, with its faces and its bounding box; the second cut is measured against a diagonal 30
+    # times the cow's, so that pieces of 25 faces and more are small enough by their span
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
+    for seed, share, scale in ((0, 0.2, 1.0), (1, 0.35, 30.0)):
+        diag = scale * M.bbox_diagonal(V)
+        cut = _random_cut(F, share, seed)
+        beside = np.zeros(len(V), bool)
+        beside[F[cut].ravel()] = True
+        idx, labels = M.face_components(F, ~cut)
+        expected = np.zeros(len(F), bool)
+        by_span = 0
+        for label in np.unique(labels):
+            piece = idx[labels == label]
+            corners = V[F[piece].ravel()]
+            narrow = np.linalg.norm(corners.max(0) - corners.min(0)) < ISLAND_SPAN * diag
+            if (len(piece) < ISLAND_FACES or narrow) and beside[F[piece]].any():
+                expected[piece] = True
+                by_span += len(piece) >= ISLAND_FACES
+        assert expected.sum() > 100 and np.array_equal(cut_islands(V, F, cut, diag), expected)
+        assert by_span > 0 if scale > 1 else by_span == 0
+
+
+def test_the_vertices_where_holes_meet_are_those_with_two_open_half_edges_leaving_them(mesh_path):
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
+    for seed in (0, 1):
+        cut = _random_cut(F, 0.2, seed)
+        starts = M.open_half_edges(F[~cut])[:, 0]
+        expected = np.bincount(starts, minlength=len(V)) > 1
+        assert expected.sum() > 100 and np.array_equal(rim_pinches(F, len(V), cut), expected)
+
+
+def test_a_widened_cut_leaves_holes_with_simple_rims_that_the_filling_closes_into_one_closed_manifold(mesh_path):
+    # scattered faces of the cow cut out: holes that meet at vertices and pieces between them, which
+    # MeshLab's filling leaves open and with edges of more than two faces; widened, no two holes
+    # meet, nothing is apart, and the filling closes it into one closed 2-manifold
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
+    diag = M.bbox_diagonal(V)
+    rng = np.random.default_rng(0)
+    centre = V[F[rng.integers(len(F))]].mean(axis=0)
+    near = np.linalg.norm(V[F].mean(axis=1) - centre, axis=1) < 0.04 * diag
+    cut = near & (rng.random(len(F)) < 0.3)
+    assert rim_pinches(F, len(V), cut).any() and cut_islands(V, F, cut, diag).any()
+    V1, F1 = M.weld(*backends.refill_faces(V, F, cut, 0))
+    assert M.EdgeTable(F1).counts()[:2] != (0, 0)
+    wider, island_faces, pinch_faces = widened_cut(V, F, cut, diag)
+    assert (wider >= cut).all() and int(wider.sum()) == int(cut.sum()) + island_faces + pinch_faces
+    assert not rim_pinches(F, len(V), wider).any() and not cut_islands(V, F, wider, diag).any()
+    assert not wider[~M.grown_faces(F, len(V), cut, 3)].any()  # widened near the cut only
+    V2, F2 = M.weld(*backends.refill_faces(V, F, wider, 0))
+    assert M.EdgeTable(F2).counts() == (0, 0, 0) and M.part_count(F2, len(V2)) == 1
+    assert abs(M.signed_volume(V2, F2) / M.signed_volume(V, F) - 1) < 1e-2
