@@ -902,9 +902,9 @@ def _checked_replica(V, F, scale, diag, union_info, original):
         own = f", {seams.refilled_inherited} of them where the input itself did" if seams.refilled_inherited else ""
         widened = [f"{seams.refill_island_faces} faces of pieces the cut left apart"] if seams.refill_island_faces else []
         widened += [f"{seams.refill_pinch_faces} faces around vertices where its holes met"] if seams.refill_pinch_faces else []
-        apart = "".join(f", {w}" for w in widened)
+        also_cut = "".join(f", {w}" for w in widened)
         warnings.append(
-            f"{seams.refilled_crossing} faces that crossed each other{own} were cut out (with up to {seams.refill_rings} ring(s) of faces around them{apart}) "
+            f"{seams.refilled_crossing} faces that crossed each other{own} were cut out (with up to {seams.refill_rings} ring(s) of faces around them{also_cut}) "
             f"and the holes filled (MeshLab's hole filling): the surface there moved by up to {seams.refill_moved * diag * scale:.3g} mm"
         )
     if seams.refill_timed_out:

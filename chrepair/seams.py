@@ -371,17 +371,12 @@ def cut_islands(V, F, cut, diag, neighbours=None):
     >>> np.flatnonzero(cut_islands(V, F, around, 2 * 3 ** 0.5)).tolist()  # face 0, left alone
     [0]
     """
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     V, F, cut = np.asarray(V), np.asarray(F), np.asarray(cut, bool)
     islands = np.zeros(len(F), bool)
     if not cut.any() or cut.all():
         return islands
     faces = (neighbours or _neighbours(F))[0]
-    joined = faces[~cut[faces[:, 0]] & ~cut[faces[:, 1]]]
-    graph = coo_matrix((np.ones(len(joined)), (joined[:, 0], joined[:, 1])), shape=(len(F), len(F)))
-    labels = connected_components(graph, directed=False)[1]
+    labels = _mesh.face_labels(len(F), faces[~cut[faces[:, 0]] & ~cut[faces[:, 1]]])
     beside = np.zeros(len(V), bool)
     beside[F[cut].ravel()] = True
     touching = ~cut & beside[F].any(axis=1)
@@ -527,21 +522,23 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
         limit, islands, pinches = REFILL_TIMEOUT * (1.0 + len(F) / 1e6), 0, 0
         try:
             filled = _filled(V, F, crossing, rings, limit)
-            if filled is not None and not whole(filled):
+            closed = filled is not None and whole(filled)
+            if filled is not None and not closed:
                 # a piece the cut left apart, or holes that meet at a vertex, may keep a rim open
                 # or join two fillings at an edge: cut out with it, filled again
                 wider, islands, pinches = widened_cut(V, F, _mesh.grown_faces(F, len(V), crossing, rings), diag)
                 if islands or pinches:
                     filled = _filled(V, F, wider, 0, limit)
+                    closed = filled is not None and whole(filled)
         except _backends.MeshLabError as exc:
             failed.append(exc.detail)
             continue
         if filled is None:
             timed_out = True
             break
-        V2, F2 = filled
-        if not whole(filled):
+        if not closed:
             continue
+        V2, F2 = filled
         crossing2 = crossing_after_change(V, F, crossing, V2, F2)
         if not crossing2.sum() < crossing.sum():
             continue
