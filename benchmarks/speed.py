@@ -15,7 +15,8 @@ larger; the
 table gives the median stage times and min / median / max of the total over
 ``--runs`` runs.  ``--compare CHECKOUT`` times the ``chrepair`` of another
 checkout too (``git worktree add /tmp/prev HEAD~1``), alternating with this
-one run by run so the machine's drift hits both alike.  A detection's
+one run by run so the machine's drift hits both alike; the processes a run
+starts (the helper, the seam remeshing) import that checkout's too.  A detection's
 helper process is started before the file is read, as ``chrepair detect``
 and the repair do (``--helper inside``: by the detection, as a bare
 ``detect_symmetry`` call does).  ``--plot`` writes
@@ -24,6 +25,7 @@ total time and peak memory against size on log-log axes (matplotlib, the
 """
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -154,10 +156,14 @@ print(json.dumps(row))
 def _child(path, what, out, timeout, code=None, helper="ahead"):
     """One run in a fresh process importing the ``chrepair`` of ``code`` (default: this checkout)."""
     out = Path(out).resolve()
-    cmd = [sys.executable, "-c", CHILD, str(Path(code or common.REPO).resolve()), str(Path(path).resolve()), what, str(out), helper]
+    checkout = str(Path(code or common.REPO).resolve())
+    cmd = [sys.executable, "-c", CHILD, checkout, str(Path(path).resolve()), what, str(out), helper]
+    # the processes the repair starts (`python -m chrepair._remesh_process`, the detection's helper)
+    # import the checkout's chrepair too, not the one installed in the environment
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in (checkout, os.environ.get("PYTHONPATH", "")) if p)}
     try:
         # run outside the repository, so the current directory does not put this chrepair first
-        done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=out.parent)
+        done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=out.parent, env=env)
     except subprocess.TimeoutExpired:
         return {"error": f"no result within {timeout} s"}
     if done.returncode != 0:

@@ -57,8 +57,13 @@ def _arrays(ms):
 REFILL_PATCH_RINGS = 4
 
 
-def refill(V, F, mask, rings):
+def refill(V, F, mask, rings, prevented=False):
     """The faces ``mask`` and ``rings`` rings around them removed, the holes closed (MeshLab's hole filling, refined).
+
+    With ``prevented``, the holes are filled first with MeshLab's
+    "prevent self-intersections" (an ear that would cross the surface is
+    not cut, which may leave part of a hole open), then what is left open
+    is filled as without it.
 
     The filling runs on the faces within :data:`REFILL_PATCH_RINGS` rings of
     the removed ones, cut out of the mesh with the rims of its holes selected,
@@ -93,11 +98,23 @@ def refill(V, F, mask, rings):
     patch.compute_selection_by_scalar_per_face(minq=1.5, maxq=2.5)
     # the refinement's edge length is MeshLab's default, 3 % of the diagonal of the whole mesh left
     diagonal = float(np.linalg.norm(V[referenced].max(axis=0) - V[referenced].min(axis=0)))
-    patch.meshing_close_holes(maxholesize=100000, selected=True, selfintersection=False, refinehole=True,
-                              refineholeedgelen=pymeshlab.PureValue(0.03 * diagonal))
+
+    def fill(patch, selfintersection):
+        patch.meshing_close_holes(maxholesize=100000, selected=True, selfintersection=selfintersection, refinehole=True,
+                                  refineholeedgelen=pymeshlab.PureValue(0.03 * diagonal))
+
+    fill(patch, prevented)
+    old_count = int(np.count_nonzero(rim_side))
+    if prevented and not patch.get_topological_measures()["non_two_manifold_edges"]:
+        # what the first filling left open is filled plainly: the holes whose rims touch the faces
+        # beside the cut or the new faces (MeshLab fills only a 2-manifold; a result that is not one
+        # goes back as it is, and the caller widens the cut)
+        Vp, Fp = _arrays(patch)
+        beside = np.concatenate([kind[rim_side] == 2.0, np.ones(len(Fp) - old_count, bool)])
+        patch = _with_selection(Vp, Fp, beside.astype(np.float64))
+        fill(patch, False)
     Vp, Fp = _arrays(patch)
     # the patch keeps its vertices in order: those of the faces not removed come first, then the new ones
-    old_count = int(np.count_nonzero(rim_side))
     patch_old = np.unique(F[rim_side])  # in the patch's order (:func:`_patch` keeps the order in V)
     if (len(Vp) < len(patch_old) or len(Fp) < old_count or (old_count and Fp[:old_count].max() >= len(patch_old))
             or not np.array_equal(Vp[: len(patch_old)], V[patch_old]) or not np.array_equal(patch_old[Fp[:old_count]], F[rim_side])):
@@ -187,7 +204,8 @@ def main():
     elif "repair" in data:
         result = dict(zip("VF", repaired(data["V"], data["F"])))
     elif "refill" in data:
-        result = dict(zip("VF", refill(data["V"], data["F"], data["mask"], int(data["refill"][0]))))
+        rings, prevented = data["refill"]
+        result = dict(zip("VF", refill(data["V"], data["F"], data["mask"], int(rings), bool(prevented))))
     else:
         rings, target_length, max_distance, iterations = data["params"]
         result = dict(zip("VF", remesh(data["V"], data["F"], data["mask"], int(rings), float(target_length), float(max_distance), int(iterations))))

@@ -513,7 +513,7 @@ def remesh_faces(V, F, mask, rings, target_length, max_distance, iterations=5):
     return _in_meshlab_process("remeshing", V, F, mask, params=np.array([rings, target_length, max_distance, iterations], np.float64))
 
 
-def refill_faces(V, F, mask, rings, cpu_seconds=None):
+def refill_faces(V, F, mask, rings, cpu_seconds=None, prevented=False):
     """The faces ``mask`` and ``rings`` rings of faces around them cut out and the holes closed (MeshLab's hole filling).
 
     For a fold of the surface that crosses itself more than a remeshing held
@@ -533,6 +533,10 @@ def refill_faces(V, F, mask, rings, cpu_seconds=None):
         limit counts the process's own processor time, not the time on the
         clock, so whether a filling finishes does not depend on what else
         the machine runs.
+    prevented : bool
+        Fill first with MeshLab's "prevent self-intersections", then what
+        that leaves open without it: on a noisy scan the plain filling can
+        cross the surface beside the hole.
 
     Returns
     -------
@@ -541,7 +545,7 @@ def refill_faces(V, F, mask, rings, cpu_seconds=None):
         or to keep from crossing the rest.
     """
     try:
-        return _in_meshlab_process("hole filling", V, F, mask, cpu_seconds=cpu_seconds, refill=np.array([rings], np.int64))
+        return _in_meshlab_process("hole filling", V, F, mask, cpu_seconds=cpu_seconds, refill=np.array([rings, int(prevented)], np.int64))
     except OutOfProcessorTime:
         return None
 

@@ -903,9 +903,11 @@ def _checked_replica(V, F, scale, diag, union_info, original):
         widened = [f"{seams.refill_island_faces} faces of pieces the cut left apart"] if seams.refill_island_faces else []
         widened += [f"{seams.refill_pinch_faces} faces around vertices where its holes met"] if seams.refill_pinch_faces else []
         also_cut = "".join(f", {w}" for w in widened)
+        prevented = (f"; in {seams.refill_prevented_steps} of its {seams.refill_steps} steps first with its \"prevent self-intersections\""
+                     if seams.refill_prevented_steps else "")
         warnings.append(
             f"{seams.refilled_crossing} faces that crossed each other{own} were cut out (with up to {seams.refill_rings} ring(s) of faces around them{also_cut}) "
-            f"and the holes filled (MeshLab's hole filling): the surface there moved by up to {seams.refill_moved * diag * scale:.3g} mm"
+            f"and the holes filled (MeshLab's hole filling{prevented}): the surface there moved by up to {seams.refill_moved * diag * scale:.3g} mm"
         )
     if seams.refill_timed_out:
         warnings.append("cutting out the crossing faces was stopped: MeshLab's hole filling did not finish in its time (chrepair.seams.REFILL_TIMEOUT)")

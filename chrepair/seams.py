@@ -20,9 +20,11 @@ its mirror image, which a remeshing held within a small distance of the
 surface cannot undo — is cut out, with rings of faces around it where that is
 not enough (and, where the filling leaves a hole open, the small pieces such a
 cut leaves apart and the faces around the vertices where its holes meet),
-and the holes are closed (MeshLab's hole filling), as a MeshLab user
-prepares a scan for printing; never where that would move the surface by
-more than :data:`REFILL_MAX_MOVE`.  The report says how far it moved.
+and the holes are closed (MeshLab's hole filling, and where faces still
+cross after that, its filling that prevents self-intersections), as a
+MeshLab user prepares a scan for printing; never where that would move the
+surface by more than :data:`REFILL_MAX_MOVE`.  The report says how far it
+moved.
 """
 import dataclasses
 
@@ -47,6 +49,14 @@ INHERITED_DISTANCE = 1e-5
 #: last left crossing: the smallest cut first, so that as little of the surface as possible is
 #: replaced by the filling
 REFILL_RINGS = (0, 1, 1, 2, 2, 3, 3)
+#: the fillings the refill's steps use, one after the other, each through all of REFILL_RINGS on
+#: what the last left crossing: MeshLab's plain hole filling, then, only where faces still cross
+#: (a replica that would otherwise not print), its filling with "prevent self-intersections" and
+#: what that leaves open filled plainly.  On a noisy scan the plain filling crosses the surface
+#: beside its holes (the 2.5M-face scan-like max-planck: 373 faces left after six steps kept); the
+#: prevented one did not (373 -> 25 -> 14 -> 0 in three steps), and it comes second so that what
+#: the plain filling makes printable stays as it is
+REFILL_FILLINGS = ("plain", "prevented")
 #: the refill may move the surface by at most this (bbox diagonals, both ways): a fold of a scan
 #: is shallow (the shared cow's, along its middle, 1.6 %); where a part passes through another
 #: the filling would reshape the object (two boxes through each other: 15 %), and is not kept
@@ -89,6 +99,8 @@ class SeamReport:
     refill_island_faces: int = 0
     #: faces around the vertices where the holes of the kept steps' cuts met, cut out with them
     refill_pinch_faces: int = 0
+    #: of the steps kept, those filled with MeshLab's "prevent self-intersections" (REFILL_FILLINGS)
+    refill_prevented_steps: int = 0
     #: the refill stopped because a step's hole filling did not finish in REFILL_TIMEOUT
     refill_timed_out: bool = False
     #: remeshing rounds not tried because they would remesh more than REMESH_MAX_FACES faces
@@ -488,14 +500,15 @@ def widened_cut(V, F, cut, diag):
     return wider, island_faces, pinch_faces
 
 
-def _filled(V, F, mask, rings, cpu_seconds):
+def _filled(V, F, mask, rings, cpu_seconds, prevented=False):
     """:func:`chrepair.backends.refill_faces` welded as written (float32), or None after ``cpu_seconds``."""
-    filled = _backends.refill_faces(V, F, mask, rings, cpu_seconds=cpu_seconds)
+    filled = _backends.refill_faces(V, F, mask, rings, cpu_seconds=cpu_seconds, prevented=prevented)
     return None if filled is None else _mesh.weld(filled[0].astype(np.float32).astype(np.float64), filled[1])
 
 
 def _refilled(V, F, crossing, seam, diag, seams_of, failed):
-    """The faces still crossing cut out and the holes closed, step by step (:data:`REFILL_RINGS`); a step is kept
+    """The faces still crossing cut out and the holes closed, step by step (:data:`REFILL_RINGS`, with each of
+    :data:`REFILL_FILLINGS` in turn while faces still cross); a step is kept
     when it leaves the mesh closed, 2-manifold, in as many parts and crossing itself less, within
     :data:`REFILL_MAX_MOVE` of the surface before the first step (both ways).  A step whose filling
     leaves the mesh open or in more parts is filled again with its cut widened (:func:`widened_cut`:
@@ -511,24 +524,24 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
         V2, F2 = filled
         return _mesh.EdgeTable(F2).counts() == (0, 0, 0) and _mesh.part_count(F2, len(V2)) == parts
 
-    steps, widest, moved, timed_out, island_faces, pinch_faces = 0, 0, 0.0, False, 0, 0
-    not_kept = None  # the rings of the last step, when it was not kept
-    for rings in REFILL_RINGS:
+    steps, widest, moved, timed_out, island_faces, pinch_faces, prevented_steps = 0, 0, 0.0, False, 0, 0, 0
+    not_kept = None  # the filling and rings of the last step, when it was not kept
+    for filling, rings in [(filling, rings) for filling in REFILL_FILLINGS for rings in REFILL_RINGS]:
         if not crossing.any():
             break
-        if rings == not_kept:
+        if (filling, rings) == not_kept:
             continue  # the same step on the same mesh: MeshLab's process gives the same result, not kept again
-        not_kept = rings
-        limit, islands, pinches = REFILL_TIMEOUT * (1.0 + len(F) / 1e6), 0, 0
+        not_kept = filling, rings
+        limit, islands, pinches, prevented = REFILL_TIMEOUT * (1.0 + len(F) / 1e6), 0, 0, filling == "prevented"
         try:
-            filled = _filled(V, F, crossing, rings, limit)
+            filled = _filled(V, F, crossing, rings, limit, prevented)
             closed = filled is not None and whole(filled)
             if filled is not None and not closed:
                 # a piece the cut left apart, or holes that meet at a vertex, may keep a rim open
                 # or join two fillings at an edge: cut out with it, filled again
                 wider, islands, pinches = widened_cut(V, F, _mesh.grown_faces(F, len(V), crossing, rings), diag)
                 if islands or pinches:
-                    filled = _filled(V, F, wider, 0, limit)
+                    filled = _filled(V, F, wider, 0, limit, prevented)
                     closed = filled is not None and whole(filled)
         except _backends.MeshLabError as exc:
             failed.append(exc.detail)
@@ -548,9 +561,11 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
             V, F, crossing, steps, widest, moved = V2, F2, crossing2, steps + 1, max(widest, rings), moved2
             island_faces += islands
             pinch_faces += pinches
+            prevented_steps += prevented
             not_kept = None
     if not steps:
         return V, F, crossing, seam, {"refill_timed_out": timed_out}
     info = {"refilled_crossing": before, "refilled_inherited": inherited, "refill_steps": steps, "refill_rings": widest, "refill_moved": float(moved),
-            "refill_island_faces": island_faces, "refill_pinch_faces": pinch_faces, "refill_timed_out": timed_out}
+            "refill_island_faces": island_faces, "refill_pinch_faces": pinch_faces, "refill_prevented_steps": prevented_steps,
+            "refill_timed_out": timed_out}
     return V, F, crossing, seams_of(V, F, crossing), info

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 import trimesh
 from scipy.spatial import cKDTree
 
@@ -101,12 +102,14 @@ def test_a_refill_steps_limit_counts_processor_time_not_the_clock(mesh_path):
     assert loaded is not None and np.array_equal(loaded[0], alone[0]) and np.array_equal(loaded[1], alone[1])
 
 
-def test_the_refill_fills_only_the_cut_out_holes_and_keeps_the_rest_of_the_mesh_as_it_was(mesh_path):
+@pytest.mark.parametrize("prevented", [False, True])
+def test_the_refill_fills_only_the_cut_out_holes_and_keeps_the_rest_of_the_mesh_as_it_was(mesh_path, prevented):
     # the filling runs on a patch around the cut-out faces; put back, the mesh is the input
-    # without those faces, in order, and the new faces after them, closed
+    # without those faces, in order, and the new faces after them, closed (with MeshLab's
+    # "prevent self-intersections" first too, what it leaves open filled in a second pass)
     V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
     mask = backends.self_intersecting_mask(V, F)
-    V2, F2 = backends.refill_faces(V, F, mask, 1)
+    V2, F2 = backends.refill_faces(V, F, mask, 1, prevented=prevented)
     cut = M.grown_faces(F, len(V), mask, 1)
     kept = F[~cut]
     assert np.array_equal(V2[F2[: len(kept)]], V[kept])
@@ -155,8 +158,8 @@ def test_a_remeshing_round_that_would_remesh_too_many_faces_is_not_tried(monkeyp
 
 def test_a_refill_step_not_kept_is_not_repeated_on_the_same_mesh(monkeypatch):
     # the two boxes' crossings cut out and filled would reshape them (15 % of the diagonal): no step is
-    # kept, so each number of rings in REFILL_RINGS is tried once; the same step again would give the
-    # same mesh (MeshLab's process is deterministic)
+    # kept, so each number of rings in REFILL_RINGS is tried once with each filling (REFILL_FILLINGS);
+    # the same step again would give the same mesh (MeshLab's process is deterministic)
     import chrepair.seams as seams
 
     V, F, _ = _crossing_boxes()
@@ -165,12 +168,15 @@ def test_a_refill_step_not_kept_is_not_repeated_on_the_same_mesh(monkeypatch):
     first, again = backends.refill_faces(Vw, Fw, mask, 1), backends.refill_faces(Vw, Fw, mask, 1)
     assert np.array_equal(first[0], again[0]) and np.array_equal(first[1], again[1])
     calls, refill = [], backends.refill_faces
-    monkeypatch.setattr(backends, "refill_faces", lambda V, F, m, rings, **k: calls.append((rings, np.array_equal(m, mask))) or refill(V, F, m, rings, **k))
+    monkeypatch.setattr(backends, "refill_faces",
+                        lambda V, F, m, rings, **k: calls.append((rings, k["prevented"], np.array_equal(m, mask))) or refill(V, F, m, rings, **k))
     _, _, report = clean_seams(V, F, 4.0, original=(V, F))
     assert report.refill_steps == 0 and report.crossing_after == int(mask.sum())
     # the steps' fillings of the crossing faces; the others are the same steps' cuts with the pieces they left apart
-    assert [rings for rings, of_crossing in calls if of_crossing] == sorted(set(seams.REFILL_RINGS))
-    assert all(rings == 0 for rings, of_crossing in calls if not of_crossing)
+    assert seams.REFILL_FILLINGS == ("plain", "prevented")
+    steps = [(rings, prevented) for prevented in (False, True) for rings in sorted(set(seams.REFILL_RINGS))]
+    assert [(rings, prevented) for rings, prevented, of_crossing in calls if of_crossing] == steps
+    assert all(rings == 0 for rings, _, of_crossing in calls if not of_crossing)
 
 
 def test_a_face_a_cut_leaves_alone_is_cut_out_with_it_so_the_filling_closes_the_hole():
@@ -382,4 +388,21 @@ def test_a_widened_cut_leaves_holes_with_simple_rims_that_the_filling_closes_int
     assert not wider[~M.grown_faces(F, len(V), cut, 3)].any()  # widened near the cut only
     V2, F2 = M.weld(*backends.refill_faces(V, F, wider, 0))
     assert M.EdgeTable(F2).counts() == (0, 0, 0) and M.part_count(F2, len(V2)) == 1
+    assert abs(M.signed_volume(V2, F2) / M.signed_volume(V, F) - 1) < 1e-2
+
+
+def test_faces_the_plain_filling_leaves_crossing_on_a_noisy_scan_are_filled_again_with_crossings_prevented(mesh_path):
+    # the cow refined once and displaced along its normals, as a noisy scan: the seams' rounds and the
+    # plain filling's steps leave faces crossing (the prevented filling runs only then), and MeshLab's
+    # filling with "prevent self-intersections", what it leaves open filled plainly, leaves none
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
+    V, F = trimesh.remesh.subdivide_loop(V, F)
+    rng = np.random.default_rng(0)
+    V = V + M.vertex_normals(V, F) * rng.normal(0.0, 2e-3 * M.bbox_diagonal(V), size=(len(V), 1))
+    V, F = M.weld(V.astype(np.float32).astype(np.float64), F)
+    V2, F2, report = clean_seams(V, F, M.bbox_diagonal(V))
+    assert report.crossing_before > 200 and report.refill_prevented_steps >= 1
+    assert report.crossing_after == 0 and not backends.self_intersecting_mask(V2, F2).any()
+    assert M.EdgeTable(F2).counts() == (0, 0, 0) and M.part_count(F2, len(V2)) == 1
+    assert report.refill_moved <= REFILL_MAX_MOVE
     assert abs(M.signed_volume(V2, F2) / M.signed_volume(V, F) - 1) < 1e-2
