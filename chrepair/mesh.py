@@ -389,10 +389,19 @@ class EdgeTable:
         """Pairs of faces that share an edge, ``(p, 2) int`` (consecutive faces of each edge)."""
         return self.face_pairs_and_edges()[0]
 
+    def paired(self):
+        """Positions ``(p,) int`` of the sorted half-edges whose next one shares their edge: the pairs
+        ``(i, i + 1)`` of half-edges along one edge (consecutive, for an edge of more than two faces)."""
+        return np.flatnonzero(self.edge[1:] == self.edge[:-1])
+
+    def open(self):
+        """Positions ``(k,) int`` of the sorted half-edges whose edge only one face has."""
+        return np.flatnonzero((self.count == 1)[self.edge])
+
     def face_pairs_and_edges(self):
         """:meth:`face_pairs` and the undirected edge ``(p, 2) int`` each pair shares."""
-        same = self.edge[1:] == self.edge[:-1]
-        return np.c_[self.face[:-1][same], self.face[1:][same]], self.key[:-1][same]
+        i = self.paired()
+        return np.c_[self.face[i], self.face[i + 1]], self.key[i]
 
     def counts(self):
         """``(open, non_manifold, reversed_faces)``: open edges (one face), edges of more than two
@@ -413,7 +422,7 @@ def open_half_edges(F):
     [[0, 1], [1, 2], [2, 3], [3, 0]]
     """
     table = EdgeTable(F)
-    return table.half[(table.count == 1)[table.edge]]
+    return table.half[table.open()]
 
 
 def boundary_loops(F, through_pinches=False):
@@ -451,7 +460,7 @@ def boundary_loops(F, through_pinches=False):
     (True, [[0, 1, 2, 3, 4, 0, 5, 6, 7, 8]])
     """
     table = EdgeTable(F)
-    is_open = (table.count == 1)[table.edge]
+    is_open = table.open()
     half, face = table.half[is_open], table.face[is_open]
     if len(half) == 0:
         return []

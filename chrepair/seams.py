@@ -27,6 +27,7 @@ surface by more than :data:`REFILL_MAX_MOVE`.  The report says how far it
 moved.
 """
 import dataclasses
+import itertools
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -346,11 +347,8 @@ def clean_seams(V, F, diag, original=None):
 def _neighbours(F):
     """The faces' shared edges: the two faces of each and the start vertex of each face's half-edge along it."""
     table = _mesh.EdgeTable(F)
-    same = table.edge[1:] == table.edge[:-1]
-    faces = np.c_[table.face[:-1][same], table.face[1:][same]]
-    starts = np.c_[table.half[:-1][same][:, 0], table.half[1:][same][:, 0]]
-    open_half = (table.count == 1)[table.edge]
-    return faces, starts, table.face[open_half], table.half[open_half][:, 0]
+    i, rim = table.paired(), table.open()
+    return np.c_[table.face[i], table.face[i + 1]], np.c_[table.half[i, 0], table.half[i + 1, 0]], table.face[rim], table.half[rim, 0]
 
 
 def cut_islands(V, F, cut, diag, neighbours=None):
@@ -526,7 +524,7 @@ def _refilled(V, F, crossing, seam, diag, seams_of, failed):
 
     steps, widest, moved, timed_out, island_faces, pinch_faces, prevented_steps = 0, 0, 0.0, False, 0, 0, 0
     not_kept = None  # the filling and rings of the last step, when it was not kept
-    for filling, rings in [(filling, rings) for filling in REFILL_FILLINGS for rings in REFILL_RINGS]:
+    for filling, rings in itertools.product(REFILL_FILLINGS, REFILL_RINGS):
         if not crossing.any():
             break
         if (filling, rings) == not_kept:
