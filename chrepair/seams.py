@@ -87,6 +87,7 @@ class SeamReport:
     crossing_after: int
     rounds: int
     inherited: int = 0
+    #: faces of the original that cross it, counted when the cleaned mesh still crosses itself (else None)
     original_crossing: object = None
     #: faces crossing before the cut-out refill (0: none was needed or none was kept), how many of
     #: them were the input's own, the refill's steps kept and the most rings cut out around them in
@@ -191,11 +192,92 @@ def crossing_after_change(V, F, crossing, V2, F2):
     near = np.union1d(near, _meeting(c_new, r_new, np.vstack([c_old, c_new[near]]), np.concatenate([r_old, r_new[near]])))
     if not len(near):
         return result
-    tested = np.union1d(near, _meeting(c_new, r_new, c_new[near], r_new[near]))
-    used, local = np.unique(F2[tested], return_inverse=True)
-    mask = _backends.self_intersecting_mask(V2[used], local.reshape(-1, 3))
-    result[near] = mask[np.searchsorted(tested, near)]
+    result[near] = crossing_of_faces(V2, F2, near, (c_new, r_new))
     return result
+
+
+def crossing_of_faces(V, F, faces, spheres=None):
+    """MeshLab's crossing test's answer for some faces of ``(V, F)``, tested near them only.
+
+    Equal to ``self_intersecting_mask(V, F)[faces]``: the faces are tested on
+    the submesh of every face whose box may meet theirs, in the faces' order,
+    with their shared vertices, so each of their pairs is tested as in the
+    whole mesh (:func:`crossing_after_change`).
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    faces : (k,) int
+        Sorted, unique face indices.
+    spheres : ((m, 3) float, (m,) float), optional
+        :func:`_face_spheres` of ``(V, F)``, when the caller has them.
+
+    Returns
+    -------
+    (k,) bool
+
+    Example
+    -------
+    >>> import trimesh
+    >>> a, b = trimesh.creation.box(), trimesh.creation.box()
+    >>> _ = b.apply_translation([0.5, 0.5, 0.5])
+    >>> V, F = _mesh.concatenate([(a.vertices, a.faces), (b.vertices, b.faces)])
+    >>> faces = np.arange(0, len(F), 5)
+    >>> bool(np.array_equal(crossing_of_faces(V, F, faces), _backends.self_intersecting_mask(V, F)[faces]))
+    True
+    """
+    faces = np.asarray(faces, np.int64)
+    if not len(faces):
+        return np.zeros(0, bool)
+    centres, radii = _face_spheres(V, F) if spheres is None else spheres
+    tested = np.union1d(faces, _meeting(centres, radii, centres[faces], radii[faces]))
+    used, local = np.unique(F[tested], return_inverse=True)
+    mask = _backends.self_intersecting_mask(V[used], local.reshape(-1, 3))
+    return mask[np.searchsorted(tested, faces)]
+
+
+class _OriginalCrossings:
+    """Which faces of the original (the merged input) cross it, tested where asked.
+
+    The seam cleaning asks only about the original's faces whose centroid
+    lies within :data:`INHERITED_DISTANCE` of a crossing face of the
+    replica; those are tested near them (:func:`crossing_of_faces`, the same
+    answers as the whole test), which spares the whole test (5.9 s on a
+    190k-face scan cut by a plane, whose cap's long faces meet many others).
+    The whole original is tested only for its count.
+    """
+
+    def __init__(self, V, F, diag):
+        self.V, self.F = V, F
+        self.radius = INHERITED_DISTANCE * diag
+        self.tree = cKDTree(V[F].mean(axis=1))
+        self.spheres = _face_spheres(V, F)
+        self.known = np.zeros(len(F), bool)
+        self.crossing = np.zeros(len(F), bool)
+
+    def near_crossing(self, points):
+        """``(k,) bool``: whether a crossing face of the original has its centroid nearer than :data:`INHERITED_DISTANCE` to each point."""
+        points = np.asarray(points, np.float64).reshape(-1, 3)
+        if not len(points):
+            return np.zeros(0, bool)
+        lists = self.tree.query_ball_point(points, self.radius)
+        owner = np.repeat(np.arange(len(points)), [len(c) for c in lists])
+        faces = np.fromiter((f for c in lists for f in c), np.int64, count=len(owner))
+        # strictly nearer, as a k-d tree query bounded by the distance counts
+        close = np.linalg.norm(self.tree.data[faces] - points[owner], axis=1) < self.radius
+        owner, faces = owner[close], faces[close]
+        untested = np.unique(faces[~self.known[faces]])
+        if len(untested):
+            self.crossing[untested] = crossing_of_faces(self.V, self.F, untested, self.spheres)
+            self.known[untested] = True
+        result = np.zeros(len(points), bool)
+        result[owner[self.crossing[faces]]] = True
+        return result
+
+    def count(self):
+        """How many faces of the original cross it (the whole test)."""
+        return int(_backends.self_intersecting_mask(self.V, self.F).sum())
 
 
 def _mixed(h):
@@ -273,9 +355,9 @@ def clean_seams(V, F, diag, original=None):
     original : ((k, 3) float, (l, 3) int), optional
         The surface the replica keeps where nothing was missing (the
         merged input), in the units of ``V``.  When the replica crosses
-        itself, the original is tested too (once), and crossing faces that
-        are its own (:data:`INHERITED_DISTANCE`) are neither remeshed nor
-        counted as seams.
+        itself, the original is tested too, near the crossing faces, and
+        crossing faces that are its own (:data:`INHERITED_DISTANCE`) are
+        neither remeshed nor counted as seams.
 
     Returns
     -------
@@ -284,7 +366,8 @@ def clean_seams(V, F, diag, original=None):
     report : SeamReport
         ``crossing_before`` / ``crossing_after``: every crossing face, the
         inherited ones (``inherited``, after) included; ``original_crossing``:
-        the original's own count, when it was tested; ``refill_*``: the
+        the original's own count, when the cleaned mesh still crosses
+        itself (else None); ``refill_*``: the
         cut-out refill after the rounds, when one was kept.
 
     Example
@@ -298,20 +381,13 @@ def clean_seams(V, F, diag, original=None):
     V, F = _mesh.weld(V, F)
     crossing = _backends.self_intersecting_mask(V, F)
     before = int(crossing.sum())
-    inherited_tree, original_crossing = None, None
-    if before and original is not None:
-        V0, F0 = _mesh.weld(*original)
-        crossing0 = _backends.self_intersecting_mask(V0, F0)
-        original_crossing = int(crossing0.sum())
-        if original_crossing:
-            inherited_tree = cKDTree(V0[F0[crossing0]].mean(axis=1))
+    originals = _OriginalCrossings(*_mesh.weld(*original), diag) if before and original is not None else None
 
     def seams_of(V, F, crossing):
-        if inherited_tree is None:
+        if originals is None:
             return crossing
-        near = inherited_tree.query(V[F[crossing]].mean(axis=1), distance_upper_bound=INHERITED_DISTANCE * diag)[0]
         seam = crossing.copy()
-        seam[np.flatnonzero(crossing)[np.isfinite(near)]] = False
+        seam[np.flatnonzero(crossing)[originals.near_crossing(V[F[crossing]].mean(axis=1))]] = False
         return seam
 
     seam = seams_of(V, F, crossing)
@@ -340,6 +416,7 @@ def clean_seams(V, F, diag, original=None):
     refill = {}
     if crossing.any():
         V, F, crossing, seam, refill = _refilled(V, F, crossing, seam, diag, seams_of, failed)
+    original_crossing = originals.count() if originals is not None and crossing.any() else None
     return V, F, SeamReport(before, int(crossing.sum()), rounds, int(crossing.sum() - seam.sum()), original_crossing, **refill,
                             rounds_too_wide=too_wide, meshlab_failed=len(failed), meshlab_reason=failed[-1] if failed else "")
 

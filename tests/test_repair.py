@@ -376,7 +376,8 @@ def test_a_scan_that_crosses_itself_is_made_printable_and_the_report_says_how(me
     report = repair([mesh_path("cow.obj")], tmp_path / "out")
     assert report.verdict["verdict"] == "repaired" and report.verdict["printable"] and report.verdict["reasons"] == []
     seams = report.union["seams"]
-    assert seams["original_crossing"] == 82 and seams["refilled_inherited"] == 82 and seams["crossing_after"] == 0
+    # the input's own crossings are counted wholly only when the replica is left crossing
+    assert seams["original_crossing"] is None and seams["refilled_inherited"] == 82 and seams["crossing_after"] == 0
     assert 0 < seams["refill_moved"] <= 0.02
     assert any("were cut out" in w and "82 of them where the input itself did" in w for w in report.warnings)
     Vs, Fs = M.weld(*load_mesh(tmp_path / "out" / "replica.stl"))

@@ -61,6 +61,34 @@ def test_crossings_the_input_does_not_have_are_seams_and_remeshed():
     assert report.rounds >= 1 and report.crossing_before > 0
 
 
+@pytest.mark.parametrize("shape", ["cow", "boxes"])
+def test_the_originals_crossings_tested_near_the_faces_asked_about_equal_the_whole_test(mesh_path, shape):
+    # a fast path equal to the brute-force one: which faces of the original cross it, tested only near
+    # the points asked about, against the whole test; asked about the crossing faces' centroids (moved
+    # by half and by twice INHERITED_DISTANCE too) and a few hundred others
+    from chrepair.seams import INHERITED_DISTANCE, _OriginalCrossings, crossing_of_faces
+
+    V, F = M.weld(*load_mesh(mesh_path("cow.obj"))) if shape == "cow" else _crossing_boxes()[:2]
+    diag = M.bbox_diagonal(V)
+    whole = backends.self_intersecting_mask(V, F)
+    assert 0 < whole.sum() < len(F)
+    rng = np.random.default_rng(0)
+    asked = np.union1d(np.flatnonzero(whole), rng.choice(len(F), min(300, len(F) // 2), replace=False))
+    C = V[F].mean(axis=1)
+    step = rng.normal(size=(len(asked), 3))
+    step *= INHERITED_DISTANCE * diag / np.linalg.norm(step, axis=1)[:, None]
+    points = np.vstack([C[asked], C[asked] + 0.5 * step, C[asked] + 2.0 * step])
+    expected = np.isfinite(cKDTree(C[whole]).query(points, distance_upper_bound=INHERITED_DISTANCE * diag)[0])
+    originals = _OriginalCrossings(V, F, diag)
+    assert np.array_equal(originals.near_crossing(points), expected)
+    assert expected[: 2 * len(asked)].sum() >= 2 * whole.sum() and not expected[2 * len(asked):].all()
+    if shape == "cow":
+        assert originals.known.sum() < 0.2 * len(F)  # the test ran near the points asked about only
+    assert originals.count() == whole.sum()
+    faces = np.sort(rng.choice(len(F), len(F) // 3, replace=False))
+    assert np.array_equal(crossing_of_faces(V, F, faces), whole[faces])
+
+
 def test_a_refill_that_does_not_finish_in_time_is_stopped_and_reported(mesh_path, monkeypatch):
     # MeshLab's hole filling can loop without end on some rims (the horse's broken half): the step's
     # process is killed after its time, the mesh is left as it was and the report says so
