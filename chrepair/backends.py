@@ -391,29 +391,68 @@ def replaced_in_region(pieces, V2, F2, region, reach, source="<array>"):
                      slivers_dropped=True)
 
 
-def drop_sliver_shells(manifold, relative=1e-5):
+#: shells under this share of the whole's volume are removed by :func:`drop_sliver_shells`
+SLIVER_SHARE = 1e-5
+def drop_sliver_shells(manifold, relative=SLIVER_SHARE, inputs=()):
     """Remove shells whose volume is a negligible share of the whole.
 
     Booleans of touching or overlapping solids (fragments united along their
     break faces, an object and a mirrored piece overlapping in a thin shell)
     can leave shells of no volume and microscopic cavities (inverted shells
     of ~1e-6 of the object); they are removed or filled.  Real parts and real
-    cavities are far larger.
+    cavities are far larger, but for specks: a separate shell of the input
+    under ``relative`` of the volume (a scanner's debris, a chip of a
+    fragment) is removed too, and counted apart so that the report can say
+    so.
+
+    Parameters
+    ----------
+    manifold : manifold3d.Manifold
+    relative : float
+    inputs : sequence of manifold3d.Manifold
+        The solids the booleans started from: a removed shell of positive
+        volume that is one of their shells, untouched by the booleans (the
+        same volume and bounding box), is one of ``solid_parts``.
 
     Returns
     -------
     manifold : manifold3d.Manifold
     removed : int
         Shells removed.
+    solid_parts : dict
+        ``count``, ``volume`` (all of them) and ``largest`` (the widest
+        one's bounding-box diagonal) of the input's shells removed, in the
+        manifold's units.
+
+    Example
+    -------
+    >>> import manifold3d
+    >>> body, speck = manifold3d.Manifold.cube((10.0, 10.0, 10.0)), manifold3d.Manifold.sphere(0.05, 16).translate((20.0, 0.0, 0.0))
+    >>> kept, removed, solid_parts = drop_sliver_shells(body + speck, inputs=[body, speck])
+    >>> removed, solid_parts["count"], round(kept.volume(), 6)
+    (1, 1, 1000.0)
     """
     import manifold3d
 
     parts = manifold.decompose()
+    nothing = {"count": 0, "volume": 0.0, "largest": 0.0}
     if len(parts) <= 1:
-        return manifold, 0
+        return manifold, 0, nothing
     total = sum(abs(p.volume()) for p in parts)
     keep = [p for p in parts if abs(p.volume()) > relative * total]
-    return manifold3d.Manifold.compose(keep), len(parts) - len(keep)
+    removed = [p for p in parts if 0.0 < p.volume() <= relative * total]
+    solids = []  # (volume, bounding-box diagonal) of the removed shells that are the input's own
+    if removed and len(inputs):
+        lo, hi = np.asarray(manifold.bounding_box()).reshape(2, 3)
+        # the booleans' simplification may move a speck's vertices by a weld tolerance (1e-5 of the diagonal)
+        tolerance = 1e-4 * float(np.linalg.norm(hi - lo))
+        own = [(q.volume(), np.asarray(q.bounding_box())) for m in inputs for q in m.decompose() if 0.0 < q.volume() <= relative * total]
+        for p in removed:
+            box = np.asarray(p.bounding_box())
+            if any(abs(v - p.volume()) <= 1e-3 * v and np.abs(b - box).max() <= tolerance for v, b in own):
+                solids.append((p.volume(), float(np.linalg.norm(box[3:] - box[:3]))))
+    solid_parts = {"count": len(solids), "volume": float(sum(v for v, _ in solids)), "largest": max((d for _, d in solids), default=0.0)}
+    return manifold3d.Manifold.compose(keep), len(parts) - len(keep), solid_parts
 
 
 #: 17 faces of the ogre's scan with its holes capped: faces 11 and 16 lie side by side in one plane, and

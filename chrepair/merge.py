@@ -287,7 +287,7 @@ def exact_union(fragments, poisson_parts):
         return None, {"exact": False, "exact_reason": str(exc)}
     import manifold3d
 
-    union, slivers = _backends.drop_sliver_shells(_backends.manifold_union(parts))
+    union, slivers, small_parts = _backends.drop_sliver_shells(_backends.manifold_union(parts), inputs=parts)
     if union.status() != manifold3d.Error.NoError or union.is_empty():
         return None, {"exact": False, "exact_reason": f"manifold3d: {union.status().name}"}
     pieces = len(union.decompose())
@@ -302,7 +302,7 @@ def exact_union(fragments, poisson_parts):
     own = sum(int(_backends.self_intersecting_mask(f.V, f.F).sum()) for f in fragments)
     if crossing > own:
         return None, {"exact": False, "exact_reason": f"the union has {crossing} self-intersecting faces, the fragments {own}"}
-    return (V, F), {"exact": True, "sliver_shells_removed": slivers}
+    return (V, F), {"exact": True, "sliver_shells_removed": slivers, "small_parts_removed": small_parts}
 
 
 #: a sample of the input farther than this (bbox diagonals) from Poisson's surface counts as smoothed

@@ -733,6 +733,13 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
             f"a ball around each, holding {folds['share']:.1%} of its surface, was replaced by screened Poisson's surface of the scan's points there "
             f"(depth {folds['depth']}); everywhere else the scan's surface is kept as it is"
         )
+    for stage, small in (("merging the fragments", run.report.merge.get("small_parts_removed")), ("the union", run.report.union.get("small_parts_removed"))):
+        if small and small["count"]:
+            run.report.warnings.append(
+                f"{small['count']} small separate solid part(s) of the input (up to {small['largest'] * scale:.3g} mm across, "
+                f"{small['volume'] * scale**3:.3g} mm³ in all, each under {_backends.SLIVER_SHARE:.0e} of the volume) were left out of the replica in "
+                f"{stage}, as specks of a scanner's debris are: if one is a real piece of the object, it is in the input, not in the replica"
+            )
     twins = run.report.union.get("mirror_twins", 0)
     if twins:
         run.report.warnings.append(

@@ -571,7 +571,7 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
         weld_tolerance = WELD_TOLERANCE * _mesh.bbox_diagonal(O_V)
     grow = 0.1 * tau
     try:
-        replica = _backends.to_manifold(O_V, O_F, "merged mesh")
+        replica = merged = _backends.to_manifold(O_V, O_F, "merged mesh")
         surface = _backends.SurfaceQueries(O_V, O_F)
         all_regions, not_seated = [], []
         for k, (R_V, R_F) in enumerate(reflections):
@@ -609,7 +609,7 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
     # error apart; simplifying within a negligible tolerance removes them, so
     # welding by position (as slicers do) keeps the mesh 2-manifold.
     replica = replica.simplify(weld_tolerance) if weld_tolerance > 0 else replica
-    replica, dropped = _backends.drop_sliver_shells(replica)
+    replica, dropped, small_parts = _backends.drop_sliver_shells(replica, inputs=[merged])
     if replica.status() != manifold3d.Error.NoError:
         raise UnionError(f"manifold3d union failed: {replica.status().name}")
     if replica.is_empty():
@@ -621,5 +621,5 @@ def compose_replica(O_V, O_F, reflections, real_points, tau, min_height, min_are
     # 1e-6 of the diagonal towards its own faces, so welding keeps the
     # manifold's topology.
     V, F, pinched = _mesh.separate_coincident_vertices(V, F, 1e-6 * _mesh.bbox_diagonal(O_V))
-    return V, F, all_regions, {"sliver_shells_removed": dropped, "weld_tolerance": weld_tolerance, "pinched_vertices_separated": int(pinched),
-                               "not_seated": not_seated}
+    return V, F, all_regions, {"sliver_shells_removed": dropped, "small_parts_removed": small_parts, "weld_tolerance": weld_tolerance,
+                               "pinched_vertices_separated": int(pinched), "not_seated": not_seated}

@@ -44,6 +44,9 @@ def test_sample_replica_is_watertight_manifold_and_one_part(sample_run):
     assert c.self_intersecting_faces <= 0.002 * c.faces
     backends.to_manifold(V, F)  # manifold3d accepts it after welding
     assert report.volumes["replica"] >= report.volumes["input"]
+    # the fragments' union leaves no solid part out: no speck is reported
+    assert report.merge["small_parts_removed"]["count"] == 0 and report.union["small_parts_removed"]["count"] == 0
+    assert not any("small separate solid part" in w for w in report.warnings)
 
 
 def test_sample_replica_restores_the_missing_piece(sample_run, mesh_path):
@@ -245,6 +248,46 @@ def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_pat
     kept = P @ np.asarray(region["normal"]) <= region["offset"] - 0.01 * diag
     _, _, d = backends.closest_on_surface(Vr, Fr, P[kept], signed=False)
     assert (d <= 0.0025 * diag).mean() > 0.97
+
+
+def test_specks_beside_a_scan_are_left_out_of_the_replica_and_the_report_says_so(mesh_path, tmp_path, reference_planes):
+    # a scanner's debris: three small balls beside a cut spot, each under SLIVER_SHARE of its volume
+    # but thick (radius 0.2 % of the diagonal), are left out as boolean slivers are, and counted apart
+    (V, F), (Vc, Fc), _, _ = _broken(mesh_path, reference_planes, tmp_path, "spot.obj", damage.cut_halfspace, "spot-cut.ply")
+    diag = M.bbox_diagonal(V)
+    specks = [trimesh.creation.icosphere(2, radius=0.002 * diag) for _ in range(3)]
+    for k, speck in enumerate(specks):
+        speck.apply_translation(V.min(axis=0) - 0.05 * diag + [0.1 * k * diag, 0.0, 0.0])
+    src = tmp_path / "spot-cut-specks.ply"
+    trimesh.Trimesh(*M.concatenate([(Vc, Fc)] + [(s.vertices, s.faces) for s in specks]), process=False).export(src)
+    assert sum(s.volume for s in specks) < backends.SLIVER_SHARE * M.signed_volume(Vc, Fc)
+    report = repair([src], tmp_path / "out", RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    small = report.union["small_parts_removed"]
+    assert small["count"] == 3 and small["volume"] == pytest.approx(sum(s.volume for s in specks), rel=1e-6)
+    assert small["largest"] == pytest.approx(np.linalg.norm(np.ptp(specks[0].vertices, axis=0)), rel=1e-6)
+    assert any("3 small separate solid part(s) of the input" in w for w in report.warnings)
+    Vr, Fr = load_mesh(tmp_path / "out" / "replica.stl", clean=False)
+    assert check_mesh(Vr, Fr).parts == 1 and np.all(Vr.min(axis=0) > V.min(axis=0) - 0.01 * diag)
+
+
+def test_a_chip_among_the_fragments_too_small_to_keep_is_left_out_and_the_report_says_so(tmp_path):
+    # the bundled sample's fragments and a chip beside them, a closed fragment of its own under
+    # SLIVER_SHARE of the volume: the fragments' exact union leaves it out, and says so
+    pieces = [load_mesh(f) for f in sorted(SAMPLE.glob("*.ply"))]
+    diag = M.bbox_diagonal(np.vstack([V for V, _ in pieces]))
+    chip = trimesh.creation.box(extents=(0.004 * diag, 0.003 * diag, 0.002 * diag))
+    chip.apply_translation(np.vstack([V for V, _ in pieces]).max(axis=0) + 0.05 * diag)
+    folder = tmp_path / "fragments"
+    folder.mkdir()
+    for f in SAMPLE.glob("*.ply"):
+        (folder / f.name).write_bytes(f.read_bytes())
+    chip.export(folder / "chip.ply")
+    report = repair([folder], tmp_path / "out", RepairOptions())
+    assert report.merge["exact"] and report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    small = report.merge["small_parts_removed"]
+    assert small["count"] == 1 and small["volume"] == pytest.approx(chip.volume, rel=1e-4)  # written in float32
+    assert any("1 small separate solid part(s) of the input" in w and "merging the fragments" in w for w in report.warnings)
 
 
 def test_a_rough_fracture_is_a_break_and_is_restored_as_a_flat_cut_is(mesh_path, tmp_path, reference_planes):
