@@ -393,6 +393,8 @@ def replaced_in_region(pieces, V2, F2, region, reach, source="<array>"):
 
 #: shells under this share of the whole's volume are removed by :func:`drop_sliver_shells`
 SLIVER_SHARE = 1e-5
+
+
 def drop_sliver_shells(manifold, relative=SLIVER_SHARE, inputs=()):
     """Remove shells whose volume is a negligible share of the whole.
 
@@ -412,7 +414,8 @@ def drop_sliver_shells(manifold, relative=SLIVER_SHARE, inputs=()):
     inputs : sequence of manifold3d.Manifold
         The solids the booleans started from: a removed shell of positive
         volume that is one of their shells, untouched by the booleans (the
-        same volume and bounding box), is one of ``solid_parts``.
+        same volume to 0.1 % and bounding box to 10⁻⁴ of the diagonal), is
+        one of ``solid_parts``.
 
     Returns
     -------
