@@ -54,7 +54,11 @@ def test_a_scans_own_fold_is_cut_out_and_filled_so_the_replica_can_be_printed(me
     assert np.array_equal(V3, V2) and np.array_equal(F3, F2)
 
 
-def test_crossings_the_input_does_not_have_are_seams_and_remeshed():
+def test_crossings_the_input_does_not_have_are_seams_and_remeshed(monkeypatch):
+    import chrepair.seams as seams
+
+    # the remeshing rounds only: the refill after them (12 s of steps on these boxes, none kept) is the other tests'
+    monkeypatch.setattr(seams, "REFILL_RINGS", ())
     V, F, box_a = _crossing_boxes()
     _, _, report = clean_seams(V, F, 4.0, original=box_a)  # the input: box a alone, which crosses nothing
     assert report.original_crossing == 0 and report.inherited == 0
@@ -176,6 +180,7 @@ def test_a_remeshing_round_that_would_remesh_too_many_faces_is_not_tried(monkeyp
     # the first round remeshes the seams and 3 rings around them; with the limit just below that,
     # no round is tried (the later ones are wider still) and the crossings stay, reported
     monkeypatch.setattr(seams, "REMESH_MAX_FACES", int(M.grown_faces(Fw, len(Vw), seam, 3).sum()) - 1)
+    monkeypatch.setattr(seams, "REFILL_RINGS", ())  # the rounds only (the refill after them is the other tests')
     calls = []
     monkeypatch.setattr(backends, "remesh_faces", lambda *a, **k: calls.append(a[3]))
     _, F2, report = clean_seams(V, F, 4.0, original=box_a)
