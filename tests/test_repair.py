@@ -251,8 +251,8 @@ def test_cut_mesh_replica_is_much_closer_to_the_complete_mesh(mesh_path, tmp_pat
 
 
 def test_specks_beside_a_scan_are_left_out_of_the_replica_and_the_report_says_so(mesh_path, tmp_path, reference_planes):
-    # a scanner's debris: three small balls beside a cut spot, each under SLIVER_SHARE of its volume
-    # but thick (radius 0.2 % of the diagonal), are left out as boolean slivers are, and counted apart
+    # a scanner's debris: three small balls beside a cut spot, under SLIVER_SHARE of its volume in all,
+    # are left out as the booleans' slivers are, and counted apart as shells of the input itself
     (V, F), (Vc, Fc), _, _ = _broken(mesh_path, reference_planes, tmp_path, "spot.obj", damage.cut_halfspace, "spot-cut.ply")
     diag = M.bbox_diagonal(V)
     specks = [trimesh.creation.icosphere(2, radius=0.002 * diag) for _ in range(3)]
