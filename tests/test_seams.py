@@ -266,11 +266,14 @@ def test_a_step_meshlab_fails_on_is_counted_with_its_reason_and_not_kept():
     assert len(F) == len(m.faces)  # nothing of it kept
 
 
-def test_the_remeshing_given_only_the_selections_neighbourhood_remeshes_as_on_the_whole_mesh(mesh_path):
+def test_the_remeshing_given_only_the_selections_neighbourhood_remeshes_as_on_the_whole_mesh(mesh_path, tmp_path):
     # a fast path equal to the brute-force one: MeshLab's remeshing of a few faces of the cow, run on
     # the faces around them (chrepair._remesh_process.REMESH_PATCH_RINGS), against the same filter on
-    # the whole mesh in this process
-    import pymeshlab
+    # the whole mesh, in a fresh process as the repair's own runs (MeshLab's state in this process
+    # depends on the tests before)
+    import io
+    import subprocess
+    import sys
 
     V, F = M.weld(*load_mesh(mesh_path("cow.obj")))
     diag = M.bbox_diagonal(V)
@@ -279,14 +282,22 @@ def test_the_remeshing_given_only_the_selections_neighbourhood_remeshes_as_on_th
     edges = M.edges_unique(F)
     target = 0.5 * float(np.median(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1)))
     V2, F2 = backends.remesh_faces(V, F, mask, 3, target, 1e-4 * diag)
-    ms = pymeshlab.MeshSet()
-    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=V, face_matrix=F.astype(np.int32), f_scalar_array=mask.astype(np.float64)))
-    ms.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)
-    for _ in range(3):
-        ms.apply_selection_dilatation()
-    ms.meshing_isotropic_explicit_remeshing(iterations=5, selectedonly=True, targetlen=pymeshlab.PureValue(target), featuredeg=60.0,
-                                            maxsurfdist=pymeshlab.PureValue(1e-4 * diag))
-    Vr, Fr = M.weld(ms.current_mesh().vertex_matrix(), ms.current_mesh().face_matrix())
+    whole_mesh = (
+        "import io, sys\nimport numpy as np\nimport pymeshlab\n"
+        "a = np.load(io.BytesIO(sys.stdin.buffer.read()))\n"
+        "ms = pymeshlab.MeshSet()\n"
+        "ms.add_mesh(pymeshlab.Mesh(vertex_matrix=a['V'], face_matrix=a['F'].astype(np.int32), f_scalar_array=a['mask'].astype(np.float64)))\n"
+        "ms.compute_selection_by_scalar_per_face(minq=0.5, maxq=1.5)\n"
+        "for _ in range(3):\n    ms.apply_selection_dilatation()\n"
+        "ms.meshing_isotropic_explicit_remeshing(iterations=5, selectedonly=True, targetlen=pymeshlab.PureValue(float(a['target'])), "
+        "featuredeg=60.0, maxsurfdist=pymeshlab.PureValue(float(a['maxsurfdist'])))\n"
+        "np.savez(sys.argv[1], V=ms.current_mesh().vertex_matrix(), F=ms.current_mesh().face_matrix())\n"
+    )
+    buf = io.BytesIO()
+    np.savez(buf, V=V, F=F, mask=mask, target=target, maxsurfdist=1e-4 * diag)
+    subprocess.run([sys.executable, "-c", whole_mesh, str(tmp_path / "whole.npz")], input=buf.getvalue(), capture_output=True, check=True)
+    result = np.load(tmp_path / "whole.npz")
+    Vr, Fr = M.weld(result["V"], result["F"])
     V2, F2 = M.weld(V2, F2)
     assert len(F2) == len(Fr) > len(F) and M.EdgeTable(F2).counts() == (0, 0, 0)
     assert V2.shape == Vr.shape and np.abs(V2 - Vr).max() < 1e-12 * diag
