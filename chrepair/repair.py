@@ -750,7 +750,7 @@ def _record_replica(run, fragments, merged, replica, added, check, regions, scal
     if size < SMALL_PRINT_MM:
         run.report.warnings.append(f"the printed replica is only {size:.3g} mm across: if the scan is not in millimetres, give --units or --scale")
     input_crossing = None
-    if check.self_intersecting_faces:  # is it the input's own defect? (the seam cleaning tested the input whenever the replica crosses)
+    if check.self_intersecting_faces:  # is it the input's own defect? (the seam cleaning counted the input's own whenever the replica is left crossing)
         input_crossing = run.report.union["seams"]["original_crossing"]
         run.report.check["input_self_intersecting_faces"] = input_crossing
     reasons = print_reasons(check, input_crossing, min_wall)
