@@ -82,6 +82,40 @@ def to_open3d_points(P, N=None):
     return pc
 
 
+def ball_pivoting(P, N, radii):
+    """Open3d's ball-pivoting triangulation of oriented points, on one thread.
+
+    Parameters
+    ----------
+    P : (k, 3) float
+    N : (k, 3) float
+        Outward normals (the faces are wound to agree with them).
+    radii : sequence of float
+        Ball radii, smallest first.
+
+    Returns
+    -------
+    F : (m, 3) int
+        Triangles on the points themselves (indices into ``P``); points the
+        balls never reach are in none.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> g = np.stack(np.meshgrid(np.arange(10.0), np.arange(10.0)), -1).reshape(-1, 2)
+    >>> P = np.column_stack([g, np.zeros(len(g))])
+    >>> F = ball_pivoting(P, np.tile([0.0, 0.0, 1.0], (len(P), 1)), [1.0, 2.0])
+    >>> len(F)  # the 9 x 9 squares, two triangles each
+    162
+    """
+    import open3d as o3d
+
+    pc = to_open3d_points(P, N)
+    with open3d_single_thread():
+        mesh = o3d.geometry.TriangleMesh.create_from_point_cloud_ball_pivoting(pc, o3d.utility.DoubleVector([float(r) for r in radii]))
+    return np.asarray(mesh.triangles, np.int64).reshape(-1, 3)
+
+
 def to_pymeshlab(V, F=None, normals=None):
     """A ``pymeshlab.MeshSet`` holding one mesh (or point cloud when ``F`` is None)."""
     import pymeshlab

@@ -306,7 +306,30 @@ def _outer_rim(region, pairs, A):
     return (region[pairs[:, 0]] & rest[pairs[:, 1]]) | (region[pairs[:, 1]] & rest[pairs[:, 0]])
 
 
-def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, join_deg=45.0, min_faces=50, directions=400, peaks=24, known=None, table=None, face_geometry=None):
+def _rim_cosines(Nf, pairs, rings):
+    """For each face pair ``(a, b)``: the cosine of the largest angle between ``a``'s normal and the normals of
+    ``b`` and, when ``rings`` is 2, of ``b``'s neighbours; and the same from ``b`` to ``a``, ``((p,), (p,))``."""
+    cos = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]])
+    if rings == 1:
+        return cos, cos
+    m = len(Nf)
+    adj = sp.csr_matrix((np.ones(2 * len(pairs)), (np.concatenate([pairs[:, 0], pairs[:, 1]]), np.concatenate([pairs[:, 1], pairs[:, 0]]))), shape=(m, m))
+    ptr, nbr = adj.indptr, adj.indices
+    out = []
+    for a, b in ((pairs[:, 0], pairs[:, 1]), (pairs[:, 1], pairs[:, 0])):
+        count = ptr[b + 1] - ptr[b]
+        owner = np.repeat(np.arange(len(b)), count)
+        starts = np.repeat(ptr[b], count)
+        within = np.arange(len(owner)) - np.repeat(np.cumsum(count) - count, count)
+        c = nbr[starts + within]
+        dots = np.einsum("ij,ij->i", Nf[a[owner]], Nf[c])
+        wide = np.full(len(b), np.inf)
+        np.minimum.at(wide, owner, dots)
+        out.append(np.minimum(cos, wide))
+    return out[0], out[1]
+
+
+def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, join_deg=45.0, min_faces=50, directions=400, peaks=24, known=None, table=None, face_geometry=None, crease_rings=1):
     """Faces on rough fracture faces: large regions near one plane, bounded by a sharp crease.
 
     A break through a stone or a ceramic leaves a face that is rough but lies
@@ -346,6 +369,11 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
         The edge table of ``F``, when already built.
     face_geometry : ((m, 3) float, (m,) float), optional
         :func:`chrepair.mesh.face_normals_and_areas` of ``(V, F)``, when already computed.
+    crease_rings : int
+        1: a rim edge is a crease when the faces on its two sides meet at
+        more than ``crease_deg``; 2: or the region's face and a neighbour of
+        the face outside do (a point cloud's triangulation, whose triangles
+        across a sharp edge split its angle in two).
 
     Returns
     -------
@@ -382,8 +410,11 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     C = V[F].mean(axis=1)
     pairs, shared = (_mesh.EdgeTable(F) if table is None else table).face_pairs_and_edges()
     edge_length = np.linalg.norm(V[shared[:, 0]] - V[shared[:, 1]], axis=1)
+    if crease_rings not in (1, 2):
+        raise ValueError("fracture_regions: crease_rings must be 1 or 2")
     cos_pair = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]])
-    crease = cos_pair <= np.cos(np.radians(crease_deg))
+    # a crease seen from the region's side of each pair: from its first face, from its second
+    crease_from = [cos <= np.cos(np.radians(crease_deg)) for cos in _rim_cosines(Nf, pairs, crease_rings)]
     joinable = cos_pair > np.cos(np.radians(join_deg))
     total = A.sum()
 
@@ -409,15 +440,16 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
         if np.sqrt((h ** 2 * A[region]).sum() / A[region].sum()) <= max_rms:
             regions.append((region, _outer_rim(region, pairs, A), (n, d)))
 
-    def crease_of(rim):
+    def crease_of(region, rim):
         accepted = fracture | known
         rim = rim & ~(accepted[pairs[:, 0]] | accepted[pairs[:, 1]])
+        crease = np.where(region[pairs[:, 0]], crease_from[0], crease_from[1])
         length = edge_length[rim]
         return float(length[crease[rim]].sum() / max(length.sum(), 1e-300))
 
     planes = []
     while regions:
-        share = [crease_of(rim) for _, rim, _ in regions]
+        share = [crease_of(region, rim) for region, rim, _ in regions]
         best = int(np.argmax(share))
         if share[best] < crease_share:
             break
@@ -438,12 +470,12 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
         for part_label in np.flatnonzero((area >= FRACTURE_PART_SHARE * min_share * total) & (count >= FRACTURE_PART_FACES)):
             part = near & (label == part_label)
             h = C[part] @ n - d
-            if np.sqrt((h ** 2 * A[part]).sum() / A[part].sum()) <= max_rms and crease_of(_outer_rim(part, pairs, A)) >= crease_share:
+            if np.sqrt((h ** 2 * A[part]).sum() / A[part].sum()) <= max_rms and crease_of(part, _outer_rim(part, pairs, A)) >= crease_share:
                 fracture |= part
     return fracture
 
 
-def break_faces(V, F, tolerance=1e-4, min_share=0.02, curved_share=None):
+def break_faces(V, F, tolerance=1e-4, min_share=0.02, curved_share=None, crease_rings=1):
     """Faces on a break surface: :func:`flat_regions`, :func:`spherical_regions` or :func:`fracture_regions`, ``(m,) bool``.
 
     Parameters
@@ -461,6 +493,8 @@ def break_faces(V, F, tolerance=1e-4, min_share=0.02, curved_share=None):
         ``min_share``): weaker cues than an exact plane (a few faces of a
         coarse scan fit a sphere; on a small piece its original surface
         between the break's creases looks like a fracture).
+    crease_rings : int
+        :func:`fracture_regions`'s (2 on a point cloud's triangulation).
 
     Example
     -------
@@ -490,4 +524,99 @@ def break_faces(V, F, tolerance=1e-4, min_share=0.02, curved_share=None):
     curved_share = min_share if curved_share is None else curved_share
     exact = flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag, pairs=pairs, face_geometry=geometry)
     exact |= spherical_regions(Vn, Fn, curved_share, tolerance=10.0 * tolerance / diag, pairs=pairs, face_geometry=geometry)
-    return exact | fracture_regions(Vn, Fn, curved_share, known=exact, table=table, face_geometry=geometry)
+    return exact | fracture_regions(Vn, Fn, curved_share, known=exact, table=table, face_geometry=geometry, crease_rings=crease_rings)
+
+
+#: most points of a cloud triangulated for the break detectors: more are subsampled to this many
+#: (ball pivoting and the detectors take about 9 s and 8 s on 300k points, 0.8 s and 0.5 s on 30k)
+CLOUD_POINTS = 100000
+#: the balls' radii, in median nearest-neighbour spacings of the points triangulated: the
+#: smallest reaches across a uniform sample's gaps, the larger across sparser patches
+BALL_RADII = (1.5, 3.0, 6.0)
+
+
+def cloud_triangulation(P, N, max_points=CLOUD_POINTS):
+    """A point cloud's own surface, for the break detectors: its points joined by ball pivoting, not smoothed.
+
+    A break surface shows on a cloud as on a mesh only where its points are
+    not moved: screened Poisson rounds a break's sharp rim and ripples its
+    plane, so the detectors run on the points themselves, triangulated.
+
+    Parameters
+    ----------
+    P : (k, 3) float
+    N : (k, 3) float
+        Outward normals.
+    max_points : int
+        At most this many points are triangulated (a fixed subsample).
+
+    Returns
+    -------
+    index : (s,) int
+        The points triangulated (all, or the subsample), into ``P``.
+    F : (m, 3) int
+        Triangles on ``P[index]``.
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> g = np.stack(np.meshgrid(np.arange(10.0), np.arange(10.0)), -1).reshape(-1, 2)
+    >>> P = np.column_stack([g, np.zeros(len(g))])
+    >>> index, F = cloud_triangulation(P, np.tile([0.0, 0.0, 1.0], (len(P), 1)))
+    >>> len(index), len(F)
+    (100, 162)
+    """
+    from . import backends as _backends
+
+    P, N = np.asarray(P, float), np.asarray(N, float)
+    index = np.arange(len(P))
+    if len(P) > max_points:
+        index = np.sort(np.random.default_rng(0).choice(len(P), max_points, replace=False))
+    Q = P[index]
+    if len(Q) < 3:
+        return index, np.zeros((0, 3), np.int64)
+    spacing = float(np.median(cKDTree(Q).query(Q, k=2)[0][:, 1]))
+    if not 0 < spacing < np.inf:
+        return index, np.zeros((0, 3), np.int64)
+    return index, _backends.ball_pivoting(Q, N[index], [r * spacing for r in BALL_RADII])
+
+
+def points_on_breaks(P, index, F, on_break_face):
+    """Which points of a cloud lie on a break, from the break faces of its triangulation.
+
+    A triangulated point is on a break when every face it is in is a break
+    face: a point on a break's rim is also the object's original surface,
+    which the mirror image may never replace.  Every other point takes the
+    flag of its nearest triangulated point.
+
+    Parameters
+    ----------
+    P : (k, 3) float
+    index : (s,) int
+    F : (m, 3) int
+        :func:`cloud_triangulation` of ``P``.
+    on_break_face : (m,) bool
+        :func:`break_faces` of ``(P[index], F)``.
+
+    Returns
+    -------
+    on_break : (k,) bool
+
+    Example
+    -------
+    >>> import numpy as np
+    >>> P = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], float)
+    >>> points_on_breaks(P, np.arange(4), np.array([[0, 1, 2], [1, 3, 2]]), np.array([True, False])).tolist()
+    [True, False, False, False]
+    """
+    P, index, F = np.asarray(P, float), np.asarray(index), np.asarray(F)
+    on_break_face = np.asarray(on_break_face, bool)
+    if on_break_face.shape != (len(F),):
+        raise ValueError("points_on_breaks: on_break_face must be one flag per face")
+    s = len(index)
+    used = np.bincount(F.ravel(), minlength=s) > 0
+    not_break = np.bincount(F[~on_break_face].ravel(), minlength=s) > 0
+    flags = used & ~not_break
+    if len(index) == len(P) and np.array_equal(index, np.arange(len(P))):
+        return flags
+    return flags[cKDTree(P[index]).query(P)[1]]

@@ -37,7 +37,7 @@ from scipy.spatial import cKDTree
 
 from . import backends as _backends
 from . import mesh as _mesh
-from .breaks import break_faces
+from .breaks import break_faces, cloud_triangulation, points_on_breaks
 from .errors import MeshError
 
 
@@ -81,22 +81,24 @@ def is_watertight_manifold(V, F):
 
 
 def fracture_faces(fragments, tolerance):
-    """Per mesh fragment, a boolean mask of faces lying on a neighbour with opposite normals.
+    """Per fragment, a boolean mask of its faces (a point cloud: its points) lying on a neighbour with opposite normals.
 
     A face is a fracture face when its centroid is within ``tolerance`` of
     another fragment's surface (exact closest point) and the neighbour's face
     there points the other way (cos < -0.5): the two sides of a break touch.
+    A point cloud's points are tested as a mesh's centroids, with their own
+    normals (None when the cloud has none: nothing is dropped from it).
     Point-cloud neighbours are tested against their points and normals.
     """
-    normals = [(_mesh.face_normals_and_areas(f.V, f.F)[0] if f.is_mesh else None) for f in fragments]
+    normals = [(_mesh.face_normals_and_areas(f.V, f.F)[0] if f.is_mesh else f.N) for f in fragments]
     trees = [(None if f.is_mesh else cKDTree(f.V)) for f in fragments]
     masks = []
     for i, frag in enumerate(fragments):
-        if not frag.is_mesh:
+        if not frag.is_mesh and frag.N is None:
             masks.append(None)
             continue
-        C = frag.V[frag.F].mean(axis=1)
-        mask = np.zeros(len(frag.F), bool)
+        C = frag.V[frag.F].mean(axis=1) if frag.is_mesh else frag.V
+        mask = np.zeros(len(C), bool)
         for j, other in enumerate(fragments):
             if j == i:
                 continue
@@ -110,6 +112,12 @@ def fracture_faces(fragments, tolerance):
             mask |= (dist <= tolerance) & opposed
         masks.append(mask)
     return masks
+
+
+#: a point cloud's points stand for the surface within this many of their median nearest-neighbour
+#: spacings: of a surface sampled uniformly at random, 99 % lies within 2.6 spacings of a sample and
+#: 99.9 % within 3.1 (spot's, 3k-60k samples)
+CLOUD_COVER = 3.0
 
 
 @dataclasses.dataclass
@@ -146,6 +154,12 @@ class MergeResult:
         their union pinches where they touch, or leaves gaps.  Once the
         replica is built on Poisson's surface, their own surface is put back
         where the two agree (:mod:`chrepair.resurface`).  None otherwise.
+    cover : float
+        How far from a real point the input still has surface, in the
+        input's units: :data:`CLOUD_COVER` median spacings of the point
+        clouds' points, 0 when every input is a mesh (its samples are dense).
+        Surface nearer than this to a real point is data, however small the
+        later stages' distances are.
     """
 
     V: np.ndarray
@@ -157,6 +171,7 @@ class MergeResult:
     on_break: object = None
     filled: object = None
     pieces: object = None
+    cover: float = 0.0
 
     def __post_init__(self):
         if self.on_break is None:
@@ -169,9 +184,14 @@ class MergeResult:
 
 def _oriented_points(fragments, masks, budget):
     """Oriented samples of the real input surface (without the fracture faces ``masks``), which lie on a break surface, and that surface as meshes."""
-    total_area = sum(_mesh.surface_area(f.V, f.F) for f in fragments if f.is_mesh) or 1.0
+    # a cloud's points, without those on another fragment's break (``masks``), and its break surfaces,
+    # found on those points triangulated (breaks.cloud_triangulation)
+    kept = {k: (f.V, f.N) if mask is None else (f.V[~mask], f.N[~mask]) for k, (f, mask) in enumerate(zip(fragments, masks)) if not f.is_mesh}
+    clouds = {k: cloud_triangulation(P, N) for k, (P, N) in kept.items()}
+    cloud_area = {k: _mesh.surface_area(kept[k][0][index], F) for k, (index, F) in clouds.items()}
+    total_area = (sum(_mesh.surface_area(f.V, f.F) for f in fragments if f.is_mesh) + sum(cloud_area.values())) or 1.0
     Ps, Ns, Bs, surfaces = [], [], [], []
-    for frag, mask in zip(fragments, masks):
+    for k, (frag, mask) in enumerate(zip(fragments, masks)):
         if frag.is_mesh:
             F = frag.F
             if _mesh.signed_volume(frag.V, F) < 0:
@@ -187,8 +207,17 @@ def _oriented_points(fragments, masks, budget):
             Bs.append(break_faces(frag.V, F, tolerance=BREAK_TOLERANCE * _mesh.bbox_diagonal(frag.V), min_share=flat_share, curved_share=curved_share)[face])
             surfaces.append((frag.V, F))
         else:
-            P, N = frag.V, frag.N
-            Bs.append(np.zeros(len(P), bool))
+            P, N = kept[k]
+            if len(P) == 0:
+                continue
+            index, F = clouds[k]
+            on_break = np.zeros(len(F), bool)
+            if len(F):
+                flat_share, curved_share = fragment_break_shares(cloud_area[k], total_area)
+                Q = P[index]
+                on_break = break_faces(Q, F, tolerance=BREAK_TOLERANCE * _mesh.bbox_diagonal(Q), min_share=flat_share, curved_share=curved_share,
+                                       crease_rings=2)
+            Bs.append(points_on_breaks(P, index, F, on_break))
         Ps.append(P)
         Ns.append(N)
     return np.concatenate(Ps), np.concatenate(Ns), np.concatenate(Bs), surfaces
@@ -995,7 +1024,8 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
     depth_given = depth is not None
     depth = int(depth) if depth_given else poisson_depth(fragments)
     masks = fracture_faces(fragments, 0.005 * diag) if drop_fracture and len(fragments) > 1 else [None] * len(fragments)
-    dropped = sum(int(m.sum()) for m in masks if m is not None)
+    dropped = sum(int(m.sum()) for f, m in zip(fragments, masks) if m is not None and f.is_mesh)
+    dropped_points = sum(int(m.sum()) for f, m in zip(fragments, masks) if m is not None and not f.is_mesh)
     P, N, on_break, surfaces = _oriented_points(fragments, masks, points)
     V, F, flipped = _poisson_surface(P, N, depth)
     # spurious blobs: components far from every input point
@@ -1022,6 +1052,7 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
         "depth_chosen": "given" if depth_given else "from the input's spacing",
         "points": int(len(P)),
         "fracture_faces_dropped": int(dropped),
+        **({"fracture_points_dropped": int(dropped_points)} if any(not f.is_mesh for f in fragments) else {}),
         "blobs_removed": removed,
         "flipped_orientation": flipped,
         "components": int(len(keep_comp)),
@@ -1055,5 +1086,11 @@ def merge(fragments, depth=None, force=False, drop_fracture=True, blob_distance=
         info["input_surface_moved"] = {"share": float((moved > SMOOTHED_DISTANCE * diag).mean()),
                                        "p99": float(np.percentile(moved, 99) / diag), "max": float(moved.max() / diag)}
     every_mesh = all(f.is_mesh for f in fragments)
-    return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None, on_break, filled, pieces)
+    cover = 0.0
+    if not every_mesh:
+        cloud = np.concatenate([f.V for f in fragments if not f.is_mesh])
+        spacing = float(np.median(cKDTree(cloud).query(cloud, k=2)[0][:, 1])) if len(cloud) > 1 else 0.0
+        info["cloud_spacing"] = spacing / diag  # bbox diagonals, as input_surface_moved
+        cover = CLOUD_COVER * spacing
+    return MergeResult(V, F, P, False, info, _mesh.concatenate(surfaces) if surfaces and every_mesh else None, on_break, filled, pieces, cover)
 

@@ -391,7 +391,7 @@ def _detection(run, inputs, options, params=None):
     # fragments are not the object's surface: the detector leaves them out.  (One mesh's cut caps
     # it finds and sets aside itself; the merge's break test would also take a low-poly mesh's own
     # flat faces: suzanne's are 57 % of its surface.)
-    invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, options.tau * diag, merged.filled)
+    invented, replaceable = replaceable_faces(O_V, O_F, merged.real_points, merged.on_break, _data_reach(options.tau * diag, merged), merged.filled)
     not_data = None if merged.skipped else replaceable if len(fragments) > 1 else invented
     _, face_areas = _mesh.face_normals_and_areas(O_V, O_F)
     run.report.merge["left_out_of_detection"] = 0.0 if not_data is None else float(face_areas[not_data].sum() / face_areas.sum())
@@ -490,7 +490,7 @@ def repair(inputs, outdir, options=None, progress=None):
 
     t0 = time.perf_counter()
     V, F, regions, union_info = compose_replica(
-        O_V, O_F, reflections, merged.real_points, options.tau * diag, options.min_height * diag, options.min_area * _mesh.surface_area(O_V, O_F),
+        O_V, O_F, reflections, merged.real_points, _data_reach(options.tau * diag, merged), options.min_height * diag, options.min_area * _mesh.surface_area(O_V, O_F),
         invented_O=invented, replaceable_O=replaceable,
     )
     run.report.regions = [[r.to_dict() for r in rs] for rs in regions]
@@ -514,7 +514,7 @@ def repair(inputs, outdir, options=None, progress=None):
     Vmm, F, check, seam_warnings = checked
     run.report.warnings = run.input_warnings + seam_warnings
     V = Vmm / scale  # the replica as written, in input units
-    added = _distance_to_real(merged, V[F].mean(axis=1)) > options.added_distance * diag
+    added = _distance_to_real(merged, V[F].mean(axis=1)) > _data_reach(options.added_distance * diag, merged)
     _, _, deviation = _backends.closest_on_surface(O_V, O_F, V, signed=True)
     run.done("check", t0)
     _record_replica(run, fragments, (O_V, O_F), (V, F), added, check, regions, scale, options.min_wall)
@@ -816,6 +816,12 @@ def _pieces_surface_warnings(info, merged, kept):
             f"replica built on that surface; then the fragments' own surface was put back wherever it lies within {RESURFACE_TOLERANCE:.2%} "
             f"of the diagonal of the replica's: {info['kept_exactly']:.1%} of the replica's surface is the fragments' own, the rest is the "
             f"restored surface, the joins and what Poisson moved farther (the replica moved by up to {info['deviation']['max']:.2%} of the diagonal)"]
+
+
+def _data_reach(distance, merged):
+    """``distance`` (input units), widened to ``merged.cover`` for point clouds sparser than it allows:
+    surface that near a cloud's points is data, not missing."""
+    return max(float(distance), float(merged.cover))
 
 
 def _distance_to_real(merged, Q):

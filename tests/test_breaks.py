@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 import trimesh
+from scipy.spatial import cKDTree
 
 from chrepair import breaks, damage
 from chrepair import mesh as M
@@ -177,3 +178,52 @@ def test_a_flat_cut_through_two_limbs_is_found_in_both(step):
     found = breaks.flat_regions(V, F, 0.02)
     assert found[thick_cap].all()
     assert found[thin_cap].all() if step == 0.0 else not found[thin_cap].any()
+
+
+def _cloud_breaks(V, F, count=20000):
+    """``count`` oriented samples of ``(V, F)``, the faces they were drawn from, and which of them
+    :func:`chrepair.breaks.points_on_breaks` puts on a break, as the merge finds a cloud's."""
+    from chrepair.merge import BREAK_TOLERANCE
+
+    P, N, face = M.sample_surface(V, F, count, seed=3)
+    index, T = breaks.cloud_triangulation(P, N)
+    on_face = breaks.break_faces(P[index], T, tolerance=BREAK_TOLERANCE * M.bbox_diagonal(P), min_share=0.002, crease_rings=2)
+    return P, face, breaks.points_on_breaks(P, index, T, on_face)
+
+
+def _assert_found_on_the_break(P, on_break, Vb, Fb, truth_faces, face):
+    """Nine in ten of the break's points found; any other point found lies at the break's rim, within two
+    spacings of it (a sample of the original surface there is on both within the cloud's resolution)."""
+    from chrepair.backends import closest_on_surface
+
+    truth = truth_faces[face]
+    spacing = np.median(cKDTree(P).query(P, k=2)[0][:, 1])
+    assert (on_break & truth).sum() > 0.9 * truth.sum()
+    stray = on_break & ~truth
+    assert stray.sum() < 0.01 * on_break.sum()
+    if stray.any():
+        assert closest_on_surface(Vb, Fb[truth_faces], P[stray], signed=False)[2].max() < 2.0 * spacing
+
+
+@pytest.mark.parametrize("kind", ["flat", "rough"])
+def test_a_clouds_break_is_found_on_its_own_points_and_its_original_surface_is_not(kind, mesh_path):
+    # a scan delivered as points: the detectors run on the points joined by ball pivoting, which keeps
+    # the break's sharp rim (Poisson's surface rounds it); the triangles across a rim split its angle,
+    # so a rough break's crease is measured one face beyond (crease_rings=2)
+    V, F = load_mesh(mesh_path("spot.obj"))
+    cut = damage.cut_halfspace if kind == "flat" else damage.cut_rough
+    Vb, Fb, _ = cut(V, F, [0.9, 0.0, -0.43], 0.25)
+    P, face, on_break = _cloud_breaks(Vb, Fb)
+    _assert_found_on_the_break(P, on_break, Vb, Fb, damage.break_surface(V, F, Vb, Fb), face)
+    _, _, whole = _cloud_breaks(V, F)
+    assert not whole.any()
+
+
+def test_a_clouds_break_is_found_on_a_fixed_subsample_of_a_large_cloud(mesh_path, monkeypatch):
+    # more points than the triangulation takes: the detectors see a fixed subsample, the others take
+    # their nearest subsampled point's flag
+    V, F = load_mesh(mesh_path("spot.obj"))
+    Vb, Fb, _ = damage.cut_halfspace(V, F, [0.9, 0.0, -0.43], 0.25)
+    monkeypatch.setattr(breaks.cloud_triangulation, "__defaults__", (12000,))
+    P, face, on_break = _cloud_breaks(Vb, Fb, 24000)
+    _assert_found_on_the_break(P, on_break, Vb, Fb, damage.break_surface(V, F, Vb, Fb), face)

@@ -49,9 +49,13 @@ def test_a_point_cloud_neighbour_is_tested_against_its_points_and_normals():
     right.apply_translation((0.5, 0.0, 0.0))
     P, face = trimesh.sample.sample_surface(right, 100000, seed=3)
     masks = fracture_faces([Fragment("left", *left), Fragment("points", np.asarray(P), None, right.face_normals[face])], tolerance=0.03)
-    assert masks[1] is None  # nothing to drop from a point cloud
     x = left[0][left[1]].mean(axis=1)[:, 0]
     assert masks[0][np.abs(x) < 1e-9].all() and not masks[0][x < -0.2].any()
+    # and the cloud's own points on the break, tested with their normals against the box's faces
+    px = np.asarray(P)[:, 0]
+    assert masks[1][np.abs(px) < 1e-9].all() and not masks[1][px > 0.03].any()
+    # a cloud without normals keeps every point: which way it faces is not known
+    assert fracture_faces([Fragment("left", *left), Fragment("points", np.asarray(P), None, None)], tolerance=0.03)[1] is None
 
 
 def _ball_pieces(gap):

@@ -378,6 +378,35 @@ def test_point_cloud_with_normals_is_merged_watertight(tmp_path, mesh_path):
     assert abs(M.signed_volume(result.V, result.F) - trimesh.Trimesh(V, F).volume) < 0.03 * trimesh.Trimesh(V, F).volume
 
 
+def test_fragments_scanned_as_clouds_are_restored_across_the_lost_pieces_break_and_say_what_was_added(mesh_path, tmp_path, sample_run):
+    # the sample's three pieces delivered as 8k points with normals each: the points on each other's
+    # breaks are dropped, as a mesh's fracture faces are (kept, Poisson made walls inside: 13 % of the
+    # volume lost); the lost piece's break is found on the points themselves, so the mirror image may
+    # replace it; the points lie 0.3 % of the diagonal apart, and the surface between them is data
+    folder = tmp_path / "clouds"
+    folder.mkdir()
+    for piece in sorted((REPO / "samples" / "spot-fragments").iterdir()):
+        Vp, Fp = load_mesh(piece)
+        P, N, _ = M.sample_surface(Vp, Fp, 8000, seed=3)
+        (folder / piece.name).write_bytes(
+            b"ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\n"
+            b"property float nx\nproperty float ny\nproperty float nz\nend_header\n" % len(P) + np.hstack([P, N]).astype("<f4").tobytes())
+    report = repair([folder], None, RepairOptions())
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    V, F = load_mesh(mesh_path("spot.obj"))
+    diag = M.bbox_diagonal(V)
+    assert report.merge["fracture_points_dropped"] > 0 and report.merge["cloud_spacing"] > 0.002
+    Vr, Fr = report.replica[0] / report.scale_to_output, report.replica[1]
+    assert abs(M.signed_volume(Vr, Fr) / M.signed_volume(V, F) - 1.0) < 0.02
+    T, _, _ = M.sample_surface(V, F, 30000, seed=9)
+    assert (backends.closest_on_surface(Vr, Fr, T, signed=False)[2] < 0.01 * diag).mean() > 0.99  # the lost piece restored
+    Q, _, _ = M.sample_surface(Vr, Fr, 30000, seed=9)
+    assert (backends.closest_on_surface(V, F, Q, signed=True)[2] > 0.01 * diag).mean() < 0.005  # nothing outside the object
+    # as much added as from the pieces as meshes (0.110 of the replica; counted wherever the points are 0.5 % of the diagonal apart: 0.365)
+    _, meshes_report = sample_run
+    assert abs(report.areas["added"] / report.areas["replica"] - meshes_report.areas["added"] / meshes_report.areas["replica"]) < 0.03
+
+
 def test_a_clouds_normals_of_random_sign_are_made_consistent(mesh_path):
     # normals computed without orientation (each one's sign a coin toss), as some scan software exports them
     V, F = load_mesh(mesh_path("spot.obj"))
