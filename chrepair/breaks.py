@@ -306,27 +306,25 @@ def _outer_rim(region, pairs, A):
     return (region[pairs[:, 0]] & rest[pairs[:, 1]]) | (region[pairs[:, 1]] & rest[pairs[:, 0]])
 
 
-def _rim_cosines(Nf, pairs, rings):
-    """For each face pair ``(a, b)``: the cosine of the largest angle between ``a``'s normal and the normals of
-    ``b`` and, when ``rings`` is 2, of ``b``'s neighbours; and the same from ``b`` to ``a``, ``((p,), (p,))``."""
-    cos = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]])
+def _ring_reach(pairs, m, rings):
+    """``(m, m)`` sparse: each face and, for 2 rings, its neighbours; None for 1 ring."""
     if rings == 1:
-        return cos, cos
-    m = len(Nf)
-    adj = sp.csr_matrix((np.ones(2 * len(pairs)), (np.concatenate([pairs[:, 0], pairs[:, 1]]), np.concatenate([pairs[:, 1], pairs[:, 0]]))), shape=(m, m))
-    ptr, nbr = adj.indptr, adj.indices
-    out = []
-    for a, b in ((pairs[:, 0], pairs[:, 1]), (pairs[:, 1], pairs[:, 0])):
-        count = ptr[b + 1] - ptr[b]
-        owner = np.repeat(np.arange(len(b)), count)
-        starts = np.repeat(ptr[b], count)
-        within = np.arange(len(owner)) - np.repeat(np.cumsum(count) - count, count)
-        c = nbr[starts + within]
-        dots = np.einsum("ij,ij->i", Nf[a[owner]], Nf[c])
-        wide = np.full(len(b), np.inf)
-        np.minimum.at(wide, owner, dots)
-        out.append(np.minimum(cos, wide))
-    return out[0], out[1]
+        return None
+    step = sp.csr_matrix((np.ones(2 * len(pairs)), (np.concatenate([pairs[:, 0], pairs[:, 1]]), np.concatenate([pairs[:, 1], pairs[:, 0]]))), shape=(m, m))
+    return (step + sp.identity(m, format="csr")).tocsr()
+
+
+def _crease_cosines(Nf, inside, outside, reach):
+    """For face pairs across a rim (``inside`` in the region, ``outside`` beyond it): the cosine of the largest
+    angle between the inside face's normal and the normals of the faces ``reach`` gives for the outside one."""
+    cos = np.einsum("ij,ij->i", Nf[inside], Nf[outside])
+    if reach is None or len(inside) == 0:
+        return cos
+    rows = reach[outside]
+    owner = np.repeat(np.arange(len(outside)), np.diff(rows.indptr))
+    wide = np.full(len(outside), np.inf)
+    np.minimum.at(wide, owner, np.einsum("ij,ij->i", Nf[inside[owner]], Nf[rows.indices]))
+    return np.minimum(cos, wide)
 
 
 def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_relief=0.005, max_rms=0.01, crease_deg=30.0, crease_share=0.6, join_deg=45.0, min_faces=50, directions=400, peaks=24, known=None, table=None, face_geometry=None, crease_rings=1):
@@ -371,9 +369,9 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
         :func:`chrepair.mesh.face_normals_and_areas` of ``(V, F)``, when already computed.
     crease_rings : int
         1: a rim edge is a crease when the faces on its two sides meet at
-        more than ``crease_deg``; 2: or the region's face and a neighbour of
-        the face outside do (a point cloud's triangulation, whose triangles
-        across a sharp edge split its angle in two).
+        more than ``crease_deg``; 2: or the region's face and a neighbour
+        of the face outside do (a point cloud's triangulation, whose
+        triangles across a sharp edge split its angle in two).
 
     Returns
     -------
@@ -413,8 +411,8 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     if crease_rings not in (1, 2):
         raise ValueError("fracture_regions: crease_rings must be 1 or 2")
     cos_pair = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]])
-    # a crease seen from the region's side of each pair: from its first face, from its second
-    crease_from = [cos <= np.cos(np.radians(crease_deg)) for cos in _rim_cosines(Nf, pairs, crease_rings)]
+    reach = _ring_reach(pairs, m, crease_rings)
+    cos_crease = np.cos(np.radians(crease_deg))
     joinable = cos_pair > np.cos(np.radians(join_deg))
     total = A.sum()
 
@@ -442,10 +440,13 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
 
     def crease_of(region, rim):
         accepted = fracture | known
-        rim = rim & ~(accepted[pairs[:, 0]] | accepted[pairs[:, 1]])
-        crease = np.where(region[pairs[:, 0]], crease_from[0], crease_from[1])
+        rim = np.flatnonzero(rim & ~(accepted[pairs[:, 0]] | accepted[pairs[:, 1]]))
+        first_inside = region[pairs[rim, 0]]
+        inside = np.where(first_inside, pairs[rim, 0], pairs[rim, 1])
+        outside = np.where(first_inside, pairs[rim, 1], pairs[rim, 0])
+        crease = _crease_cosines(Nf, inside, outside, reach) <= cos_crease
         length = edge_length[rim]
-        return float(length[crease[rim]].sum() / max(length.sum(), 1e-300))
+        return float(length[crease].sum() / max(length.sum(), 1e-300))
 
     planes = []
     while regions:
