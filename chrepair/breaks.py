@@ -11,7 +11,9 @@ Exact planes and spheres are found by fitting one surface to a region
 (:func:`flat_regions`, :func:`spherical_regions`); a rough fracture face,
 which is neither, by its shape and its rim (:func:`fracture_regions`): a
 large region lying near one plane whose rim is a sharp crease, where the
-object's original surface breaks off (``docs/repair.md``).
+object's original surface breaks off (``docs/repair.md``).  A point cloud's
+breaks are found on its own points joined by ball pivoting
+(:func:`cloud_triangulation`, :func:`points_on_breaks`).
 """
 import numpy as np
 import scipy.sparse as sp

@@ -180,13 +180,14 @@ def test_a_flat_cut_through_two_limbs_is_found_in_both(step):
     assert found[thin_cap].all() if step == 0.0 else not found[thin_cap].any()
 
 
-def _cloud_breaks(V, F, count=20000):
+def _cloud_breaks(V, F, count=20000, max_points=breaks.CLOUD_POINTS):
     """``count`` oriented samples of ``(V, F)``, the faces they were drawn from, and which of them
     :func:`chrepair.breaks.points_on_breaks` puts on a break, as the merge finds a cloud's."""
     from chrepair.merge import BREAK_TOLERANCE
 
     P, N, face = M.sample_surface(V, F, count, seed=3)
-    index, T = breaks.cloud_triangulation(P, N)
+    index, T = breaks.cloud_triangulation(P, N, max_points)
+    assert len(index) == min(count, max_points)
     on_face = breaks.break_faces(P[index], T, tolerance=BREAK_TOLERANCE * M.bbox_diagonal(P), min_share=0.002, crease_rings=2)
     return P, face, breaks.points_on_breaks(P, index, T, on_face)
 
@@ -219,11 +220,10 @@ def test_a_clouds_break_is_found_on_its_own_points_and_its_original_surface_is_n
     assert not whole.any()
 
 
-def test_a_clouds_break_is_found_on_a_fixed_subsample_of_a_large_cloud(mesh_path, monkeypatch):
+def test_a_clouds_break_is_found_on_a_fixed_subsample_of_a_large_cloud(mesh_path):
     # more points than the triangulation takes: the detectors see a fixed subsample, the others take
     # their nearest subsampled point's flag
     V, F = load_mesh(mesh_path("spot.obj"))
     Vb, Fb, _ = damage.cut_halfspace(V, F, [0.9, 0.0, -0.43], 0.25)
-    monkeypatch.setattr(breaks.cloud_triangulation, "__defaults__", (12000,))
-    P, face, on_break = _cloud_breaks(Vb, Fb, 24000)
+    P, face, on_break = _cloud_breaks(Vb, Fb, 24000, max_points=12000)
     _assert_found_on_the_break(P, on_break, Vb, Fb, damage.break_surface(V, F, Vb, Fb), face)
