@@ -536,6 +536,25 @@ CLOUD_POINTS = 100000
 #: the balls' radii, in median nearest-neighbour spacings of the points triangulated: the
 #: smallest reaches across a uniform sample's gaps, the larger across sparser patches
 BALL_RADII = (1.5, 3.0, 6.0)
+#: a cloud's noise is measured, and taken out, on the plane of each point's this many nearest points (itself included)
+NOISE_NEIGHBOURS = 8
+#: median RMS distance of the points from their neighbours' plane, in median spacings, above which a
+#: cloud's points are first moved onto that plane: the triangles of noisier points turn by enough
+#: to make creases of the noise (a complete spot with noise of 0.05 % of the diagonal: 4 % of it
+#: taken for a fracture), while moved, a clean cloud's rough break is lost.  Measured: clean clouds
+#: of the shared meshes 0.011-0.075 (the armadillo's the most), noise of 0.02 % of the diagonal
+#: 0.095, of 0.03 % 0.13-0.15, of 0.05 % 0.20-0.27
+NOISY = 0.12
+
+
+def _local_planes(Q, k):
+    """Each point's ``k``-nearest-neighbour plane: centroids ``(s, 3)``, unit normals ``(s, 3)``, RMS distances ``(s,)``."""
+    idx = cKDTree(Q).query(Q, k=min(k, len(Q)))[1]
+    X = Q[idx]
+    centroid = X.mean(axis=1)
+    D = X - centroid[:, None]
+    w, v = np.linalg.eigh(np.einsum("nki,nkj->nij", D, D))
+    return centroid, v[:, :, 0], np.sqrt(np.maximum(w[:, 0], 0.0) / idx.shape[1])
 
 
 def cloud_triangulation(P, N, max_points=CLOUD_POINTS):
@@ -544,6 +563,8 @@ def cloud_triangulation(P, N, max_points=CLOUD_POINTS):
     A break surface shows on a cloud as on a mesh only where its points are
     not moved: screened Poisson rounds a break's sharp rim and ripples its
     plane, so the detectors run on the points themselves, triangulated.
+    A noisy cloud's (:data:`NOISY`) are first moved onto the plane of their
+    :data:`NOISE_NEIGHBOURS` nearest points.
 
     Parameters
     ----------
@@ -557,17 +578,20 @@ def cloud_triangulation(P, N, max_points=CLOUD_POINTS):
     -------
     index : (s,) int
         The points triangulated (all, or the subsample), into ``P``.
+    Q : (s, 3) float
+        Where they were triangulated: ``P[index]``, or moved onto their
+        neighbours' planes when the cloud is noisy.
     F : (m, 3) int
-        Triangles on ``P[index]``.
+        Triangles on ``Q``.
 
     Example
     -------
     >>> import numpy as np
     >>> g = np.stack(np.meshgrid(np.arange(10.0), np.arange(10.0)), -1).reshape(-1, 2)
     >>> P = np.column_stack([g, np.zeros(len(g))])
-    >>> index, F = cloud_triangulation(P, np.tile([0.0, 0.0, 1.0], (len(P), 1)))
-    >>> len(index), len(F)
-    (100, 162)
+    >>> index, Q, F = cloud_triangulation(P, np.tile([0.0, 0.0, 1.0], (len(P), 1)))
+    >>> len(index), len(F), bool((Q == P).all())
+    (100, 162, True)
     """
     from . import backends as _backends
 
@@ -577,11 +601,14 @@ def cloud_triangulation(P, N, max_points=CLOUD_POINTS):
         index = np.sort(np.random.default_rng(0).choice(len(P), max_points, replace=False))
     Q = P[index]
     if len(Q) < 3:
-        return index, np.zeros((0, 3), np.int64)
+        return index, Q, np.zeros((0, 3), np.int64)
     spacing = float(np.median(cKDTree(Q).query(Q, k=2)[0][:, 1]))
     if not 0 < spacing < np.inf:
-        return index, np.zeros((0, 3), np.int64)
-    return index, _backends.ball_pivoting(Q, N[index], [r * spacing for r in BALL_RADII])
+        return index, Q, np.zeros((0, 3), np.int64)
+    centroid, normal, rms = _local_planes(Q, NOISE_NEIGHBOURS)
+    if np.median(rms) > NOISY * spacing:
+        Q = Q - np.einsum("ij,ij->i", Q - centroid, normal)[:, None] * normal
+    return index, Q, _backends.ball_pivoting(Q, N[index], [r * spacing for r in BALL_RADII])
 
 
 def points_on_breaks(P, index, F, on_break_face):
@@ -597,9 +624,9 @@ def points_on_breaks(P, index, F, on_break_face):
     P : (k, 3) float
     index : (s,) int
     F : (m, 3) int
-        :func:`cloud_triangulation` of ``P``.
+        :func:`cloud_triangulation` of ``P`` (its ``index`` and ``F``).
     on_break_face : (m,) bool
-        :func:`break_faces` of ``(P[index], F)``.
+        :func:`break_faces` of the triangulation.
 
     Returns
     -------

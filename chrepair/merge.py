@@ -188,7 +188,7 @@ def _oriented_points(fragments, masks, budget):
     # found on those points triangulated (breaks.cloud_triangulation)
     kept = {k: (f.V, f.N) if mask is None else (f.V[~mask], f.N[~mask]) for k, (f, mask) in enumerate(zip(fragments, masks)) if not f.is_mesh}
     clouds = {k: cloud_triangulation(P, N) for k, (P, N) in kept.items()}
-    cloud_area = {k: _mesh.surface_area(kept[k][0][index], F) for k, (index, F) in clouds.items()}
+    cloud_area = {k: _mesh.surface_area(Q, F) for k, (_, Q, F) in clouds.items()}
     total_area = (sum(_mesh.surface_area(f.V, f.F) for f in fragments if f.is_mesh) + sum(cloud_area.values())) or 1.0
     Ps, Ns, Bs, surfaces = [], [], [], []
     for k, (frag, mask) in enumerate(zip(fragments, masks)):
@@ -210,11 +210,10 @@ def _oriented_points(fragments, masks, budget):
             P, N = kept[k]
             if len(P) == 0:
                 continue
-            index, F = clouds[k]
+            index, Q, F = clouds[k]
             on_break = np.zeros(len(F), bool)
             if len(F):
                 flat_share, curved_share = fragment_break_shares(cloud_area[k], total_area)
-                Q = P[index]
                 on_break = break_faces(Q, F, tolerance=BREAK_TOLERANCE * _mesh.bbox_diagonal(Q), min_share=flat_share, curved_share=curved_share,
                                        crease_rings=2)
             Bs.append(points_on_breaks(P, index, F, on_break))

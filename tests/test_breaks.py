@@ -180,43 +180,50 @@ def test_a_flat_cut_through_two_limbs_is_found_in_both(step):
     assert found[thin_cap].all() if step == 0.0 else not found[thin_cap].any()
 
 
-def _cloud_breaks(V, F, count=20000, max_points=breaks.CLOUD_POINTS):
-    """``count`` oriented samples of ``(V, F)``, the faces they were drawn from, and which of them
-    :func:`chrepair.breaks.points_on_breaks` puts on a break, as the merge finds a cloud's."""
+def _cloud_breaks(V, F, count=20000, max_points=breaks.CLOUD_POINTS, noise=0.0):
+    """``count`` oriented samples of ``(V, F)`` (moved by N(0, ``noise``)), the faces they were drawn from,
+    and which of them :func:`chrepair.breaks.points_on_breaks` puts on a break, as the merge finds a cloud's."""
     from chrepair.merge import BREAK_TOLERANCE
 
     P, N, face = M.sample_surface(V, F, count, seed=3)
-    index, T = breaks.cloud_triangulation(P, N, max_points)
+    P = P + np.random.default_rng(0).normal(0.0, noise, P.shape) if noise else P
+    index, Q, T = breaks.cloud_triangulation(P, N, max_points)
     assert len(index) == min(count, max_points)
-    on_face = breaks.break_faces(P[index], T, tolerance=BREAK_TOLERANCE * M.bbox_diagonal(P), min_share=0.002, crease_rings=2)
+    on_face = breaks.break_faces(Q, T, tolerance=BREAK_TOLERANCE * M.bbox_diagonal(P), min_share=0.002, crease_rings=2)
     return P, face, breaks.points_on_breaks(P, index, T, on_face)
 
 
-def _assert_found_on_the_break(P, on_break, Vb, Fb, truth_faces, face):
-    """Nine in ten of the break's points found; any other point found lies at the break's rim, within two
-    spacings of it (a sample of the original surface there is on both within the cloud's resolution)."""
+def _assert_found_on_the_break(P, on_break, Vb, Fb, truth_faces, face, noise=0.0, found=0.9):
+    """The share ``found`` of the break's points found; any other point found lies at the break's rim, within
+    two spacings (and four times the noise) of it (a sample of the original surface there is on both within
+    the cloud's resolution)."""
     from chrepair.backends import closest_on_surface
 
     truth = truth_faces[face]
     spacing = np.median(cKDTree(P).query(P, k=2)[0][:, 1])
-    assert (on_break & truth).sum() > 0.9 * truth.sum()
+    assert (on_break & truth).sum() > found * truth.sum()
     stray = on_break & ~truth
     assert stray.sum() < 0.01 * on_break.sum()
     if stray.any():
-        assert closest_on_surface(Vb, Fb[truth_faces], P[stray], signed=False)[2].max() < 2.0 * spacing
+        assert closest_on_surface(Vb, Fb[truth_faces], P[stray], signed=False)[2].max() < 2.0 * spacing + 4.0 * noise
 
 
-@pytest.mark.parametrize("kind", ["flat", "rough"])
-def test_a_clouds_break_is_found_on_its_own_points_and_its_original_surface_is_not(kind, mesh_path):
+@pytest.mark.parametrize("kind", ["flat", "rough", "noisy flat"])
+def test_a_clouds_break_is_found_on_its_own_points_and_its_original_surface_is_not(kind, mesh_path, reference_planes):
     # a scan delivered as points: the detectors run on the points joined by ball pivoting, which keeps
     # the break's sharp rim (Poisson's surface rounds it); the triangles across a rim split its angle,
-    # so a rough break's crease is measured one face beyond (crease_rings=2)
+    # so a rough break's crease is measured one face beyond (crease_rings=2); a scanner's noise of
+    # 0.05 % of the diagonal is taken out first (the noise's own creases were taken for fractures)
     V, F = load_mesh(mesh_path("spot.obj"))
-    cut = damage.cut_halfspace if kind == "flat" else damage.cut_rough
-    Vb, Fb, _ = cut(V, F, [0.9, 0.0, -0.43], 0.25)
-    P, face, on_break = _cloud_breaks(Vb, Fb)
-    _assert_found_on_the_break(P, on_break, Vb, Fb, damage.break_surface(V, F, Vb, Fb), face)
-    _, _, whole = _cloud_breaks(V, F)
+    noise, found = 0.0, 0.9
+    if kind == "noisy flat":  # spot's broken half at 25 %: 0.43 of its break found without the noise taken out
+        (_, Vb, Fb), = [c for c in damage.damage_cases(V, F, reference_planes["spot.obj"], 25) if c[0] == "broken-half-15"]
+        noise, found = 0.0005 * M.bbox_diagonal(V), 0.8
+    else:
+        Vb, Fb, _ = (damage.cut_rough if kind == "rough" else damage.cut_halfspace)(V, F, [0.9, 0.0, -0.43], 0.25)
+    P, face, on_break = _cloud_breaks(Vb, Fb, noise=noise)
+    _assert_found_on_the_break(P, on_break, Vb, Fb, damage.break_surface(V, F, Vb, Fb), face, noise, found)
+    _, _, whole = _cloud_breaks(V, F, noise=noise)
     assert not whole.any()
 
 
