@@ -547,9 +547,8 @@ NOISE_NEIGHBOURS = 8
 NOISY = 0.12
 
 
-def _local_planes(Q, k):
-    """Each point's ``k``-nearest-neighbour plane: centroids ``(s, 3)``, unit normals ``(s, 3)``, RMS distances ``(s,)``."""
-    idx = cKDTree(Q).query(Q, k=min(k, len(Q)))[1]
+def _local_planes(Q, idx):
+    """Each point's plane through its nearest points ``idx`` ``(s, k)``: centroids ``(s, 3)``, unit normals ``(s, 3)``, RMS distances ``(s,)``."""
     X = Q[idx]
     centroid = X.mean(axis=1)
     D = X - centroid[:, None]
@@ -602,10 +601,12 @@ def cloud_triangulation(P, N, max_points=CLOUD_POINTS):
     Q = P[index]
     if len(Q) < 3:
         return index, Q, np.zeros((0, 3), np.int64)
-    spacing = float(np.median(cKDTree(Q).query(Q, k=2)[0][:, 1]))
+    # one query for both: the spacing (the nearest other point) and the neighbourhoods the noise is measured on
+    distance, idx = cKDTree(Q).query(Q, k=min(NOISE_NEIGHBOURS, len(Q)))
+    spacing = float(np.median(distance[:, 1]))
     if not 0 < spacing < np.inf:
         return index, Q, np.zeros((0, 3), np.int64)
-    centroid, normal, rms = _local_planes(Q, NOISE_NEIGHBOURS)
+    centroid, normal, rms = _local_planes(Q, idx)
     if np.median(rms) > NOISY * spacing:
         Q = Q - np.einsum("ij,ij->i", Q - centroid, normal)[:, None] * normal
     return index, Q, _backends.ball_pivoting(Q, N[index], [r * spacing for r in BALL_RADII])
