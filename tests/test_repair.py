@@ -385,7 +385,7 @@ def test_fragments_scanned_as_clouds_are_restored_across_the_lost_pieces_break_a
     # replace it; the points lie 0.3 % of the diagonal apart, and the surface between them is data
     folder = tmp_path / "clouds"
     folder.mkdir()
-    for piece in sorted((REPO / "samples" / "spot-fragments").iterdir()):
+    for piece in sorted(SAMPLE.iterdir()):
         Vp, Fp = load_mesh(piece)
         P, N, _ = M.sample_surface(Vp, Fp, 8000, seed=3)
         (folder / piece.name).write_bytes(
