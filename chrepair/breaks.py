@@ -15,6 +15,8 @@ object's original surface breaks off (``docs/repair.md``).  A point cloud's
 breaks are found on its own points joined by ball pivoting
 (:func:`cloud_triangulation`, :func:`points_on_breaks`).
 """
+import itertools
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -478,6 +480,156 @@ def fracture_regions(V, F, min_share=0.02, max_angle_deg=20.0, relief=0.02, min_
     return fracture
 
 
+#: widest a break through a thin wall may be (its area over half its rim's length), as a share of the diagonal
+WALL_MAX_WIDTH = 0.05
+#: a wall face across the break from another when their normals' cosine is below this (they face away from each other)
+WALL_OPPOSITE_COS = -0.5
+#: share of a region's rim on walls that must face an opposite wall across it
+WALL_THROUGH_SHARE = 0.5
+#: least angle between a band's face and the wall face beyond its rim for the wall to count as across it
+WALL_TURN_DEG = 45.0
+#: share of a region's rim beside other regions than narrow ones that must be on walls, not on breaks
+WALL_RIM_SHARE = 0.5
+#: fewest widths a band of them is long (its rim's length squared over four times its area)
+WALL_MIN_ELONGATION = 10.0
+#: most of a surface's edges that may be creases: beyond, a noisy scan's or a coarse model's (the cow's 17 %,
+#: the ogre with noise of 0.02 % of the diagonal 26 %; clean scans and the jars 0.4-4 %), no band is looked for
+WALL_MAX_CREASE_SHARE = 0.1
+
+
+def wall_regions(V, F, min_share=0.02, crease_deg=30.0, max_width=WALL_MAX_WIDTH, opposite_cos=WALL_OPPOSITE_COS, through_share=WALL_THROUGH_SHARE, known=None, table=None, face_geometry=None):
+    """Faces on breaks through a thin wall: narrow bands between two opposite faces of the wall.
+
+    A sherd knocked out of a pot, or a break across a thin part (a rim, an
+    ear, a blade), leaves a band as wide as the wall, bounded on each side by
+    a sharp crease where it meets one of the wall's two faces, which face
+    away from each other.  The surface is split at its creases (dihedral
+    above ``crease_deg``) into smooth regions.  A region is *narrow* when its
+    area over half its rim's length is at most ``max_width``; its rim edges
+    that border a *wall* (a region neither narrow nor ``known``) are
+    *through* where the wall face beyond them turns by at least
+    :data:`WALL_TURN_DEG` from the region's face and has, beyond another such
+    rim edge of the same region and within twice the region's width plus
+    twice the edge's length, a wall face whose normal's cosine with its own
+    is below ``opposite_cos``.  A narrow region counts when at least
+    ``through_share`` of its rim on walls is through and more than
+    :data:`WALL_RIM_SHARE` of its rim beside regions that are not narrow is
+    on walls (not on breaks); the narrow regions that border only counted
+    ones join them (a rough band's inner facets), and each edge-connected
+    group of them counts when it holds at least ``min_share`` of the area and
+    is at least :data:`WALL_MIN_ELONGATION` times as long as wide (its rim's
+    length squared over four times its area).  On a surface with more than
+    :data:`WALL_MAX_CREASE_SHARE` of its edges creases (a noisy scan, a
+    coarse model) nothing is found.  An engraved groove's walls join faces
+    that look the same way and do not count; a vessel's flat lip or a
+    coin's edge does, as the break it is indistinguishable from: original
+    surface the mirror image replaces only where it brings surface the input
+    lacks (:mod:`chrepair.union`).  Lengths are relative to the bounding-box
+    diagonal.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    min_share, crease_deg, max_width, opposite_cos, through_share
+        As above.
+    known : (m,) bool, optional
+        Faces found on break surfaces already: not flagged again.
+    table : chrepair.mesh.EdgeTable, optional
+    face_geometry : ((m, 3) float, (m,) float), optional
+
+    Returns
+    -------
+    wall : (m,) bool
+
+    Example
+    -------
+    A thin-walled cup with a square sherd knocked out of its side: the
+    sherd's break is found, and none of the cup's faces but its flat lip:
+
+    >>> import manifold3d as m3
+    >>> from chrepair.backends import from_manifold
+    >>> cup = m3.Manifold.cylinder(2.0, 1.0, 1.0, 96) - m3.Manifold.cylinder(2.0, 0.95, 0.95, 96).translate([0, 0, 0.05])
+    >>> V, F = from_manifold(cup - m3.Manifold.cube([1.0, 0.4, 0.4]).translate([0.5, -0.2, 0.8]))
+    >>> found = wall_regions(V, F, min_share=0.002)
+    >>> C = V[F[found]].mean(axis=1)
+    >>> bool(found.any()), bool(((C[:, 0] > 0.5) & (abs(C[:, 2] - 1.0) < 0.25) | (C[:, 2] > 1.999)).all())
+    (True, True)
+    """
+    V = np.asarray(V, float)
+    F = np.asarray(F)
+    m = len(F)
+    known = np.zeros(m, bool) if known is None else np.asarray(known, bool)
+    if known.shape != (m,):
+        raise ValueError("wall_regions: known must be one flag per face")
+    wall = np.zeros(m, bool)
+    if m == 0:
+        return wall
+    scale = max(_mesh.bbox_diagonal(V), 1e-300)
+    Nf, A = _mesh.face_normals_and_areas(V, F) if face_geometry is None else face_geometry
+    C = V[F].mean(axis=1)
+    pairs, shared = (_mesh.EdgeTable(F) if table is None else table).face_pairs_and_edges()
+    edge_length = np.linalg.norm(V[shared[:, 0]] - V[shared[:, 1]], axis=1)
+    crease = np.einsum("ij,ij->i", Nf[pairs[:, 0]], Nf[pairs[:, 1]]) <= np.cos(np.radians(crease_deg))
+    if crease.mean() > WALL_MAX_CREASE_SHARE:  # creases everywhere: no band of them stands out
+        return wall
+    label = _mesh.face_labels(m, pairs[~crease])
+    count = int(label.max()) + 1
+    area = np.bincount(label, A, count)
+    rim_pairs, rim_length = pairs[crease], edge_length[crease]
+    first, second = label[rim_pairs[:, 0]], label[rim_pairs[:, 1]]
+    apart = first != second
+    rim_pairs, rim_length, first, second = rim_pairs[apart], rim_length[apart], first[apart], second[apart]
+    rim = np.bincount(first, rim_length, count) + np.bincount(second, rim_length, count)
+    width = 2.0 * area / np.maximum(rim, 1e-300)
+    narrow = (rim > 0) & (width <= max_width * scale)
+    # each rim edge seen from the narrow region it bounds: the face beyond it and that face's region
+    owner = np.concatenate([first, second])
+    within = np.concatenate([rim_pairs[:, 0], rim_pairs[:, 1]])
+    beyond = np.concatenate([rim_pairs[:, 1], rim_pairs[:, 0]])
+    beyond_region = np.concatenate([second, first])
+    length = np.concatenate([rim_length, rim_length])
+    beside = narrow[owner] & ~narrow[beyond_region]  # the rim not on another narrow region
+    beside_length = np.bincount(owner[beside], length[beside], count)
+    on_wall = beside & ~known[beyond]  # a break is no wall
+    owner, within, beyond, length = owner[on_wall], within[on_wall], beyond[on_wall], length[on_wall]
+    # a break runs across the wall: it turns sharply off each face (a thin limb's coarse facets turn by less)
+    across = np.einsum("ij,ij->i", Nf[within], Nf[beyond]) <= np.cos(np.radians(WALL_TURN_DEG))
+    through = np.zeros(len(owner), bool)
+    if len(owner):
+        Cb, Nb = C[beyond], Nf[beyond]
+        near = cKDTree(Cb).query_ball_point(Cb, 2.0 * width[owner] + 2.0 * length, return_sorted=False)
+        sizes = np.fromiter(map(len, near), np.int64, len(near))
+        other = np.fromiter(itertools.chain.from_iterable(near), np.int64, int(sizes.sum()))
+        this = np.repeat(np.arange(len(near)), sizes)
+        facing = (owner[other] == owner[this]) & across[other] & (np.einsum("ij,ij->i", Nb[other], Nb[this]) < opposite_cos)
+        through = across & (np.bincount(this[facing], minlength=len(near)) > 0)
+    wall_length = np.bincount(owner, length, count)
+    through_length = np.bincount(owner[through], length[through], count)
+    # most of what lies beside a band is wall: a thin slab left between a cut's cap and the surface is no band
+    counted = narrow & (through_length >= through_share * np.maximum(wall_length, 1e-300)) & (wall_length > WALL_RIM_SHARE * beside_length)
+    # a rough band's inner facets border only its other facets
+    inner = narrow & (wall_length == 0)
+    neighbours_counted = np.zeros(count, bool)
+    np.logical_or.at(neighbours_counted, first, counted[second])
+    np.logical_or.at(neighbours_counted, second, counted[first])
+    chosen = counted | (inner & neighbours_counted)
+    faces = chosen[label] & ~known
+    if not faces.any():
+        return wall
+    both = faces[pairs[:, 0]] & faces[pairs[:, 1]]
+    group = _mesh.face_labels(m, pairs[both])
+    groups = int(group.max()) + 1
+    group_area = np.bincount(group[faces], A[faces], groups)
+    # a band is long and narrow (its rim's length squared over four times its area: its length over its
+    # width); the flat end of a thin limb (a hoof's sole) is as wide as long (a disc: pi)
+    border = faces[pairs[:, 0]] != faces[pairs[:, 1]]
+    inside = np.where(faces[pairs[border, 0]], pairs[border, 0], pairs[border, 1])
+    group_rim = np.bincount(group[inside], edge_length[border], groups)
+    band = group_rim ** 2 >= WALL_MIN_ELONGATION * 4.0 * group_area
+    return faces & (group_area[group] >= min_share * A.sum()) & band[group]
+
+
 def break_faces(V, F, tolerance=1e-4, min_share=0.02, curved_share=None, crease_rings=1):
     """Faces on a break surface: :func:`flat_regions`, :func:`spherical_regions` or :func:`fracture_regions`, ``(m,) bool``.
 
@@ -527,7 +679,8 @@ def break_faces(V, F, tolerance=1e-4, min_share=0.02, curved_share=None, crease_
     curved_share = min_share if curved_share is None else curved_share
     exact = flat_regions(Vn, Fn, min_share, tolerance=tolerance / diag, pairs=pairs, face_geometry=geometry)
     exact |= spherical_regions(Vn, Fn, curved_share, tolerance=10.0 * tolerance / diag, pairs=pairs, face_geometry=geometry)
-    return exact | fracture_regions(Vn, Fn, curved_share, known=exact, table=table, face_geometry=geometry, crease_rings=crease_rings)
+    found = exact | fracture_regions(Vn, Fn, curved_share, known=exact, table=table, face_geometry=geometry, crease_rings=crease_rings)
+    return found | wall_regions(Vn, Fn, curved_share, known=found, table=table, face_geometry=geometry)
 
 
 #: most points of a cloud triangulated for the break detectors: more are subsampled to this many

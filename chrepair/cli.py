@@ -24,6 +24,9 @@ EXIT_NO_SYMMETRY = 3
 EXIT_FAILED = 4
 EXIT_INTERRUPTED = 130
 
+#: how ``chrepair detect`` names a plane that no vote weighed
+PLANE_SOURCES = {"given": "given by hand", "revolution-facing": "through the axis of revolution, facing the break"}
+
 
 def _detect(args):
     from .errors import MeshError
@@ -54,7 +57,7 @@ def _detect(args):
         n = p["normal"]
         buried = ("buried -- (open mesh)" if p["buried_share"] is None or math.isnan(p["buried_share"])
                   else f"buried {p['buried_share']:.1%} (deeper than 3 %: {p['deep_buried_share']:.2%})")
-        weight = "given by hand" if p["source"] == "given" else f"weight {p['weight']:.1f}"
+        weight = PLANE_SOURCES.get(p["source"]) or f"weight {p['weight']:.1f}"
         print(
             f"plane {k}: normal ({n[0]: .6f}, {n[1]: .6f}, {n[2]: .6f})  offset {p['offset']: .6g}  "
             f"{weight}  score {p['score']:.3f}  mirror error {p['mirror_error']:.4f}  overlap {p['inlier_fraction']:.0%}  {buried}"

@@ -4,7 +4,9 @@ Used by the tests and benchmarks to make partial meshes with a known ground
 truth, as in the paper's Fig. 5: a boolean cut (manifold3d) keeps a closed
 mesh watertight; open meshes lose the faces inside the removed region.
 :func:`damage_cases` is the detection benchmark's set of cases and
-:func:`fragment_case` the completion benchmark's fragment set.
+:func:`fragment_case` the completion benchmark's fragment set.  No shared
+mesh is a pot: :func:`vessel` is a thin-walled jar and
+:func:`knock_out_sherd` breaks a piece out of such a wall.
 """
 import numpy as np
 
@@ -175,6 +177,90 @@ def cut_spheres(V, F, centers, shares):
         ball = manifold3d.Manifold.sphere(r, 96).translate(c.tolist())
         m = m - ball
     return (*_backends.from_manifold(m), regions)
+
+
+def vessel(height=2.0, wall=0.05, segments=128, samples=60):
+    """A thin-walled jar: a surface of revolution about ``z`` with a flat base, open at the top.
+
+    No shared mesh is a vessel, the commonest object of an archaeological
+    collection; this one has a wall ``wall`` thick (1.6 % of its diagonal by
+    default), a base as thick, and a flat lip.
+
+    Returns
+    -------
+    V : (n, 3) float
+    F : (m, 3) int
+        Closed and outward.
+
+    Example
+    -------
+    >>> V, F = vessel()
+    >>> from chrepair import mesh
+    >>> round(mesh.signed_volume(V, F), 3)
+    0.527
+    """
+    import manifold3d
+
+    z = np.linspace(0.0, height, samples)
+    outer = 0.55 + 0.3 * np.sin(0.6 * np.pi * z / height) + 0.025 * z
+    inner = outer - wall
+    above = z >= wall
+    profile = np.vstack([[0.0, 0.0], np.c_[outer, z], np.c_[inner[above], z[above]][::-1], [0.0, wall]])
+    pot = manifold3d.Manifold.revolve(manifold3d.CrossSection([profile]), segments)
+    return _backends.from_manifold(pot)
+
+
+def knock_out_sherd(V, F, center, radius, roughness=0.05, seed=0):
+    """Knock a sherd out of a thin wall: a rough-edged piece around the surface point nearest ``center``.
+
+    The cutter is a prism along the surface's normal there, ``radius`` deep
+    on either side (through the wall, not across the object), whose outline
+    is a circle of ``radius`` made uneven, and whose sides are pushed in and
+    out by up to ``roughness`` x ``radius`` across the wall (a fracture's
+    relief), with a fixed ``seed``.
+
+    Returns
+    -------
+    V, F : arrays
+        The vessel without the sherd.
+    sherd : (V, F)
+        The piece knocked out.
+
+    Example
+    -------
+    >>> Vp, Fp = vessel()
+    >>> Vb, Fb, (Vs, Fs) = knock_out_sherd(Vp, Fp, [1.0, 0.0, 1.0], 0.3)
+    >>> from chrepair import mesh
+    >>> bool(abs(mesh.signed_volume(Vb, Fb) + mesh.signed_volume(Vs, Fs) - mesh.signed_volume(Vp, Fp)) < 1e-9)
+    True
+    """
+    import manifold3d
+
+    rng = np.random.default_rng(seed)
+    point, face, _ = _backends.closest_on_surface(V, F, np.asarray(center, float)[None], signed=False)
+    point, n = point[0], _mesh.face_normals_and_areas(V, F[face])[0][0]
+    u, w = in_plane_axes(n)
+    k = 40
+    angle = np.linspace(0.0, 2.0 * np.pi, k, endpoint=False)
+    r = radius * (1.0 + 0.15 * np.sin(3.0 * angle + rng.uniform(0.0, 2.0 * np.pi)) + 0.08 * rng.uniform(-1.0, 1.0, k))
+    outline = manifold3d.CrossSection([np.c_[r * np.cos(angle), r * np.sin(angle)]])
+    prism = manifold3d.Manifold.extrude(outline, 2.0 * radius, n_divisions=60).refine_to_length(radius / 25.0)
+    phase = rng.uniform(0.0, 2.0 * np.pi, 3)
+    relief = roughness * radius
+
+    def rough(p):
+        x, y, depth = p
+        theta = np.arctan2(y, x)
+        t = depth / radius
+        push = relief * (np.sin(7 * theta + 12 * t + phase[0]) + 0.6 * np.sin(13 * theta - 7.5 * t + phase[1]) + 0.4 * np.sin(23 * theta + 18 * t + phase[2])) / 2.0
+        s = np.hypot(x, y) + 1e-300
+        return (x + push * x / s, y + push * y / s, depth)
+
+    prism = prism.warp(rough)
+    origin = point - radius * n
+    prism = prism.transform(np.c_[u, w, n, origin])
+    solid = _solid(V, F)
+    return (*_backends.from_manifold(solid - prism), _backends.from_manifold(solid ^ prism))
 
 
 def removed_share(V, F, regions, samples=40000, seed=2):

@@ -170,8 +170,9 @@ class RepairReport:
     #: for an input far from the origin (:data:`chrepair.io.FAR_FROM_ORIGIN`), the point of its frame (input units) that every
     #: output and every coordinate here is relative to; None: the input's own frame
     input_origin: list = None
-    #: for a plane refused as ambiguous on a body of revolution: its axis (input frame) and, when the missing part
-    #: lies on one side of it, the plane through the axis facing that side (``suggested_plane``, for ``--plane``)
+    #: for a plane found ambiguous on a body of revolution: its axis (input frame) and, when the missing part
+    #: lies on one side of it, the plane through the axis facing that side (``suggested_plane``); ``mirrored_across``
+    #: ``"suggested_plane"`` when the repair took it, ``facing_refused`` the rules it failed when not
     revolution: dict = None
     #: the replica ``(V, F)`` in output units (not serialised)
     replica: object = dataclasses.field(default=None, repr=False)
@@ -257,6 +258,33 @@ def _revolution_hint(V, F, replaceable, axis, origin, reasons, best):
         hint += (": the missing part lies to one side of it, and the plane through the axis facing that side mirrors the intact side over it: "
                  f"--plane {','.join(f'{c:.6g}' for c in info['suggested_plane'])}")
     return info, [dataclasses.replace(r, message=r.message + hint) if r.rule == "ambiguous-plane" else r for r in reasons]
+
+
+def _facing_plane(V, F, options, run, not_data, origin, replaceable, reasons):
+    """The plane through a body of revolution's axis facing its missing part, as the plane to mirror across, or None.
+
+    Taken when the detector's choice was refused only as ambiguous, the object is a body of revolution
+    with no part of its own that is not turned (:func:`_revolution_hint` suggests the plane), and that
+    plane passes the rules a plane given by hand must: every plane through the axis is a symmetry of the
+    turned part, and of them this one's mirror image lies over the missing part (the detector's best
+    often passes through it and mirrors nothing over it)."""
+    suggested = (run.report.revolution or {}).get("suggested_plane")
+    if suggested is None or not reasons or any(r.rule != "ambiguous-plane" for r in reasons):
+        return None
+    timings = {}
+    planes, facing_reasons, _, _, _ = _choose_planes(V, F, dataclasses.replace(options, plane=tuple(suggested)), timings, not_data, origin, replaceable)
+    run.timings["detect"] = run.timings.get("detect", 0.0) + timings.get("detect", 0.0)
+    if facing_reasons:
+        run.report.revolution["facing_refused"] = [r.message for r in facing_reasons]
+        return None
+    run.report.revolution["mirrored_across"] = "suggested_plane"
+    n = ", ".join(f"{c:.4f}" for c in suggested[:3])
+    run.input_warnings.append(
+        f"the object is a body of revolution, and every plane through its axis is a symmetry of its turned part: the detector's best plane "
+        f"and a plane {run.report.rival['angle']:.0f}° from it score alike. The repair mirrors across the plane through the axis "
+        f"facing the breaks (normal ({n}), offset {suggested[3]:.6g}: report.json revolution.suggested_plane), whose mirror image lies over "
+        "the missing part; a part of the object that is not turned (a handle, a lug) it would mirror too: give --plane if there is one")
+    return [dataclasses.replace(planes[0], source="revolution-facing")]
 
 
 #: share of a mesh input's surface that Poisson's merge may move by more than
@@ -399,6 +427,9 @@ def _detection(run, inputs, options, params=None):
     run.input_warnings += left_out
     if axis is not None and any(r.rule == "ambiguous-plane" for r in reasons):
         run.report.revolution, reasons = _revolution_hint(O_V, O_F, replaceable, axis, origin, reasons, (planes[0].normal, planes[0].offset))
+        facing = _facing_plane(O_V, O_F, options, run, not_data, origin, replaceable, reasons)
+        if facing is not None:
+            planes, reasons = facing, []
     stop_helper()  # a repair detects once: the idle helper's memory goes back before the union and the check
     run.notify("detect")
     run.report.planes = [p.to_dict() for p in planes]

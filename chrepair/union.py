@@ -31,8 +31,9 @@ the input lacks:
   moves it onto the object where the missing part begins;
 - each remaining piece is split by a grid into patches, and each patch gives
   a convex hull of its vertices, their closest points on ``O``, the
-  invented faces of ``O`` it covers and the break faces that look out onto
-  the piece (``BREAK_REACH``); ``K`` is the union of those hulls, each
+  invented faces of ``O`` it covers, the break faces that look out onto
+  the piece (``BREAK_REACH``) and, where the piece restores a thin wall, the
+  mirror image's other face behind it (``FAR_SIDE_REACH``); ``K`` is the union of those hulls, each
   grown a little so that neighbours overlap (one hull per piece would reach
   across concave parts of the object and replace original surface there).
 
@@ -213,7 +214,7 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
         _, beneath = surface.first_hits(R_centroids, -R_normals)
         over_replaceable = over_replaceable | ((beneath >= 0) & replaceable_O[np.maximum(beneath, 0)])
     hulls, regions = [], []
-    O_normals = ring_faces = None
+    O_normals = ring_faces = R_surface = None
     invented_idx, invented_labels = _mesh.face_components(O_F, invented_O)
     break_idx = np.flatnonzero(replaceable_O & ~invented_O)
     if len(break_idx):
@@ -245,8 +246,14 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
             # crevice between the restored surface and the wall
             t, _ = _backends.first_hits(piece_V, R_F[faces], break_centroids + 1e-6 * tau * break_normals, break_normals)
             covered = np.union1d(covered, break_idx[np.isfinite(t) & (t <= BREAK_REACH * tau)])
-        piece_hulls = _patch_hulls(surface, O_V, O_F, piece_V, R_F, faces[~bulging_over_original(faces, over_replaceable, d_real_R, min_height)],
-                                   overlap, patch_size, covered)
+        hull_faces = faces[~bulging_over_original(faces, over_replaceable, d_real_R, min_height)]
+        far_side = None
+        if FAR_SIDE_REACH and len(hull_faces):
+            if R_surface is None:
+                R_surface = _backends.SurfaceQueries(R_V, R_F)
+            far_side = _far_side(surface, R_surface, R_centroids, R_normals, hull_faces, evidence, FAR_SIDE_REACH * tau)
+            far_side = (far_side[0], apply_transform(far_side[1], T))
+        piece_hulls = _patch_hulls(surface, O_V, O_F, piece_V, R_F, hull_faces, overlap, patch_size, covered, far_side)
         if not piece_hulls:
             continue
         hulls += piece_hulls
@@ -261,6 +268,12 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
 #: a break face (replaceable, not invented) that looks out onto a piece of evidence within this many
 #: ``tau`` along its normal joins the piece's hulls: the space between them is the lost part (0: off)
 BREAK_REACH = 10.0
+#: the mirror image's other face behind a piece of evidence, within this many ``tau`` and itself evidence with
+#: no surface of ``O`` between, joins the piece's hulls: the piece restores a thin wall (a pot's sherd) across
+#: its whole thickness, not only the lens between its surface and the hole's rim (0: off)
+FAR_SIDE_REACH = 3.0
+#: ... and faces away from it: its normal's cosine with the piece's face's is below this
+FAR_SIDE_COS = -0.5
 #: bounds of a piece's seating correction: its rotation (degrees) and the
 #: shift of its ring's centre (``tau`` s)
 SEAT_MAX_DEG = 3.0
@@ -495,7 +508,20 @@ def _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels
     return invented_idx[np.isin(invented_labels, cap_labels)]
 
 
-def _patch_hulls(surface, O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_faces):
+def _far_side(surface, R_surface, R_centroids, R_normals, faces, evidence, reach):
+    """Where the mirror image's solid behind ``faces`` (along their inward normals) ends on another face of
+    evidence within ``reach``, with no surface of ``O`` crossed on the way: ``(faces, points)``."""
+    inward = -R_normals[faces]
+    origin = R_centroids[faces] + 1e-3 * reach * inward  # inside the solid: a ray from the face itself may hit it
+    t_R, hit = R_surface.first_hits(origin, inward)
+    t_O, _ = surface.first_hits(origin, inward)
+    hit_ = np.maximum(hit, 0)
+    facing_away = np.einsum("ij,ij->i", R_normals[hit_], R_normals[faces]) < FAR_SIDE_COS  # a wall's two faces
+    keep = (hit >= 0) & (t_R <= reach) & evidence[hit_] & facing_away & ~(t_O < t_R)
+    return faces[keep], origin[keep] + t_R[keep, None] * inward[keep]
+
+
+def _patch_hulls(surface, O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_faces, far_side=None):
     """Convex hulls filling the space between one piece of evidence and ``O``, a hull per grid cell.
 
     The faces of the piece are grouped by the grid cell (edge
@@ -503,8 +529,9 @@ def _patch_hulls(surface, O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_fa
     vertices, their closest points on ``O`` pushed ``overlap`` past it (so
     the hull overlaps ``O`` in volume instead of touching it, which would
     leave pinched geometry), and the invented cap faces of ``O`` nearest to
-    the group.  Neighbouring groups share the vertices of the edges between
-    them, so their hulls meet.  One hull for the whole piece would reach
+    the group, and the points ``far_side`` gives for its faces (``(faces,
+    points)``: the mirror image's other face behind them).  Neighbouring
+    groups share the vertices of the edges between them, so their hulls meet.  One hull for the whole piece would reach
     across concave parts of the object and replace original surface there.
     """
     C = R_V[R_F[faces]].mean(axis=1)
@@ -516,10 +543,13 @@ def _patch_hulls(surface, O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_fa
     length = np.linalg.norm(step, axis=1, keepdims=True)
     below = closest + overlap * step / np.maximum(length, 1e-300)
     cap_group = group[cKDTree(C).query(O_V[O_F[cap_faces]].mean(axis=1))[1]] if len(cap_faces) else np.zeros(0, int)
+    far_group, far_points = np.zeros(0, int), np.zeros((0, 3))
+    if far_side is not None and len(far_side[0]):
+        far_group, far_points = group[np.searchsorted(faces, far_side[0])], far_side[1]
     hulls = []
     for g in range(int(group.max()) + 1):
         ids = np.unique(corner[group == g])
-        pts = [R_V[verts[ids]], below[ids], O_V[np.unique(O_F[cap_faces[cap_group == g]])]]
+        pts = [R_V[verts[ids]], below[ids], O_V[np.unique(O_F[cap_faces[cap_group == g]])], far_points[far_group == g]]
         hull = _backends.manifold_hull(np.concatenate(pts))
         if not hull.is_empty():
             hulls.append(hull)

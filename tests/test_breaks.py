@@ -234,3 +234,54 @@ def test_a_clouds_break_is_found_on_a_fixed_subsample_of_a_large_cloud(mesh_path
     Vb, Fb, _ = damage.cut_halfspace(V, F, [0.9, 0.0, -0.43], 0.25)
     P, face, on_break = _cloud_breaks(Vb, Fb, 24000, max_points=12000)
     _assert_found_on_the_break(P, on_break, Vb, Fb, damage.break_surface(V, F, Vb, Fb), face)
+
+
+@pytest.fixture(scope="module")
+def jar():
+    return damage.vessel()
+
+
+def _normalised(V, F):
+    return (V - V.mean(axis=0)) / M.bbox_diagonal(V), F
+
+
+@pytest.mark.parametrize("roughness", [0.0, 0.05])
+def test_a_sherd_knocked_out_of_a_thin_wall_is_found_and_nothing_else_but_the_lip(jar, roughness):
+    V, F = jar
+    Vb, Fb, _ = damage.knock_out_sherd(V, F, [1.0, 0.0, 1.0], 0.3, roughness=roughness, seed=1)
+    truth, A = _fracture_truth(V, F, Vb, Fb)
+    found = breaks.break_faces(Vb, Fb, tolerance=1e-4 * M.bbox_diagonal(Vb), min_share=0.002)
+    assert A[found & truth].sum() > 0.98 * A[truth].sum()
+    wall = breaks.wall_regions(*_normalised(Vb, Fb), min_share=0.002)
+    lip = Vb[Fb].min(axis=1)[:, 2] > 2.0 - 1e-6
+    assert wall[truth].mean() > 0.98
+    # anything else is the lip, or a sliver at the band's crease closer to the wall than the truth's tolerance
+    other = wall & ~truth & ~lip
+    reach = cKDTree(Vb[Fb[truth]].mean(axis=1)).query(Vb[Fb[other]].mean(axis=1))[0]
+    assert (reach < 0.005 * M.bbox_diagonal(Vb)).all()
+    # without the wall detector the band is too narrow for the others: it was left as original surface
+    assert A[found & truth & ~wall].sum() < 0.05 * A[truth].sum()
+
+
+def test_a_whole_jar_and_an_engraved_groove_have_no_break_through_a_wall(jar):
+    V, F = jar
+    wall = breaks.wall_regions(*_normalised(V, F), min_share=0.002)
+    assert wall.any() and (V[F[wall]][:, :, 2] > 2.0 - 1e-6).all()  # its flat lip, as a break through the wall would be
+    import manifold3d
+
+    from chrepair.backends import from_manifold
+
+    slab = manifold3d.Manifold.cube([2.0, 2.0, 0.3], True)
+    groove = manifold3d.Manifold.cube([1.2, 0.04, 0.1], True).translate([0.0, 0.0, 0.15])
+    Vg, Fg = from_manifold(slab - groove)
+    assert not breaks.wall_regions(*_normalised(Vg, Fg), min_share=0.002).any()  # its walls join faces looking the same way
+
+
+@pytest.mark.parametrize("name, noise", [("cow.obj", 0.0), ("spot.obj", 0.0), ("armadillo.obj", 0.0), ("ogre.obj", 0.0005)])
+def test_no_break_through_a_wall_on_a_whole_object(mesh_path, name, noise):
+    # the cow's hooves are flat ends of thin limbs, as wide as long, and its coarse horns' facets turn
+    # like a band's; the noisy ogre's fingers, split by the noise's creases, looked like two bands
+    # (1,026 faces) before a surface with creases everywhere was left alone
+    V, F = load_mesh(mesh_path(name))
+    V = V + np.random.default_rng(0).normal(0.0, noise * M.bbox_diagonal(V), V.shape)
+    assert not breaks.wall_regions(*_normalised(V, F), min_share=0.002).any()

@@ -327,21 +327,46 @@ def test_a_loose_pieces_mirror_twin_is_added_and_the_replica_repaired(mesh_path,
     assert 0.7 < twin.area / ear.area < 1.3
 
 
-def test_a_chipped_body_of_revolution_is_refused_as_ambiguous_with_the_plane_that_restores_it(tmp_path):
+def test_a_jar_with_a_sherd_knocked_out_is_restored_through_its_wall_across_the_plane_facing_the_hole(tmp_path):
+    # a pot's break runs through its thin wall: a band as wide as the wall, found as a break
+    # (breaks.wall_regions). Before, no break was found to one side of the axis (refused as ambiguous,
+    # with no plane to give), and with the facing plane given nothing was mirrored in
+    V, F = damage.vessel()
+    Vb, Fb, (Vs, Fs) = damage.knock_out_sherd(V, F, [1.0, 0.0, 1.0], 0.3, roughness=0.0, seed=2)
+    path = tmp_path / "jar.ply"
+    trimesh.Trimesh(Vb, Fb).export(path)
+    report = repair([path], None)
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    assert report.revolution["mirrored_across"] == "suggested_plane" and report.planes[0]["source"] == "revolution-facing"
+    assert report.planes[0]["normal"][0] > 0.95 and abs(report.planes[0]["normal"][2]) < 0.01  # through the axis, facing +x
+    assert any("body of revolution" in w for w in report.warnings)
+    lost = M.signed_volume(Vs, Fs)
+    # the whole thickness of the wall restored, not only a lens under its outer face
+    assert abs(report.volumes["replica"] - M.signed_volume(V, F)) < 0.02 * lost
+    proc = subprocess.run([sys.executable, "-m", "chrepair", "detect", str(path)], capture_output=True, text=True)
+    assert proc.returncode == 0 and "facing the break" in proc.stdout and "trusted" in proc.stdout, proc.stderr
+
+
+def test_a_body_of_revolution_is_mirrored_across_the_plane_facing_its_chip_and_a_whole_one_is_refused(tmp_path):
     # a turned baluster with a ball-shaped chip out of its side: every plane through the axis is a
-    # symmetry and the best maps the chip onto itself; the refusal names the plane facing the chip
+    # symmetry and the best maps the chip onto itself; the plane facing the chip restores it
     z = np.linspace(0.0, 2.0, 60)
     profile = np.vstack([[0.0, 0.0], np.stack([0.4 + 0.2 * np.sin(3.0 * z), z], axis=1), [0.0, 2.0]])
     baluster = trimesh.creation.revolve(profile, sections=180)
     V, F, _ = damage.cut_spheres(baluster.vertices, baluster.faces, [np.array([0.5, 0.0, 1.2])], [0.03])
     path = tmp_path / "baluster-chip.ply"
     trimesh.Trimesh(V, F).export(path)
-    report = _refused([path], tmp_path / "out")
-    (reason,) = [r for r in report["verdict"]["reasons"] if r["rule"] == "ambiguous-plane"]
-    assert "body of revolution" in reason["message"] and "--plane" in reason["message"]
-    axis, plane = np.array(report["revolution"]["axis_direction"]), np.array(report["revolution"]["suggested_plane"])
+    report = repair([path], None)
+    assert report.verdict["verdict"] == "repaired" and report.verdict["printable"]
+    axis, plane = np.array(report.revolution["axis_direction"]), np.array(report.revolution["suggested_plane"])
     assert abs(axis[2]) > 0.999 and abs(plane[0]) > 0.99  # through the axis, facing the chip (+x)
-    given = repair([path], None, RepairOptions(plane=tuple(plane)))
-    assert given.verdict["verdict"] == "repaired" and given.verdict["printable"]
+    assert np.allclose(report.planes[0]["normal"], plane[:3] / np.linalg.norm(plane[:3]))
     lost = baluster.volume - trimesh.Trimesh(V, F).volume
-    assert abs(given.volumes["replica"] - baluster.volume) < 0.05 * lost  # the chip restored
+    assert abs(report.volumes["replica"] - baluster.volume) < 0.05 * lost  # the chip restored
+    # whole, no plane faces a break: refused as ambiguous, any plane through the axis named as leaving it as it is
+    whole = tmp_path / "baluster.ply"
+    baluster.export(whole)
+    refused = _refused([whole], tmp_path / "out")
+    (reason,) = [r for r in refused["verdict"]["reasons"] if r["rule"] == "ambiguous-plane"]
+    assert "no break was found to one side" in reason["message"] and "--plane" in reason["message"]
+    assert refused["revolution"]["suggested_plane"] is None

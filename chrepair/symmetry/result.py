@@ -69,11 +69,14 @@ class SymmetryPlane:
     score : float
         The mirror score (``Ablation.score``) the selection used, when
         ``Ablation.rescore`` is on.
-    source : {"keypoints", "sample-pairs", "multi-start"}
+    source : {"keypoints", "sample-pairs", "multi-start", "given", "revolution-facing"}
         Which generator proposed the candidate: a keypoint pair (the paper),
         the Hough vote of sample pairs, or a mirror registration started from
         a fixed direction (``keypoints`` is then empty; for ``multi-start``
-        the voted plane is that registration's result).
+        the voted plane is that registration's result); for a repair's
+        plane, ``given`` by hand or, for a body of revolution, the plane
+        through its axis facing the break (``revolution-facing``; no vote:
+        ``weight`` is NaN).
     """
 
     normal: list
