@@ -268,8 +268,8 @@ def completion_regions(O_V, O_F, R_V, R_F, real_points, tau, min_height, min_are
 #: a break face (replaceable, not invented) that looks out onto a piece of evidence within this many
 #: ``tau`` along its normal joins the piece's hulls: the space between them is the lost part (0: off)
 BREAK_REACH = 10.0
-#: the mirror image's other face behind a piece of evidence, within this many ``tau`` and itself evidence with
-#: no surface of ``O`` between, joins the piece's hulls: the piece restores a thin wall (a pot's sherd) across
+#: the mirror image's other face behind a piece of evidence, within this many ``tau``, itself evidence, outside
+#: ``O`` and with no surface of ``O`` between, joins the piece's hulls: the piece restores a thin wall (a pot's sherd) across
 #: its whole thickness, not only the lens between its surface and the hole's rim (0: off)
 FAR_SIDE_REACH = 3.0
 #: ... and faces away from it: its normal's cosine with the piece's face's is below this
@@ -510,7 +510,8 @@ def _covered_caps(faces, nearest_face, invented_O, invented_idx, invented_labels
 
 def _far_side(surface, R_surface, R_centroids, R_normals, faces, evidence, reach):
     """Where the mirror image's solid behind ``faces`` (along their inward normals) ends on another face of
-    evidence within ``reach``, with no surface of ``O`` crossed on the way: ``(faces, points)``."""
+    evidence within ``reach`` that faces away, outside ``O``, with no surface of ``O`` crossed on the way:
+    ``(faces, points)``."""
     inward = -R_normals[faces]
     origin = R_centroids[faces] + 1e-3 * reach * inward  # inside the solid: a ray from the face itself may hit it
     t_R, hit = R_surface.first_hits(origin, inward)
@@ -518,7 +519,10 @@ def _far_side(surface, R_surface, R_centroids, R_normals, faces, evidence, reach
     hit_ = np.maximum(hit, 0)
     facing_away = np.einsum("ij,ij->i", R_normals[hit_], R_normals[faces]) < FAR_SIDE_COS  # a wall's two faces
     keep = (hit >= 0) & (t_R <= reach) & evidence[hit_] & facing_away & ~(t_O < t_R)
-    return faces[keep], origin[keep] + t_R[keep, None] * inward[keep]
+    points = origin[keep] + t_R[keep, None] * inward[keep]
+    # out in the air, where the wall is missing: not under a bridge inside the object
+    outside = surface.closest(points, signed=True)[2] > 0 if len(points) else np.zeros(0, bool)
+    return faces[keep][outside], points[outside]
 
 
 def _patch_hulls(surface, O_V, O_F, R_V, R_F, faces, overlap, patch_size, cap_faces, far_side=None):
