@@ -544,13 +544,14 @@ def wall_regions(V, F, min_share=0.02, crease_deg=30.0, max_width=WALL_MAX_WIDTH
 
     Example
     -------
-    A thin-walled cup with a square sherd knocked out of its side: the
+    A thin-walled cup with a square sherd knocked out of its side, meshed
+    finely as a scan is (coarser, a third of its edges are creases): the
     sherd's break is found, and none of the cup's faces but its flat lip:
 
     >>> import manifold3d as m3
     >>> from chrepair.backends import from_manifold
     >>> cup = m3.Manifold.cylinder(2.0, 1.0, 1.0, 96) - m3.Manifold.cylinder(2.0, 0.95, 0.95, 96).translate([0, 0, 0.05])
-    >>> V, F = from_manifold(cup - m3.Manifold.cube([1.0, 0.4, 0.4]).translate([0.5, -0.2, 0.8]))
+    >>> V, F = from_manifold((cup - m3.Manifold.cube([1.0, 0.4, 0.4]).translate([0.5, -0.2, 0.8])).refine_to_length(0.1))
     >>> found = wall_regions(V, F, min_share=0.002)
     >>> C = V[F[found]].mean(axis=1)
     >>> bool(found.any()), bool(((C[:, 0] > 0.5) & (abs(C[:, 2] - 1.0) < 0.25) | (C[:, 2] > 1.999)).all())
